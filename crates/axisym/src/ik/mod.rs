@@ -1,0 +1,438 @@
+//! Inverse kinematics: the TCP position (x, y, z) gives the arm angles
+//! q1, q2, q3 and the parasitic yaw φ.
+//!
+//! Once φ is known every arm is an [arm sub-problem](crate::arm). The
+//! methods differ in how they find φ; each lives in its own module.
+//! [`semi_numerical`] always applies (paper §V-B).
+
+pub mod semi_numerical;
+
+use crate::arm::{self, ArmRoots};
+use crate::error::{IkError, ModelError};
+use crate::length_equation::{Abc, LinkConstants, LinkEquation};
+use crate::model::{Manipulator, WorkingMode};
+use crate::singularity::{Singularity, ARM_LINK_SINGULAR, YAW_MERGE_SINGULAR};
+
+/// One solution of the inverse kinematics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkSolution {
+    /// Arm angles q1, q2, q3 (rad, wrapped to (−π, π]), in the robot file's arm order.
+    pub q: [f64; 3],
+    /// Platform yaw φ (rad, wrapped to (−π, π]).
+    pub phi: f64,
+}
+
+/// Where the yaw search starts.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum YawSeed {
+    /// The paper's seed `atan2(y, x) + φ_m` (eq. 13, `φ_m` from home).
+    #[default]
+    Reference,
+    /// A known nearby yaw, e.g. the previous pose's on a path.
+    Near(f64),
+}
+
+impl YawSeed {
+    pub(crate) fn value(self, m: &Manipulator, tcp: [f64; 3]) -> f64 {
+        match self {
+            YawSeed::Reference => m.reference_yaw(tcp),
+            YawSeed::Near(phi) if phi.is_finite() => phi,
+            YawSeed::Near(_) => m.reference_yaw(tcp),
+        }
+    }
+}
+
+/// Checks that a TCP is finite.
+pub(crate) fn check_tcp(tcp: [f64; 3]) -> Result<(), IkError> {
+    for (v, coordinate) in tcp.iter().zip(["x", "y", "z"]) {
+        if !v.is_finite() {
+            return Err(IkError::NonFinite { coordinate });
+        }
+    }
+    Ok(())
+}
+
+/// The coupled arm's two length equations at one TCP, and the quantities of
+/// DESIGN §2 derived from them.
+///
+/// With `g_j = A_j + B_j sin q + C_j cos q` and `g_k` alike, Cramer's rule
+/// gives `sin q = N_s / D`, `cos q = N_c / D`, and `sin² + cos² = 1` the
+/// eliminated equation `E(φ) = N_s² + N_c² − D² = 0`: a trigonometric
+/// polynomial of degree 4 whose roots are those of eq. (14)/(15) for every
+/// combination of working modes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Coupled {
+    pub j: LinkEquation,
+    pub k: LinkEquation,
+}
+
+/// E, dE/dφ and the Cramer quantities at one φ.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CoupledValue {
+    pub e: f64,
+    pub de: f64,
+    pub ns: f64,
+    pub nc: f64,
+    pub d: f64,
+}
+
+impl Coupled {
+    pub(crate) fn new(constraints: &[LinkConstants; 4], tcp: [f64; 3]) -> Self {
+        Coupled {
+            j: constraints[0].equation(tcp),
+            k: constraints[1].equation(tcp),
+        }
+    }
+
+    #[inline]
+    pub(crate) fn value(&self, cos_phi: f64, sin_phi: f64) -> CoupledValue {
+        let j = self.j.at(cos_phi, sin_phi);
+        let k = self.k.at(cos_phi, sin_phi);
+        let dj = self.j.derivative_at(cos_phi, sin_phi);
+        let dk = self.k.derivative_at(cos_phi, sin_phi);
+        let ns = k.a * j.c - j.a * k.c;
+        let nc = j.a * k.b - k.a * j.b;
+        let d = j.b * k.c - k.b * j.c;
+        let dns = dk.a * j.c + k.a * dj.c - dj.a * k.c - j.a * dk.c;
+        let dnc = dj.a * k.b + j.a * dk.b - dk.a * j.b - k.a * dj.b;
+        let dd = dj.b * k.c + j.b * dk.c - dk.b * j.c - k.b * dj.c;
+        CoupledValue {
+            e: ns * ns + nc * nc - d * d,
+            de: 2.0 * (ns * dns + nc * dnc - d * dd),
+            ns,
+            nc,
+            d,
+        }
+    }
+
+    /// The coupled arm's angle at a root φ: (sin q, cos q) from Cramer's rule,
+    /// normalised.
+    #[inline]
+    pub(crate) fn arm_angle(&self, v: &CoupledValue) -> Option<(f64, f64)> {
+        let n = v.ns.hypot(v.nc);
+        if !(n > 0.0) || v.d == 0.0 {
+            return None;
+        }
+        let sign = v.d.signum();
+        Some((sign * v.ns / n, sign * v.nc / n))
+    }
+
+    /// Classifies a root: the modes of both links, df/dφ, and the links'
+    /// |sin q_d|.
+    pub(crate) fn classify(&self, cos_phi: f64, sin_phi: f64, sin_q: f64, cos_q: f64) -> Root {
+        let j = self.j.at(cos_phi, sin_phi);
+        let k = self.k.at(cos_phi, sin_phi);
+        let dj = self.j.derivative_at(cos_phi, sin_phi);
+        let dk = self.k.derivative_at(cos_phi, sin_phi);
+        let gq_j = j.g_q(sin_q, cos_q);
+        let gq_k = k.g_q(sin_q, cos_q);
+        let gphi_j = dj.g(sin_q, cos_q);
+        let gphi_k = dk.g(sin_q, cos_q);
+        // f = q_j − q_k, dq/dφ = −g_φ/g_q (implicit differentiation)
+        let slope = -gphi_j / gq_j + gphi_k / gq_k;
+        Root {
+            modes: [mode_from_gq(gq_j), mode_from_gq(gq_k)],
+            sin_qd: [sin_qd(&j, gq_j), sin_qd(&k, gq_k)],
+            slope,
+        }
+    }
+}
+
+fn sin_qd(abc: &Abc, g_q: f64) -> f64 {
+    let n = abc.two_a_r();
+    if n > 0.0 {
+        (g_q / n).abs()
+    } else {
+        0.0
+    }
+}
+
+fn mode_from_gq(g_q: f64) -> WorkingMode {
+    if g_q < 0.0 {
+        WorkingMode::Right
+    } else {
+        WorkingMode::Left
+    }
+}
+
+/// A root of the coupled arm's equation, classified.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Root {
+    pub modes: [WorkingMode; 2],
+    pub sin_qd: [f64; 2],
+    pub slope: f64,
+}
+
+/// The sign of df/dφ at a configuration: home's yaw branch (DESIGN §2).
+pub(crate) fn branch_sign(
+    constraints: &[LinkConstants; 4],
+    tcp: [f64; 3],
+    phi: f64,
+    q: [f64; 3],
+) -> Result<f64, ModelError> {
+    let coupled = Coupled::new(constraints, tcp);
+    let (s, c) = phi.sin_cos();
+    let arm = constraints[0].arm;
+    let (sq, cq) = q[arm].sin_cos();
+    let root = coupled.classify(c, s, sq, cq);
+    if !(root.slope.abs() >= YAW_MERGE_SINGULAR) {
+        return Err(ModelError::HomeSingular {
+            what: format!(
+                "two yaw solutions merge at home (|df/dphi| = {:.2e})",
+                root.slope.abs()
+            ),
+        });
+    }
+    Ok(root.slope.signum())
+}
+
+/// How a root of the coupled equation relates to the arm's declared mode and
+/// home's branch.
+pub(crate) enum Verdict {
+    /// On home's branch, in the arm's mode, regular.
+    Valid,
+    /// On home's branch and in mode, but singular.
+    Singular(Singularity),
+    /// Another branch or mode.
+    Other,
+}
+
+pub(crate) fn judge(m: &Manipulator, root: &Root) -> Verdict {
+    let mode = m.constraints[0].mode;
+    if root.modes != [mode, mode] && root.sin_qd.iter().all(|&s| s >= ARM_LINK_SINGULAR) {
+        return Verdict::Other;
+    }
+    for (n, &s) in root.sin_qd.iter().enumerate() {
+        if s < ARM_LINK_SINGULAR {
+            let c = &m.constraints[n];
+            return Verdict::Singular(Singularity::ArmLinkCollinear {
+                arm: c.arm + 1,
+                link: c.link + 1,
+                sin_qd: s,
+            });
+        }
+    }
+    if root.slope.abs() < YAW_MERGE_SINGULAR {
+        return Verdict::Singular(Singularity::YawRootsMerge {
+            slope: root.slope.abs(),
+        });
+    }
+    if root.slope.signum() == m.branch {
+        Verdict::Valid
+    } else {
+        Verdict::Other
+    }
+}
+
+/// With φ and the coupled arm's angle known, solves the two other arms
+/// (geometric sub-problem, eq. 10–12) in their working modes.
+pub(crate) fn complete(
+    m: &Manipulator,
+    tcp: [f64; 3],
+    phi: f64,
+    q_coupled: f64,
+) -> Result<IkSolution, IkError> {
+    let (s, c) = phi.sin_cos();
+    let mut q = [0.0; 3];
+    q[m.constraints[0].arm] = arm::wrap(q_coupled);
+    for constraint in &m.constraints[2..] {
+        let link = &m.arms()[constraint.arm].links[constraint.link];
+        let p = constraint.platform_joint(tcp, c, s);
+        match arm::geometric(link, p) {
+            ArmRoots::Two { right, left } => {
+                let angle = match constraint.mode {
+                    WorkingMode::Right => right,
+                    WorkingMode::Left => left,
+                };
+                let (_, sin_qd) = arm::mode_of(link, angle, p);
+                if sin_qd < ARM_LINK_SINGULAR {
+                    return Err(IkError::Singular(Singularity::ArmLinkCollinear {
+                        arm: constraint.arm + 1,
+                        link: constraint.link + 1,
+                        sin_qd,
+                    }));
+                }
+                q[constraint.arm] = angle;
+            }
+            ArmRoots::None { shortfall } => {
+                return Err(IkError::OutOfReach {
+                    arm: constraint.arm + 1,
+                    link: constraint.link + 1,
+                    shortfall,
+                })
+            }
+            ArmRoots::Any => {
+                return Err(IkError::Singular(Singularity::ArmLinkCollinear {
+                    arm: constraint.arm + 1,
+                    link: constraint.link + 1,
+                    sin_qd: 0.0,
+                }))
+            }
+        }
+    }
+    let (_, jac) = crate::fk::residuals(m, q, tcp, phi);
+    let det = jac.determinant();
+    if !(det.abs() >= crate::fk::DIRECT_SINGULAR) {
+        return Err(IkError::Singular(Singularity::Direct { det: det.abs() }));
+    }
+    if det.signum() != m.assembly {
+        return Err(IkError::OtherAssembly);
+    }
+    Ok(IkSolution {
+        q,
+        phi: arm::wrap(phi),
+    })
+}
+
+/// Solves the inverse kinematics of one pose with the semi-numerical method
+/// from the reference seed. See [`semi_numerical::solve`] for seeds.
+///
+/// ```
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let sol = axisym::ik::solve(&m, [1.0, 0.2, 0.1]).unwrap();
+/// assert!(m.max_closure_error(sol.q, [1.0, 0.2, 0.1], sol.phi) < 1e-12);
+/// ```
+///
+/// # Errors
+///
+/// [`IkError`]: out of reach, singular, or a non-finite input.
+pub fn solve(m: &Manipulator, tcp: [f64; 3]) -> Result<IkSolution, IkError> {
+    semi_numerical::solve(m, tcp, YawSeed::Reference)
+}
+
+/// Inverse kinematics along a path: each pose is seeded with the previous
+/// pose's yaw (continuation); after a failed pose the next one starts again
+/// from the reference seed. The tracker is the per-call state; the
+/// manipulator stays untouched.
+///
+/// ```
+/// let m = axisym::presets::get("symmetric-parallel").unwrap();
+/// let mut path = axisym::ik::PathIk::new(&m);
+/// for i in 0..10 {
+///     let tcp = [0.8 + 0.1 * i as f64, 0.0, 0.0];
+///     let sol = path.solve(tcp).unwrap();
+///     assert!(m.max_closure_error(sol.q, tcp, sol.phi) < 1e-12);
+/// }
+/// ```
+#[derive(Debug, Clone)]
+pub struct PathIk<'m> {
+    manipulator: &'m Manipulator,
+    previous: Option<f64>,
+}
+
+impl<'m> PathIk<'m> {
+    /// A tracker that starts from the reference seed.
+    pub fn new(manipulator: &'m Manipulator) -> Self {
+        PathIk {
+            manipulator,
+            previous: None,
+        }
+    }
+
+    /// Solves the next pose of the path.
+    ///
+    /// # Errors
+    ///
+    /// As [`solve`]; the next call then restarts from the reference seed.
+    pub fn solve(&mut self, tcp: [f64; 3]) -> Result<IkSolution, IkError> {
+        let seed = self.previous.map_or(YawSeed::Reference, YawSeed::Near);
+        let result = semi_numerical::solve(self.manipulator, tcp, seed);
+        self.previous = result.as_ref().ok().map(|s| s.phi);
+        result
+    }
+
+    /// Forgets the previous pose.
+    pub fn reset(&mut self) {
+        self.previous = None;
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod debug {
+    use super::*;
+    /// Every root of E on a dense scan, classified: (phi, q, modes, slope).
+    pub(crate) fn roots(m: &Manipulator, tcp: [f64; 3]) -> Vec<(f64, f64, [WorkingMode; 2], f64)> {
+        let coupled = Coupled::new(&m.constraints, tcp);
+        let n = 20000;
+        let mut out = vec![];
+        let e = |phi: f64| coupled.value(phi.cos(), phi.sin()).e;
+        for i in 0..n {
+            let a = -std::f64::consts::PI + std::f64::consts::TAU * i as f64 / n as f64;
+            let b = a + std::f64::consts::TAU / n as f64;
+            if e(a).signum() != e(b).signum() {
+                let (mut lo, mut hi) = (a, b);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if e(mid).signum() == e(lo).signum() {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
+                }
+                let phi = lo;
+                let (s, c) = phi.sin_cos();
+                let v = coupled.value(c, s);
+                if let Some((sq, cq)) = coupled.arm_angle(&v) {
+                    let r = coupled.classify(c, s, sq, cq);
+                    out.push((phi, sq.atan2(cq), r.modes, r.slope));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    #[ignore]
+    fn print_roots() {
+        for name in ["tau-quadrilateral", "tau-triangular"] {
+            let m = crate::presets::get(name).unwrap();
+            println!("{name} branch {} home {:?}", m.branch, m.home());
+            for x in [0.5, 1.0, 1.1, 1.2, 1.5, 1.8] {
+                println!(
+                    "  x={x}: {:?}",
+                    roots(&m, [x, 0.0, 0.0])
+                        .iter()
+                        .map(|(p, q, md, s)| format!(
+                            "phi={:.1} q={:.1} {:?} slope={:.2}",
+                            p.to_degrees(),
+                            q.to_degrees(),
+                            md,
+                            s
+                        ))
+                        .collect::<Vec<_>>()
+                );
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod sweep_debug {
+    use super::*;
+    #[test]
+    #[ignore]
+    fn print_sweeps() {
+        let names = std::env::var("PRESETS").unwrap_or("tau-quadrilateral".into());
+        for name in names.split(',') {
+            let m = crate::presets::get(name).unwrap();
+            println!("{name}: branch {} assembly {}", m.branch, m.assembly);
+            let mut path = PathIk::new(&m);
+            for i in 0..=48 {
+                let x = 0.1 + 0.05 * i as f64;
+                let tcp = [x, 0.0, 0.0];
+                match path.solve(tcp) {
+                    Ok(s) => {
+                        let coupled = Coupled::new(&m.constraints, tcp);
+                        let (sp, cp) = s.phi.sin_cos();
+                        let (sq, cq) = s.q[m.constraints[0].arm].sin_cos();
+                        let r = coupled.classify(cp, sp, sq, cq);
+                        let (_, jac) = crate::fk::residuals(&m, s.q, tcp, s.phi);
+                        let fk = crate::fk::solve(&m, s.q, crate::fk::FkSeed::Home);
+                        println!("  x={x:.2} phi={:7.2} q=[{:7.2},{:7.2},{:7.2}] slope={:6.3} sinqd={:.3},{:.3} det={:8.4} fk={:?}", s.phi.to_degrees(), s.q[0].to_degrees(), s.q[1].to_degrees(), s.q[2].to_degrees(), r.slope, r.sin_qd[0], r.sin_qd[1], jac.determinant(), fk.map(|f| (f.tcp[0] - x).abs().max(f.tcp[1].abs())));
+                    }
+                    Err(e) => println!("  x={x:.2} {e}"),
+                }
+            }
+        }
+    }
+}

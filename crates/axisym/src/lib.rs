@@ -1,0 +1,23 @@
+#![doc = include_str!("../../../README.md")]
+
+pub mod arm;
+mod error;
+pub mod fk;
+mod home;
+pub mod ik;
+mod length_equation;
+mod model;
+pub mod presets;
+pub mod robot_file;
+mod singularity;
+mod structure;
+
+pub use error::{FkError, IkError, LinkField, ModelError};
+pub use fk::FkSolution;
+pub use ik::{IkSolution, YawSeed};
+pub use model::{
+    Arm, Home, HomeConfiguration, Link, Manipulator, ManipulatorSpec, WorkingMode, HOME_TOLERANCE,
+    STRUCTURE_TOLERANCE,
+};
+pub use singularity::{Singularity, ARM_LINK_SINGULAR, YAW_MERGE_SINGULAR};
+pub use structure::Structure;

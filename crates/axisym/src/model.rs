@@ -1,0 +1,344 @@
+//! The manipulator model: links, arms, the home configuration, and the
+//! validated, immutable [`Manipulator`].
+//!
+//! A [`ManipulatorSpec`] is plain data (what a robot file says). Building a
+//! [`Manipulator`] from it validates the structure (DESIGN §1), finds the
+//! vertical parallelograms and the coupled arm, checks that the home
+//! configuration closes, and precomputes everything that depends only on the
+//! geometry. Solvers take `&Manipulator` and never change it.
+
+use crate::error::{LinkField, ModelError};
+use crate::length_equation::LinkConstants;
+use crate::structure::{self, Structure};
+use serde::{Deserialize, Serialize};
+
+/// One lower-arm link `L_ij` (paper §III, eq. 1–6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Link {
+    /// `a_ij`: perpendicular distance of the upper-arm joint `U_ij` from the
+    /// common axis (m).
+    pub a: f64,
+    /// `h_ij`: height of `U_ij` (m).
+    pub h: f64,
+    /// `l_ij`: link length, `|P_ij − U_ij|` (m).
+    pub l: f64,
+    /// `Mp_ij`: the platform joint `P_ij` in the tool frame M (m).
+    pub p: [f64; 3],
+    /// `θ_ij`: angular offset of `U_ij` around the axis from the arm's
+    /// reference line (rad); the paper has 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub theta: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+/// The working mode of an upper arm (paper Fig. 3, eq. 11).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WorkingMode {
+    /// `q + θ = q_m − q_d`: seen from above, the upper arm is clockwise of the
+    /// direction to the platform joint.
+    Right,
+    /// `q + θ = q_m + q_d`.
+    Left,
+}
+
+impl WorkingMode {
+    /// `'R'` or `'L'`.
+    ///
+    /// ```
+    /// assert_eq!(axisym::WorkingMode::Left.letter(), 'L');
+    /// ```
+    pub fn letter(self) -> char {
+        match self {
+            WorkingMode::Right => 'R',
+            WorkingMode::Left => 'L',
+        }
+    }
+}
+
+impl std::fmt::Display for WorkingMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            WorkingMode::Right => "right",
+            WorkingMode::Left => "left",
+        })
+    }
+}
+
+/// One actuated upper arm `A_i` and the links it carries.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Arm {
+    /// The arm's working mode; every link of the arm is in it at home.
+    pub mode: WorkingMode,
+    /// The links, in any order.
+    #[serde(rename = "link")]
+    pub links: Vec<Link>,
+}
+
+/// One assembled configuration, in the intended assembly mode.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Home {
+    /// TCP position in F (m).
+    pub tcp: [f64; 3],
+    /// Platform yaw φ there (rad).
+    pub yaw: f64,
+}
+
+/// A manipulator as described by a robot file: plain data, not yet checked.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ManipulatorSpec {
+    /// Name.
+    pub name: String,
+    /// Free-text description.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// The home configuration.
+    pub home: Home,
+    /// Exactly three arms; `q1` is the first one's angle.
+    #[serde(rename = "arm")]
+    pub arms: Vec<Arm>,
+}
+
+/// The home configuration, solved to machine precision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HomeConfiguration {
+    /// TCP position (m).
+    pub tcp: [f64; 3],
+    /// Yaw φ (rad).
+    pub phi: f64,
+    /// Arm angles q1, q2, q3 (rad).
+    pub q: [f64; 3],
+}
+
+/// A validated, immutable manipulator.
+///
+/// ```
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// assert_eq!(m.structure().clustering(), "3/2/1");
+/// assert_eq!(m.structure().coupled_arm(), 0); // arms count from 0 in the API
+/// ```
+#[derive(Debug, Clone)]
+pub struct Manipulator {
+    spec: ManipulatorSpec,
+    structure: Structure,
+    /// Constraints 0 and 1: the coupled arm's two links; 2 and 3: one link of
+    /// each other arm.
+    pub(crate) constraints: [LinkConstants; 4],
+    /// Longest link or upper-arm distance (m): the length scale of every
+    /// tolerance.
+    pub(crate) scale: f64,
+    home: HomeConfiguration,
+    /// `φ_m` estimate: home's φ − atan2(y, x) (eq. 13), used for seeds.
+    pub(crate) yaw_offset: f64,
+    /// Sign of df/dφ at home (DESIGN §2): identifies home's yaw branch.
+    pub(crate) branch: f64,
+    /// Sign of det of the forward Jacobian at home: identifies home's
+    /// assembly mode for the forward kinematics.
+    pub(crate) assembly: f64,
+}
+
+/// Relative tolerance (times the manipulator's scale) for equal geometric
+/// parameters when detecting parallelograms.
+pub const STRUCTURE_TOLERANCE: f64 = 1e-9;
+/// Relative tolerance (times the manipulator's scale) for home's closure.
+pub const HOME_TOLERANCE: f64 = 1e-6;
+
+impl Manipulator {
+    /// Validates a description and builds the model.
+    ///
+    /// ```
+    /// let spec = axisym::presets::spec("symmetric-parallel").unwrap();
+    /// let m = axisym::Manipulator::new(spec).unwrap();
+    /// assert_eq!(m.structure().clustering(), "2/2/2");
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// A [`ModelError`] naming the arm, link and rule that fails.
+    pub fn new(spec: ManipulatorSpec) -> Result<Self, ModelError> {
+        check_values(&spec)?;
+        let scale = spec
+            .arms
+            .iter()
+            .flat_map(|arm| arm.links.iter())
+            .map(|link| link.l.max(link.a))
+            .fold(0.0_f64, f64::max);
+        let structure = structure::detect(&spec.arms, STRUCTURE_TOLERANCE * scale)?;
+        let constraints = structure.constraints(&spec.arms);
+        let home = crate::home::solve(&spec, &constraints, scale)?;
+        structure::check_parallelogram_planes(&structure, &spec.arms, &home)?;
+        let branch = crate::ik::branch_sign(&constraints, home.tcp, home.phi, home.q)?;
+        let yaw_offset = home.phi - home.tcp[1].atan2(home.tcp[0]);
+        let mut m = Manipulator {
+            spec,
+            structure,
+            constraints,
+            scale,
+            home,
+            yaw_offset,
+            branch,
+            assembly: 1.0,
+        };
+        let (_, jac) = crate::fk::residuals(&m, home.q, home.tcp, home.phi);
+        let det = jac.determinant();
+        if !(det.abs() >= crate::fk::DIRECT_SINGULAR) {
+            return Err(ModelError::HomeSingular {
+                what: format!(
+                    "the forward Jacobian loses rank at home (|det| = {:.2e})",
+                    det.abs()
+                ),
+            });
+        }
+        m.assembly = det.signum();
+        Ok(m)
+    }
+
+    /// The description it was built from.
+    pub fn spec(&self) -> &ManipulatorSpec {
+        &self.spec
+    }
+
+    /// Its name.
+    pub fn name(&self) -> &str {
+        &self.spec.name
+    }
+
+    /// The arms.
+    pub fn arms(&self) -> &[Arm] {
+        &self.spec.arms
+    }
+
+    /// Parallelograms, clustering and the coupled arm.
+    pub fn structure(&self) -> &Structure {
+        &self.structure
+    }
+
+    /// The home configuration, solved to machine precision.
+    pub fn home(&self) -> HomeConfiguration {
+        self.home
+    }
+
+    /// The length scale of every tolerance: the longest link or upper-arm
+    /// distance (m).
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// The paper's seed for the yaw at a TCP, `atan2(y, x) + φ_m` (eq. 13),
+    /// with `φ_m` taken from home.
+    ///
+    /// ```
+    /// let m = axisym::presets::get("tau-triangular").unwrap();
+    /// let h = m.home();
+    /// assert!((m.reference_yaw(h.tcp) - h.phi).abs() < 1e-12);
+    /// ```
+    pub fn reference_yaw(&self, tcp: [f64; 3]) -> f64 {
+        crate::arm::wrap(tcp[1].atan2(tcp[0]) + self.yaw_offset)
+    }
+
+    /// The length error (m) of every link, `|P_ij − U_ij| − l_ij`, in arm and
+    /// link order, at a configuration. All six link equations, parallelogram
+    /// partners included.
+    ///
+    /// ```
+    /// let m = axisym::presets::get("symmetric-quadrilateral").unwrap();
+    /// let h = m.home();
+    /// for arm in m.closure(h.q, h.tcp, h.phi) {
+    ///     for err in arm { assert!(err.abs() < 1e-12); }
+    /// }
+    /// ```
+    pub fn closure(&self, q: [f64; 3], tcp: [f64; 3], phi: f64) -> Vec<Vec<f64>> {
+        closure(&self.spec.arms, q, tcp, phi)
+    }
+
+    /// The largest |length error| (m) over all links, see [`Manipulator::closure`].
+    pub fn max_closure_error(&self, q: [f64; 3], tcp: [f64; 3], phi: f64) -> f64 {
+        let (s, c) = phi.sin_cos();
+        let mut worst = 0.0_f64;
+        for (i, arm) in self.spec.arms.iter().enumerate() {
+            for link in &arm.links {
+                worst = worst.max(link_error(link, q[i], tcp, c, s).abs());
+            }
+        }
+        worst
+    }
+}
+
+pub(crate) fn link_error(link: &Link, q: f64, tcp: [f64; 3], cos_phi: f64, sin_phi: f64) -> f64 {
+    let [mx, my, mz] = link.p;
+    let p = [
+        tcp[0] + cos_phi * mx - sin_phi * my,
+        tcp[1] + sin_phi * mx + cos_phi * my,
+        tcp[2] + mz,
+    ];
+    let psi = q + link.theta;
+    let u = [link.a * psi.cos(), link.a * psi.sin(), link.h];
+    let d = [p[0] - u[0], p[1] - u[1], p[2] - u[2]];
+    (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - link.l
+}
+
+pub(crate) fn closure(arms: &[Arm], q: [f64; 3], tcp: [f64; 3], phi: f64) -> Vec<Vec<f64>> {
+    let (s, c) = phi.sin_cos();
+    arms.iter()
+        .enumerate()
+        .map(|(i, arm)| {
+            arm.links
+                .iter()
+                .map(|link| link_error(link, q[i], tcp, c, s))
+                .collect()
+        })
+        .collect()
+}
+
+fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
+    if spec.arms.len() != 3 {
+        return Err(ModelError::ArmCount {
+            found: spec.arms.len(),
+        });
+    }
+    for (i, arm) in spec.arms.iter().enumerate() {
+        if arm.links.is_empty() {
+            return Err(ModelError::EmptyArm { arm: i + 1 });
+        }
+        for (j, link) in arm.links.iter().enumerate() {
+            let fields = [
+                (LinkField::A, link.a),
+                (LinkField::H, link.h),
+                (LinkField::L, link.l),
+                (LinkField::P, link.p[0]),
+                (LinkField::P, link.p[1]),
+                (LinkField::P, link.p[2]),
+                (LinkField::Theta, link.theta),
+            ];
+            for (field, value) in fields {
+                if !value.is_finite() {
+                    return Err(ModelError::NonFinite {
+                        arm: i + 1,
+                        link: j + 1,
+                        field,
+                    });
+                }
+            }
+            for (field, value) in [(LinkField::A, link.a), (LinkField::L, link.l)] {
+                if value <= 0.0 {
+                    return Err(ModelError::NonPositive {
+                        arm: i + 1,
+                        link: j + 1,
+                        field,
+                        value,
+                    });
+                }
+            }
+        }
+    }
+    if !spec.home.tcp.iter().all(|v| v.is_finite()) {
+        return Err(ModelError::NonFiniteHome { field: "tcp" });
+    }
+    if !spec.home.yaw.is_finite() {
+        return Err(ModelError::NonFiniteHome { field: "yaw" });
+    }
+    Ok(())
+}
