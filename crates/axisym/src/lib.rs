@@ -11,6 +11,7 @@ pub mod presets;
 pub mod robot_file;
 mod singularity;
 mod structure;
+mod yaw_roots;
 
 pub use error::{FkError, IkError, LinkField, ModelError};
 pub use fk::FkSolution;

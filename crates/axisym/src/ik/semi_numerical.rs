@@ -13,27 +13,24 @@
 //!
 //! * Newton from the seed: at most [`NEWTON_ITERATIONS`] steps, each limited
 //!   to [`MAX_STEP`] rad.
-//! * Fallback: `E` on a grid of [`SCAN_POINTS`] yaws, then at most
-//!   [`BRACKET_ITERATIONS`] safeguarded Newton/bisection steps in each of at
-//!   most 8 sign-change brackets (`E` has at most 8 roots).
+//! * Fallback, when Newton does not settle on a valid root: every real root
+//!   of `E` from its degree-8 polynomial form ([`crate::yaw_roots`]: nine
+//!   samples, then root isolation with at most 100 safeguarded steps per
+//!   monotone interval), and the valid root nearest the seed.
 //!
-//! Worst case: 16 + 96 + 8 · 60 = 592 evaluations of `E`; typical: 3–6.
+//! Typical cost: 3–6 evaluations of `E`.
 
 use super::{check_tcp, complete, judge, Coupled, IkSolution, Verdict, YawSeed};
 use crate::arm::wrap;
 use crate::error::IkError;
 use crate::model::Manipulator;
 use crate::singularity::Singularity;
-use std::f64::consts::TAU;
+use crate::yaw_roots;
 
 /// Newton steps from the seed before the fallback.
 pub const NEWTON_ITERATIONS: usize = 16;
 /// Largest Newton step (rad).
 pub const MAX_STEP: f64 = 0.5;
-/// Grid points of the fallback scan over the full circle.
-pub const SCAN_POINTS: usize = 96;
-/// Safeguarded steps per bracket in the fallback.
-pub const BRACKET_ITERATIONS: usize = 60;
 
 /// Solves one pose.
 ///
@@ -108,47 +105,28 @@ fn candidate(
     Some((judge(m, &root), sq.atan2(cq)))
 }
 
-/// The bracketing fallback: every sign change of E on a grid, each refined,
-/// the valid one nearest the seed.
+/// The fallback: every real root of E (no initial guess, see
+/// [`crate::yaw_roots`]), the valid one nearest the seed.
 fn scan(
     m: &Manipulator,
     coupled: &Coupled,
     tcp: [f64; 3],
     phi0: f64,
 ) -> Result<IkSolution, IkError> {
-    let step = TAU / SCAN_POINTS as f64;
-    let e_at = |phi: f64| {
-        let (s, c) = phi.sin_cos();
-        coupled.value(c, s).e
-    };
+    let roots = yaw_roots::find(coupled);
     let mut best: Option<(f64, f64, f64)> = None; // (distance, phi, q)
     let mut singular: Option<Singularity> = None;
-    let mut lo = phi0;
-    let mut e_lo = e_at(lo);
-    for i in 1..=SCAN_POINTS {
-        let hi = phi0 + step * i as f64;
-        let e_hi = e_at(hi);
-        let root = if e_lo == 0.0 {
-            Some(lo)
-        } else if e_lo.signum() != e_hi.signum() && e_hi != 0.0 {
-            Some(refine(coupled, lo, hi, e_lo))
-        } else {
-            None
-        };
-        if let Some(phi) = root {
-            match candidate(m, coupled, tcp, phi) {
-                Some((Verdict::Valid, q)) => {
-                    let distance = wrap(phi - phi0).abs();
-                    if best.is_none_or(|(d, _, _)| distance < d) {
-                        best = Some((distance, phi, q));
-                    }
+    for &phi in roots.as_slice() {
+        match candidate(m, coupled, tcp, phi) {
+            Some((Verdict::Valid, q)) => {
+                let distance = wrap(phi - phi0).abs();
+                if best.is_none_or(|(d, _, _)| distance < d) {
+                    best = Some((distance, phi, q));
                 }
-                Some((Verdict::Singular(s), _)) => singular = singular.or(Some(s)),
-                _ => {}
             }
+            Some((Verdict::Singular(s), _)) => singular = singular.or(Some(s)),
+            _ => {}
         }
-        lo = hi;
-        e_lo = e_hi;
     }
     match (best, singular) {
         (Some((_, phi, q)), _) => complete(m, tcp, phi, q),
@@ -157,33 +135,4 @@ fn scan(
             arm: m.constraints[0].arm + 1,
         }),
     }
-}
-
-/// Safeguarded Newton in a bracket [lo, hi] with a sign change.
-fn refine(coupled: &Coupled, mut lo: f64, mut hi: f64, e_lo: f64) -> f64 {
-    let lo_negative = e_lo < 0.0;
-    let mut phi = 0.5 * (lo + hi);
-    for _ in 0..BRACKET_ITERATIONS {
-        let (s, c) = phi.sin_cos();
-        let v = coupled.value(c, s);
-        if v.e == 0.0 {
-            return phi;
-        }
-        if (v.e < 0.0) == lo_negative {
-            lo = phi;
-        } else {
-            hi = phi;
-        }
-        let newton = phi - v.e / v.de;
-        let next = if v.de != 0.0 && newton > lo.min(hi) && newton < lo.max(hi) {
-            newton
-        } else {
-            0.5 * (lo + hi)
-        };
-        if (next - phi).abs() <= 1e-15 * (1.0 + phi.abs()) || (hi - lo).abs() <= 1e-15 {
-            return next;
-        }
-        phi = next;
-    }
-    phi
 }
