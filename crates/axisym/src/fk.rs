@@ -9,10 +9,13 @@
 //!
 //! # Bounded cost
 //!
-//! At most [`NEWTON_ITERATIONS`] Newton steps from the seed, then
-//! continuation in 8 and then 32 joint-space steps of at most
-//! [`NEWTON_ITERATIONS`] each: 16 + 8·16 + 32·16 = 656 steps in the worst
-//! case, 3–5 in the typical one.
+//! At most [`NEWTON_ITERATIONS`] Newton steps from the seed; then, from each
+//! of the three assembled configurations nearest in joint space (up to a
+//! rotation about the axis, under which the manipulator is symmetric; a few
+//! hundred are computed when the manipulator is built), Newton directly and
+//! continuation in 8 and 32 joint-space steps of at most
+//! [`NEWTON_ITERATIONS`] each: at most 16 + 3·(1 + 8 + 32)·16 = 1984 steps,
+//! 3–5 in the typical case.
 
 use crate::arm::wrap;
 use crate::error::FkError;
@@ -89,36 +92,60 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
         },
         Err(residual) => worst = worst.min(residual),
     }
-    // Continuation from home in joint space.
-    let dq = [
-        wrap(q[0] - home.q[0]),
-        wrap(q[1] - home.q[1]),
-        wrap(q[2] - home.q[2]),
-    ];
-    'steps: for steps in [8usize, 32] {
-        let mut current = FkSolution {
-            tcp: home.tcp,
-            phi: home.phi,
-        };
-        for n in 1..=steps {
-            let t = n as f64 / steps as f64;
-            let qt = [
-                home.q[0] + t * dq[0],
-                home.q[1] + t * dq[1],
-                home.q[2] + t * dq[2],
-            ];
-            match newton(m, qt, current) {
-                Ok(sol) => current = sol,
-                Err(residual) => {
-                    worst = worst.min(residual);
-                    continue 'steps;
+    // Seeds from the nearest assembled configurations (modulo a rotation
+    // about the axis, which the manipulator is symmetric under), then
+    // continuation from them in joint space.
+    let mut nearest = [(f64::INFINITY, 0usize, 0.0f64); 3];
+    for (i, anchor) in m.anchors.iter().enumerate() {
+        let d = [
+            wrap(q[0] - anchor.q[0]),
+            wrap(q[1] - anchor.q[1]),
+            wrap(q[2] - anchor.q[2]),
+        ];
+        let alpha = (d[0].sin() + d[1].sin() + d[2].sin()).atan2(d[0].cos() + d[1].cos() + d[2].cos());
+        let distance: f64 = d.iter().map(|di| wrap(di - alpha).powi(2)).sum();
+        if distance < nearest[2].0 {
+            nearest[2] = (distance, i, alpha);
+            nearest.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+    }
+    for steps in [1usize, 8, 32] {
+        for &(distance, index, alpha) in &nearest {
+            if !distance.is_finite() {
+                continue;
+            }
+            let anchor = m.anchors[index];
+            let (sa, ca) = alpha.sin_cos();
+            let mut current = FkSolution {
+                tcp: [
+                    ca * anchor.tcp[0] - sa * anchor.tcp[1],
+                    sa * anchor.tcp[0] + ca * anchor.tcp[1],
+                    anchor.tcp[2],
+                ],
+                phi: anchor.phi + alpha,
+            };
+            let q0 = [anchor.q[0] + alpha, anchor.q[1] + alpha, anchor.q[2] + alpha];
+            let dq = [wrap(q[0] - q0[0]), wrap(q[1] - q0[1]), wrap(q[2] - q0[2])];
+            let mut reached = true;
+            for n in 1..=steps {
+                let t = n as f64 / steps as f64;
+                let qt = [q0[0] + t * dq[0], q0[1] + t * dq[1], q0[2] + t * dq[2]];
+                match newton(m, qt, current) {
+                    Ok(sol) => current = sol,
+                    Err(residual) => {
+                        worst = worst.min(residual);
+                        reached = false;
+                        break;
+                    }
                 }
             }
-        }
-        match branch(m, q, &current) {
-            Ok(true) => return finish(current),
-            Ok(false) => {}
-            Err(e) => return Err(e),
+            if reached {
+                match branch(m, q, &current) {
+                    Ok(true) => return finish(current),
+                    Ok(false) => {}
+                    Err(e) => return Err(e),
+                }
+            }
         }
     }
     Err(FkError::NoAssembly {

@@ -67,8 +67,6 @@ struct Design {
 
 use WorkingMode::{Left, Right};
 
-/// Half-width of the platform between the two parallelograms.
-const W: f64 = 0.15;
 const HOME: [f64; 3] = [1.2, 0.0, 0.0];
 
 static DESIGNS: &[Design] = &[
