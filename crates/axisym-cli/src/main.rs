@@ -1,1 +1,100 @@
-fn main() {}
+//! The `axisym` command: inverse and forward kinematics of axis-symmetric
+//! parallel manipulators on CSV paths (DESIGN §4, command line).
+//!
+//! Exit status: 0 when every row is ok, 1 when some rows are not ok, 2 for bad
+//! usage, an unreadable or invalid robot file, or malformed CSV.
+
+mod commands;
+mod csv_io;
+mod robot;
+mod stream;
+
+use clap::{Args, Parser, Subcommand};
+use commands::ik::Method;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Kinematics of 3-DOF axis-symmetric parallel manipulators (SCARA-Tau,
+/// Symmetric SCARA, 4/1/1).
+#[derive(Parser)]
+#[command(name = "axisym", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the built-in manipulators, or print one as a robot file.
+    Presets {
+        /// Print this preset as a robot file (TOML).
+        name: Option<String>,
+    },
+    /// Inverse kinematics: reads columns x,y,z; writes x,y,z,q1,q2,q3,phi,status.
+    Ik {
+        #[command(flatten)]
+        common: Common,
+        /// IK method.
+        #[arg(long, value_name = "M", default_value = "auto", value_parser = commands::ik::MethodParser)]
+        method: Method,
+    },
+    /// Forward kinematics: reads columns q1,q2,q3; writes q1,q2,q3,x,y,z,phi,status.
+    Fk {
+        #[command(flatten)]
+        common: Common,
+    },
+}
+
+/// Options shared by `ik` and `fk`.
+#[derive(Args)]
+struct Common {
+    /// A preset name (see `axisym presets`) or the path of a robot file.
+    #[arg(short, long, value_name = "R")]
+    robot: String,
+    /// Input CSV with a header row (default, or "-": standard input).
+    #[arg(value_name = "IN")]
+    input: Option<PathBuf>,
+    /// Output CSV (default, or "-": standard output).
+    #[arg(short, long, value_name = "OUT")]
+    output: Option<PathBuf>,
+    /// Angles in degrees, on input and output alike (default radians).
+    #[arg(long)]
+    degrees: bool,
+}
+
+impl Common {
+    fn io(&self) -> stream::Io<'_> {
+        stream::Io {
+            input: self.input.as_deref(),
+            output: self.output.as_deref(),
+            degrees: self.degrees,
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        Command::Presets { name } => commands::presets::run(name.as_deref()),
+        Command::Ik { common, method } => {
+            let m = robot::resolve(&common.robot)?;
+            commands::ik::run(&m, method, common.io())
+        }
+        Command::Fk { common } => {
+            let m = robot::resolve(&common.robot)?;
+            commands::fk::run(&m, common.io())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(code) => code,
+        // The reader of our output went away (`axisym presets | head -1`): stop quietly.
+        Err(e) if csv_io::is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

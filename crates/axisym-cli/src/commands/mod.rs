@@ -1,0 +1,5 @@
+//! The subcommands.
+
+pub mod fk;
+pub mod ik;
+pub mod presets;

@@ -1,0 +1,167 @@
+//! The row loop shared by `ik` and `fk`: three numeric input columns, three
+//! echoed input fields plus four result fields and a status per output row,
+//! one output row per input row, in order, in constant memory.
+
+use crate::csv_io::{self, RowWriter};
+use anyhow::{anyhow, bail, Result};
+use csv::ByteRecord;
+use std::io::{self, Write};
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Where to read and write, and the angle unit.
+pub struct Io<'a> {
+    /// Input file; `None` or `-` for standard input.
+    pub input: Option<&'a Path>,
+    /// Output file; `None` or `-` for standard output.
+    pub output: Option<&'a Path>,
+    /// Angles in degrees on input and output.
+    pub degrees: bool,
+}
+
+/// What one command reads and writes.
+pub struct Columns {
+    /// The three input columns, looked up by name and echoed first.
+    pub input: [&'static str; 3],
+    /// The four result columns.
+    pub output: [&'static str; 4],
+}
+
+/// Per-status counts and the first failing line.
+#[derive(Default)]
+struct Stats {
+    rows: u64,
+    /// Counts per failure keyword; a handful of entries at most.
+    failures: Vec<(&'static str, u64)>,
+    first_failure: Option<u64>,
+}
+
+impl Stats {
+    fn fail(&mut self, status: &'static str, line: u64) {
+        self.first_failure.get_or_insert(line);
+        match self.failures.iter_mut().find(|(s, _)| *s == status) {
+            Some((_, n)) => *n += 1,
+            None => self.failures.push((status, 1)),
+        }
+    }
+
+    fn code(&self) -> ExitCode {
+        if self.failures.is_empty() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        }
+    }
+
+    fn report(&self, input: &str) {
+        let Some(line) = self.first_failure else {
+            return;
+        };
+        let failed: u64 = self.failures.iter().map(|(_, n)| n).sum();
+        let counts = self
+            .failures
+            .iter()
+            .map(|(s, n)| format!("{n} {s}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let _ = writeln!(
+            io::stderr(),
+            "axisym: {failed} of {} rows not ok ({} ok, {counts}); first failing row: {input}, line {line}",
+            self.rows,
+            self.rows - failed,
+        );
+    }
+}
+
+/// Reads the input, calls `solve` on each row's three numbers (NaN for a
+/// field that is not a number) and writes the results. `solve` returns the
+/// four result values or the status keyword of the failure.
+///
+/// Exit code 0 when every row is ok, 1 otherwise (with a summary on
+/// stderr). Malformed CSV and I/O errors are `Err` (exit 2). A closed output
+/// pipe ends the loop quietly with the status so far.
+pub fn run<F>(io: &Io<'_>, columns: &Columns, mut solve: F) -> Result<ExitCode>
+where
+    F: FnMut([f64; 3]) -> Result<[f64; 4], &'static str>,
+{
+    let in_name = csv_io::input_name(io.input);
+    let out_name = csv_io::output_name(io.output);
+    let mut reader = csv_io::reader(io.input)?;
+    let header = reader
+        .byte_headers()
+        .map_err(|e| csv_io::read_error(&in_name, e))?
+        .clone();
+    let index = csv_io::find_columns(&in_name, &header, columns.input)?;
+    let mut out = csv_io::writer(io.output)?;
+    let mut stats = Stats::default();
+
+    let write_error = |e: io::Error| anyhow!("cannot write `{out_name}`: {e}");
+    let result = (|| -> Result<()> {
+        write_header(&mut out, columns).map_err(write_error)?;
+        let mut record = ByteRecord::new();
+        while reader
+            .read_byte_record(&mut record)
+            .map_err(|e| csv_io::read_error(&in_name, e))?
+        {
+            let line = record.position().map_or(0, csv::Position::line);
+            if std::str::from_utf8(record.as_slice()).is_err() {
+                bail!("{in_name}, line {line}: the row is not valid UTF-8");
+            }
+            let fields = index.map(|i| record.get(i).and_then(csv_io::parse_number));
+            let values = fields.map(|v| v.unwrap_or(f64::NAN));
+            stats.rows += 1;
+            let result = solve(values);
+            if let Err(status) = result {
+                stats.fail(status, line);
+            }
+            write_row(&mut out, fields, result).map_err(write_error)?;
+        }
+        out.flush().map_err(write_error)
+    })();
+    match result {
+        Ok(()) => {
+            stats.report(&in_name);
+            Ok(stats.code())
+        }
+        Err(e) if csv_io::is_broken_pipe(&e) => Ok(stats.code()),
+        Err(e) => {
+            // Keep the rows solved so far; the error decides the exit code.
+            let _ = out.flush();
+            Err(e)
+        }
+    }
+}
+
+fn write_header(out: &mut RowWriter, columns: &Columns) -> io::Result<()> {
+    for name in columns.input.iter().chain(&columns.output) {
+        out.text(name)?;
+    }
+    out.text("status")?;
+    out.end_row()
+}
+
+#[inline]
+fn write_row(
+    out: &mut RowWriter,
+    fields: [Option<f64>; 3],
+    result: Result<[f64; 4], &'static str>,
+) -> io::Result<()> {
+    for v in fields {
+        out.maybe(v)?;
+    }
+    match result {
+        Ok(values) => {
+            for v in values {
+                out.number(v)?;
+            }
+            out.text("ok")?;
+        }
+        Err(status) => {
+            for _ in 0..4 {
+                out.maybe(None)?;
+            }
+            out.text(status)?;
+        }
+    }
+    out.end_row()
+}
