@@ -3,7 +3,7 @@
 //! one output row per input row, in order, in constant memory.
 
 use crate::csv_io::{self, RowWriter};
-use anyhow::{anyhow, bail, Result};
+use anyhow::{bail, Result};
 use csv::ByteRecord;
 use std::io::{self, Write};
 use std::path::Path;
@@ -95,7 +95,9 @@ where
     let mut out = csv_io::writer(io.output)?;
     let mut stats = Stats::default();
 
-    let write_error = |e: io::Error| anyhow!("cannot write `{out_name}`: {e}");
+    // Keep the io::Error as the source: a closed pipe is recognised by its kind.
+    let write_error =
+        |e: io::Error| anyhow::Error::new(e).context(format!("cannot write `{out_name}`"));
     let result = (|| -> Result<()> {
         write_header(&mut out, columns).map_err(write_error)?;
         let mut record = ByteRecord::new();
