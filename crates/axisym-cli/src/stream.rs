@@ -92,6 +92,15 @@ where
         .map_err(|e| csv_io::read_error(&in_name, e))?
         .clone();
     let index = csv_io::find_columns(&in_name, &header, columns.input)?;
+    if let (Some(i), Some(o)) = (io.input, io.output) {
+        if let (Ok(a), Ok(b)) = (std::fs::canonicalize(i), std::fs::canonicalize(o)) {
+            if a == b {
+                bail!(
+                    "the output `{out_name}` is the input file; writing it would destroy the input"
+                );
+            }
+        }
+    }
     let mut out = csv_io::writer(io.output)?;
     let mut stats = Stats::default();
 

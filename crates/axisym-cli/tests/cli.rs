@@ -416,6 +416,14 @@ fn output_file() {
         .stdout("");
     let (_, expected, _) = run(&["ik", "-r", "tau-triangular", RADIAL], b"");
     assert_eq!(std::fs::read_to_string(&path).unwrap(), expected);
+    // writing over the input is refused before anything is written
+    let p = path.to_str().unwrap();
+    axisym()
+        .args(["fk", "-r", "tau-triangular", p, "-o", p])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("is the input file"));
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), expected);
 }
 
 #[test]
