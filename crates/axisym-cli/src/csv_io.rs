@@ -23,7 +23,7 @@ pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
 
 /// `None` or `-` is the standard stream.
 fn is_std(path: Option<&Path>) -> bool {
-    path.map_or(true, |p| p.as_os_str() == "-")
+    path.is_none_or(|p| p.as_os_str() == "-")
 }
 
 /// The name of an input for messages.

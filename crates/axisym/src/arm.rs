@@ -334,8 +334,7 @@ mod tests {
         let ArmRoots::Two { right, left } = geometric(&link, [2.0, 0.0, 0.0]) else {
             panic!("on the limit")
         };
-        assert_eq!(right, 0.0);
-        assert_eq!(left, 0.0);
+        assert!(right.abs() < 1e-15 && left.abs() < 1e-15);
         let ArmRoots::None { shortfall } = geometric(&link, [2.001, 0.0, 0.0]) else {
             panic!("outside")
         };

@@ -9,13 +9,15 @@
 //!
 //! # Bounded cost
 //!
-//! At most [`NEWTON_ITERATIONS`] Newton steps from the seed; then, from each
-//! of the three assembled configurations nearest in joint space (up to a
-//! rotation about the axis, under which the manipulator is symmetric; a few
-//! hundred are computed when the manipulator is built), Newton directly and
-//! continuation in 8 and 32 joint-space steps of at most
-//! [`NEWTON_ITERATIONS`] each: at most 16 + 3·(1 + 8 + 32)·16 = 1984 steps,
-//! 3–5 in the typical case.
+//! Newton follows the assembly sheet of a start configuration along the
+//! straight joint-space line to the target, in steps of at most
+//! [`MAX_JOINT_STEP`] rad, each of at most [`NEWTON_ITERATIONS`] iterations.
+//! The starts are the seed (when one is given) and the three assembled
+//! configurations nearest in joint space up to a rotation about the axis,
+//! under which the manipulator is symmetric (a few hundred are computed on
+//! home's branch when the manipulator is built). Worst case 4 starts ×
+//! ⌈π / 0.05⌉ = 63 steps × 16 iterations; a path step or a pose near an
+//! anchor takes one step of 3–5 iterations.
 
 use crate::arm::wrap;
 use crate::error::FkError;
@@ -27,6 +29,9 @@ use nalgebra::{Matrix4, Vector4};
 /// directions, yaw column divided by the scale) a configuration is reported
 /// as a direct singularity.
 pub const DIRECT_SINGULAR: f64 = 1e-9;
+
+/// Largest joint-space step (rad) of the continuation.
+pub const MAX_JOINT_STEP: f64 = 0.05;
 
 /// Newton steps per solve.
 pub const NEWTON_ITERATIONS: usize = 16;
@@ -46,8 +51,14 @@ pub enum FkSeed {
     /// The home configuration.
     #[default]
     Home,
-    /// A nearby known pose, e.g. the previous one on a path.
-    Near(FkSolution),
+    /// A nearby known configuration, e.g. the previous one on a path: its
+    /// arm angles and pose.
+    Near {
+        /// The arm angles of the known configuration.
+        q: [f64; 3],
+        /// Its pose.
+        pose: FkSolution,
+    },
 }
 
 /// Solves the forward kinematics of one set of arm angles.
@@ -71,30 +82,22 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
             return Err(FkError::NonFinite { arm: i + 1 });
         }
     }
-    let home = m.home();
-    let start = match seed {
-        FkSeed::Home => FkSolution {
-            tcp: home.tcp,
-            phi: home.phi,
+    // Starting configurations: the seed (when given), then the three
+    // assembled anchors nearest in joint space up to a rotation about the
+    // axis, under which the manipulator is symmetric.
+    let mut starts = [(
+        f64::INFINITY,
+        [0.0; 3],
+        FkSolution {
+            tcp: [0.0; 3],
+            phi: 0.0,
         },
-        FkSeed::Near(s) if s.tcp.iter().all(|v| v.is_finite()) && s.phi.is_finite() => s,
-        FkSeed::Near(_) => FkSolution {
-            tcp: home.tcp,
-            phi: home.phi,
-        },
-    };
-    let mut worst = f64::INFINITY;
-    match newton(m, q, start) {
-        Ok(sol) => match branch(m, q, &sol) {
-            Ok(true) => return finish(sol),
-            Ok(false) => {}
-            Err(e) => return Err(e),
-        },
-        Err(residual) => worst = worst.min(residual),
+    ); 4];
+    if let FkSeed::Near { q: q0, pose } = seed {
+        if pose.tcp.iter().chain(&q0).all(|v| v.is_finite()) && pose.phi.is_finite() {
+            starts[0] = (0.0, q0, pose);
+        }
     }
-    // Seeds from the nearest assembled configurations (modulo a rotation
-    // about the axis, which the manipulator is symmetric under), then
-    // continuation from them in joint space.
     let mut nearest = [(f64::INFINITY, 0usize, 0.0f64); 3];
     for (i, anchor) in m.anchors.iter().enumerate() {
         let d = [
@@ -102,49 +105,69 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
             wrap(q[1] - anchor.q[1]),
             wrap(q[2] - anchor.q[2]),
         ];
-        let alpha = (d[0].sin() + d[1].sin() + d[2].sin()).atan2(d[0].cos() + d[1].cos() + d[2].cos());
-        let distance: f64 = d.iter().map(|di| wrap(di - alpha).powi(2)).sum();
+        // the rotation that best aligns the anchor: the mean offset
+        let alpha = d[0] + (wrap(d[1] - d[0]) + wrap(d[2] - d[0])) / 3.0;
+        let distance = d
+            .iter()
+            .map(|di| wrap(di - alpha).abs())
+            .fold(0.0, f64::max);
         if distance < nearest[2].0 {
             nearest[2] = (distance, i, alpha);
             nearest.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
     }
-    for steps in [1usize, 8, 32] {
-        for &(distance, index, alpha) in &nearest {
-            if !distance.is_finite() {
-                continue;
-            }
+    for (slot, &(distance, index, alpha)) in starts[1..].iter_mut().zip(&nearest) {
+        if distance.is_finite() {
             let anchor = m.anchors[index];
             let (sa, ca) = alpha.sin_cos();
-            let mut current = FkSolution {
-                tcp: [
-                    ca * anchor.tcp[0] - sa * anchor.tcp[1],
-                    sa * anchor.tcp[0] + ca * anchor.tcp[1],
-                    anchor.tcp[2],
+            *slot = (
+                distance,
+                [
+                    anchor.q[0] + alpha,
+                    anchor.q[1] + alpha,
+                    anchor.q[2] + alpha,
                 ],
-                phi: anchor.phi + alpha,
-            };
-            let q0 = [anchor.q[0] + alpha, anchor.q[1] + alpha, anchor.q[2] + alpha];
-            let dq = [wrap(q[0] - q0[0]), wrap(q[1] - q0[1]), wrap(q[2] - q0[2])];
-            let mut reached = true;
-            for n in 1..=steps {
-                let t = n as f64 / steps as f64;
-                let qt = [q0[0] + t * dq[0], q0[1] + t * dq[1], q0[2] + t * dq[2]];
-                match newton(m, qt, current) {
-                    Ok(sol) => current = sol,
-                    Err(residual) => {
-                        worst = worst.min(residual);
-                        reached = false;
-                        break;
-                    }
+                FkSolution {
+                    tcp: [
+                        ca * anchor.tcp[0] - sa * anchor.tcp[1],
+                        sa * anchor.tcp[0] + ca * anchor.tcp[1],
+                        anchor.tcp[2],
+                    ],
+                    phi: anchor.phi + alpha,
+                },
+            );
+        }
+    }
+    let mut worst = f64::INFINITY;
+    for &(distance, q0, start) in &starts {
+        if !distance.is_finite() {
+            continue;
+        }
+        // Continuation along the straight joint-space line from the start,
+        // in steps of at most MAX_JOINT_STEP, so that Newton follows the
+        // start's assembly sheet.
+        let dq = [wrap(q[0] - q0[0]), wrap(q[1] - q0[1]), wrap(q[2] - q0[2])];
+        let largest = dq.iter().fold(0.0_f64, |acc, d| acc.max(d.abs()));
+        let steps = ((largest / MAX_JOINT_STEP).ceil() as usize).max(1);
+        let mut current = start;
+        let mut reached = true;
+        for n in 1..=steps {
+            let t = n as f64 / steps as f64;
+            let qt = [q0[0] + t * dq[0], q0[1] + t * dq[1], q0[2] + t * dq[2]];
+            match newton(m, qt, current) {
+                Ok(sol) => current = sol,
+                Err(residual) => {
+                    worst = worst.min(residual);
+                    reached = false;
+                    break;
                 }
             }
-            if reached {
-                match branch(m, q, &current) {
-                    Ok(true) => return finish(current),
-                    Ok(false) => {}
-                    Err(e) => return Err(e),
-                }
+        }
+        if reached {
+            match branch(m, q, &current) {
+                Ok(true) => return finish(current),
+                Ok(false) => {}
+                Err(e) => return Err(e),
             }
         }
     }
@@ -184,7 +207,7 @@ fn branch(m: &Manipulator, q: [f64; 3], sol: &FkSolution) -> Result<bool, FkErro
                     det: det.abs(),
                 }));
             }
-            Ok(det.signum() == m.assembly)
+            Ok((det > 0.0) == m.assembly)
         }
         Verdict::Singular(s) => Err(FkError::Singular(s)),
         Verdict::Other => Ok(false),
@@ -274,7 +297,7 @@ fn newton(m: &Manipulator, q: [f64; 3], start: FkSolution) -> Result<FkSolution,
 #[derive(Debug, Clone)]
 pub struct PathFk<'m> {
     manipulator: &'m Manipulator,
-    previous: Option<FkSolution>,
+    previous: Option<([f64; 3], FkSolution)>,
 }
 
 impl<'m> PathFk<'m> {
@@ -292,9 +315,11 @@ impl<'m> PathFk<'m> {
     ///
     /// As [`solve`]; the next call then restarts from home.
     pub fn solve(&mut self, q: [f64; 3]) -> Result<FkSolution, FkError> {
-        let seed = self.previous.map_or(FkSeed::Home, FkSeed::Near);
+        let seed = self
+            .previous
+            .map_or(FkSeed::Home, |(q, pose)| FkSeed::Near { q, pose });
         let result = solve(self.manipulator, q, seed);
-        self.previous = result.as_ref().ok().copied();
+        self.previous = result.as_ref().ok().map(|pose| (q, *pose));
         result
     }
 }

@@ -133,11 +133,11 @@ pub struct Manipulator {
     home: HomeConfiguration,
     /// `φ_m` estimate: home's φ − atan2(y, x) (eq. 13), used for seeds.
     pub(crate) yaw_offset: f64,
-    /// Sign of df/dφ at home (DESIGN §2): identifies home's yaw branch.
-    pub(crate) branch: f64,
-    /// Sign of det of the forward Jacobian at home: identifies home's
-    /// assembly mode for the forward kinematics.
-    pub(crate) assembly: f64,
+    /// Whether df/dφ is positive at home (DESIGN §2): identifies home's yaw branch.
+    pub(crate) branch: bool,
+    /// Whether det of the forward Jacobian is positive at home: identifies
+    /// home's assembly mode.
+    pub(crate) assembly: bool,
     /// Assembled configurations on home's branch spread over the radial
     /// half-plane y = 0 (the workspace is the same in every half-plane): the
     /// forward kinematics seeds from the nearest one, rotated about the axis.
@@ -192,7 +192,7 @@ impl Manipulator {
             home,
             yaw_offset,
             branch,
-            assembly: 1.0,
+            assembly: true,
             anchors: Vec::new(),
         };
         let (_, jac) = crate::fk::residuals(&m, home.q, home.tcp, home.phi);
@@ -205,7 +205,7 @@ impl Manipulator {
                 ),
             });
         }
-        m.assembly = det.signum();
+        m.assembly = det > 0.0;
         m.anchors = anchors(&m);
         Ok(m)
     }

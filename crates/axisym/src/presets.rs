@@ -6,6 +6,14 @@
 //! 2 m at y = z = 0 (paper Fig. 5). The TCP sits in the centre of the
 //! platform between the four parallelogram joints (paper §VI).
 //!
+//! The joint positions were chosen by a random search over each variant's
+//! free parameters (home arm angles, platform joint positions, upper-arm
+//! distances) that maximised the worst of three conditioning measures over
+//! the radial sweep 0.45–2.05 m at z = −0.2, 0, 0.2 m (0.6–1.9 m for the
+//! Quadrilateral and original SCARA-Tau): the arm–link angle |sin q_d|, the
+//! yaw-root slope |df/dφ| and the forward Jacobian's determinant. So no
+//! preset meets a singularity on the paper's sweep.
+//!
 //! Each preset is designed from an assembled home configuration: the upper-arm
 //! joints (`a`, `h`, `θ`), the platform joints (`Mp`), the home TCP, yaw and
 //! arm angles are chosen, and every link length is the distance between its
@@ -274,169 +282,4 @@ fn build(
 /// ```
 pub fn get(name: &str) -> Option<Manipulator> {
     spec(name).and_then(|s| Manipulator::new(s).ok())
-}
-
-#[cfg(test)]
-mod design_search {
-    //! A random search for well-conditioned preset geometries, run by hand:
-    //! `cargo test -p axisym --release design_search -- --ignored --nocapture`.
-    use super::*;
-
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn range(&mut self, lo: f64, hi: f64) -> f64 {
-            lo + (hi - lo) * self.next()
-        }
-    }
-
-    /// Worst conditioning over the sweep, or 0 if any pose fails.
-    fn score(m: &Manipulator) -> f64 {
-        let mut worst = f64::MAX;
-        let env = |k: &str, d: f64| {
-            std::env::var(k)
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(d)
-        };
-        let (x0, x1) = (env("XMIN", 0.45), env("XMAX", 2.05));
-        for z in [-0.2, 0.0, 0.2] {
-            let mut path = crate::ik::PathIk::new(m);
-            for i in 0..=32 {
-                let x = x0 + (x1 - x0) * i as f64 / 32.0;
-                let tcp = [x, 0.0, z];
-                let Ok(sol) = path.solve(tcp) else { return 0.0 };
-                let coupled = crate::ik::Coupled::new(&m.constraints, tcp);
-                let (sp, cp) = sol.phi.sin_cos();
-                let (sq, cq) = sol.q[m.constraints[0].arm].sin_cos();
-                let r = coupled.classify(cp, sp, sq, cq);
-                let (_, jac) = crate::fk::residuals(m, sol.q, tcp, sol.phi);
-                let det = jac.determinant().abs() * 20.0;
-                let mut sin_qd = r.sin_qd[0].min(r.sin_qd[1]);
-                let (s, c) = sol.phi.sin_cos();
-                for k in &m.constraints[2..] {
-                    let abc = k.equation(tcp).at(c, s);
-                    let (sq, cq) = sol.q[k.arm].sin_cos();
-                    sin_qd = sin_qd.min((abc.g_q(sq, cq) / abc.two_a_r()).abs());
-                }
-                worst = worst.min(det).min(r.slope.abs()).min(sin_qd);
-            }
-        }
-        worst
-    }
-
-    fn joint_str(j: &Joint) -> String {
-        match j.parallel_to {
-            Some(n) => format!("parallel({:.2}, {:.2}, {n})", j.a, j.h),
-            None => format!("j({:.2}, {:.2}, {:.3}, {:.3})", j.a, j.h, j.p[0], j.p[1]),
-        }
-    }
-
-    #[test]
-    #[ignore]
-    fn design_search() {
-        let family = std::env::var("FAMILY").unwrap_or("tau-triangular".into());
-        let mut rng = Rng(0x9E3779B97F4A7C15);
-        let mut best = (0.0, String::new());
-        for _ in 0..std::env::var("N")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(4000)
-        {
-            let q = [
-                rng.range(-100.0, -30.0),
-                rng.range(30.0, 100.0),
-                rng.range(-120.0, 120.0),
-            ];
-            let w = rng.range(0.1, 0.25);
-            let mut p = || [rng.range(-0.3, 0.3), rng.range(-0.3, 0.3)];
-            let (p3, p4) = (p(), p());
-            let a3 = 0.6 + 0.3 * (p3[0] + 0.3);
-            let m3 = if q[2] < 0.0 { Right } else { Left };
-            let arms: Vec<(WorkingMode, Vec<Joint>)> = match family.as_str() {
-                "tau-triangular" | "tau-quadrilateral" | "tau-parallel" => {
-                    let third = match family.as_str() {
-                        "tau-triangular" => j(1.0, 0.1, p3[0], p3[1]),
-                        "tau-quadrilateral" => j(a3, 0.1, p3[0], p3[1]),
-                        _ => parallel(a3, 0.1, 0),
-                    };
-                    vec![
-                        (
-                            Right,
-                            vec![j(1.0, 0.0, 0.0, -w), j(1.0, 0.2, 0.0, -w), third],
-                        ),
-                        (Left, vec![j(1.0, 0.3, 0.0, w), j(1.0, 0.5, 0.0, w)]),
-                        (m3, vec![j(1.0, 0.6, p4[0], p4[1])]),
-                    ]
-                }
-                "symmetric-parallel" | "symmetric-quadrilateral" | "symmetric-triangular" => {
-                    let (first, second) = match family.as_str() {
-                        "symmetric-parallel" => (j(1.0, 0.6, p3[0], p3[1]), parallel(a3, 0.8, 0)),
-                        "symmetric-quadrilateral" => {
-                            (j(1.0, 0.6, 0.0, 0.0), j(a3, 0.8, p4[0], p4[1]))
-                        }
-                        _ => (j(1.0, 0.6, p3[0], p3[1]), j(1.0, 0.8, p4[0], p4[1])),
-                    };
-                    vec![
-                        (Right, vec![j(1.0, 0.0, 0.0, -w), j(1.0, 0.2, 0.0, -w)]),
-                        (Left, vec![j(1.0, 0.3, 0.0, w), j(1.0, 0.5, 0.0, w)]),
-                        (m3, vec![first, second]),
-                    ]
-                }
-                _ => vec![
-                    (
-                        Right,
-                        vec![
-                            j(1.0, 0.0, 0.0, -w),
-                            j(1.0, 0.2, 0.0, -w),
-                            j(1.0, 0.1, 0.0, w),
-                            j(1.0, 0.3, 0.0, w),
-                        ],
-                    ),
-                    (Left, vec![j(1.0, 0.4, p3[0], p3[1])]),
-                    (m3, vec![j(1.0, 0.6, p4[0], p4[1])]),
-                ],
-            };
-            let (mut arms, mut q) = (arms, q);
-            if family == "triangular-411-b" {
-                // the cluster of four on the middle arm, a wider platform
-                arms.swap(0, 1);
-                q.swap(0, 1);
-                for (_, joints) in arms.iter_mut() {
-                    for jt in joints.iter_mut() {
-                        jt.p[1] *= 1.5;
-                    }
-                }
-            }
-            let refs: Vec<(WorkingMode, &[Joint])> =
-                arms.iter().map(|(m, v)| (*m, v.as_slice())).collect();
-            let spec = build("candidate", "", HOME, 0.0, q, &refs);
-            let Ok(m) = Manipulator::new(spec) else {
-                continue;
-            };
-            let sc = score(&m);
-            if sc > best.0 {
-                let text = format!(
-                    "q: [{:.1}, {:.1}, {:.1}], arms: {}",
-                    q[0],
-                    q[1],
-                    q[2],
-                    arms.iter()
-                        .map(|(md, v)| format!(
-                            "({md:?}, &[{}])",
-                            v.iter().map(joint_str).collect::<Vec<_>>().join(", ")
-                        ))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-                best = (sc, text);
-            }
-        }
-        println!("{family}: score {:.4}\n  {}", best.0, best.1);
-    }
 }

@@ -349,7 +349,11 @@ mod tests {
         spec.arms[0].links[2].l += 0.01;
         let err = parse(&to_toml(&spec)).unwrap_err();
         match &err.model {
-            Some(ModelError::HomeDoesNotClose { arm: 1, link: 3, by }) => {
+            Some(ModelError::HomeDoesNotClose {
+                arm: 1,
+                link: 3,
+                by,
+            }) => {
                 assert!((by - 0.01).abs() < 1e-9, "{by}")
             }
             other => panic!("{other:?} {err}"),

@@ -160,10 +160,7 @@ pub(crate) fn find(coupled: &Coupled) -> YawRoots {
     let n = real_roots(&poly, &mut t_roots);
     for &t in &t_roots[..n] {
         let phi = polish(coupled, phi0 + 2.0 * t.atan());
-        if out.phi[..out.len]
-            .iter()
-            .any(|&p| (p - phi).abs() <= 1e-12)
-        {
+        if out.phi[..out.len].iter().any(|&p| (p - phi).abs() <= 1e-12) {
             continue;
         }
         if out.len < MAX_ROOTS {
@@ -249,7 +246,7 @@ fn roots_in(p: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
         let (pu, pv) = (eval(p, u), eval(p, v));
         // A critical point where p touches zero is a (double) root.
         if w > 0 && pu.abs() <= 64.0 * f64::EPSILON * magnitude(u) {
-            if n == 0 || out[n - 1] != u {
+            if n == 0 || out[n - 1] < u {
                 out[n] = u;
                 n += 1;
             }
@@ -290,7 +287,9 @@ fn monotone_root(p: &[f64], mut u: f64, mut v: f64, pu: f64) -> f64 {
         } else {
             0.5 * (u + v)
         };
-        if (next - t).abs() <= 2.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE) || v - u <= 2.0 * f64::EPSILON * t.abs() {
+        if (next - t).abs() <= 2.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE)
+            || v - u <= 2.0 * f64::EPSILON * t.abs()
+        {
             return next;
         }
         t = next;
@@ -342,7 +341,10 @@ mod tests {
         let n = real_roots(&q, &mut out);
         let found = &out[..n];
         for r in [-2.0, 0.5, 1.0, 3.0] {
-            assert!(found.iter().any(|f| (f - r).abs() < 1e-7), "{r} not in {found:?}");
+            assert!(
+                found.iter().any(|f| (f - r).abs() < 1e-7),
+                "{r} not in {found:?}"
+            );
         }
         assert!(n <= 5, "{found:?}");
     }

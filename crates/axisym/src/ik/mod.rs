@@ -169,7 +169,7 @@ pub(crate) fn branch_sign(
     tcp: [f64; 3],
     phi: f64,
     q: [f64; 3],
-) -> Result<f64, ModelError> {
+) -> Result<bool, ModelError> {
     let coupled = Coupled::new(constraints, tcp);
     let (s, c) = phi.sin_cos();
     let arm = constraints[0].arm;
@@ -183,7 +183,7 @@ pub(crate) fn branch_sign(
             ),
         });
     }
-    Ok(root.slope.signum())
+    Ok(root.slope > 0.0)
 }
 
 /// How a root of the coupled equation relates to the arm's declared mode and
@@ -217,7 +217,7 @@ pub(crate) fn judge(m: &Manipulator, root: &Root) -> Verdict {
             slope: root.slope.abs(),
         });
     }
-    if root.slope.signum() == m.branch {
+    if (root.slope > 0.0) == m.branch {
         Verdict::Valid
     } else {
         Verdict::Other
@@ -275,7 +275,7 @@ pub(crate) fn complete(
     if !(det.abs() >= crate::fk::DIRECT_SINGULAR) {
         return Err(IkError::Singular(Singularity::Direct { det: det.abs() }));
     }
-    if det.signum() != m.assembly {
+    if (det > 0.0) != m.assembly {
         return Err(IkError::OtherAssembly);
     }
     Ok(IkSolution {
@@ -344,95 +344,5 @@ impl<'m> PathIk<'m> {
     /// Forgets the previous pose.
     pub fn reset(&mut self) {
         self.previous = None;
-    }
-}
-
-#[cfg(test)]
-pub(crate) mod debug {
-    use super::*;
-    /// Every root of E on a dense scan, classified: (phi, q, modes, slope).
-    pub(crate) fn roots(m: &Manipulator, tcp: [f64; 3]) -> Vec<(f64, f64, [WorkingMode; 2], f64)> {
-        let coupled = Coupled::new(&m.constraints, tcp);
-        let n = 20000;
-        let mut out = vec![];
-        let e = |phi: f64| coupled.value(phi.cos(), phi.sin()).e;
-        for i in 0..n {
-            let a = -std::f64::consts::PI + std::f64::consts::TAU * i as f64 / n as f64;
-            let b = a + std::f64::consts::TAU / n as f64;
-            if e(a).signum() != e(b).signum() {
-                let (mut lo, mut hi) = (a, b);
-                for _ in 0..60 {
-                    let mid = 0.5 * (lo + hi);
-                    if e(mid).signum() == e(lo).signum() {
-                        lo = mid
-                    } else {
-                        hi = mid
-                    }
-                }
-                let phi = lo;
-                let (s, c) = phi.sin_cos();
-                let v = coupled.value(c, s);
-                if let Some((sq, cq)) = coupled.arm_angle(&v) {
-                    let r = coupled.classify(c, s, sq, cq);
-                    out.push((phi, sq.atan2(cq), r.modes, r.slope));
-                }
-            }
-        }
-        out
-    }
-
-    #[test]
-    #[ignore]
-    fn print_roots() {
-        for name in ["tau-quadrilateral", "tau-triangular"] {
-            let m = crate::presets::get(name).unwrap();
-            println!("{name} branch {} home {:?}", m.branch, m.home());
-            for x in [0.5, 1.0, 1.1, 1.2, 1.5, 1.8] {
-                println!(
-                    "  x={x}: {:?}",
-                    roots(&m, [x, 0.0, 0.0])
-                        .iter()
-                        .map(|(p, q, md, s)| format!(
-                            "phi={:.1} q={:.1} {:?} slope={:.2}",
-                            p.to_degrees(),
-                            q.to_degrees(),
-                            md,
-                            s
-                        ))
-                        .collect::<Vec<_>>()
-                );
-            }
-        }
-    }
-}
-
-#[cfg(test)]
-mod sweep_debug {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn print_sweeps() {
-        let names = std::env::var("PRESETS").unwrap_or("tau-quadrilateral".into());
-        for name in names.split(',') {
-            let m = crate::presets::get(name).unwrap();
-            println!("{name}: branch {} assembly {}", m.branch, m.assembly);
-            let mut path = PathIk::new(&m);
-            for i in 0..=48 {
-                let x = 0.1 + 0.05 * i as f64;
-                let tcp = [x, 0.0, 0.0];
-                match path.solve(tcp) {
-                    Ok(s) => {
-                        let coupled = Coupled::new(&m.constraints, tcp);
-                        let (sp, cp) = s.phi.sin_cos();
-                        let (sq, cq) = s.q[m.constraints[0].arm].sin_cos();
-                        let r = coupled.classify(cp, sp, sq, cq);
-                        let (_, jac) = crate::fk::residuals(&m, s.q, tcp, s.phi);
-                        let fk = crate::fk::solve(&m, s.q, crate::fk::FkSeed::Home);
-                        println!("  x={x:.2} phi={:7.2} q=[{:7.2},{:7.2},{:7.2}] slope={:6.3} sinqd={:.3},{:.3} det={:8.4} fk={:?}", s.phi.to_degrees(), s.q[0].to_degrees(), s.q[1].to_degrees(), s.q[2].to_degrees(), r.slope, r.sin_qd[0], r.sin_qd[1], jac.determinant(), fk.map(|f| (f.tcp[0] - x).abs().max(f.tcp[1].abs())));
-                    }
-                    Err(e) => println!("  x={x:.2} {e}"),
-                }
-            }
-        }
     }
 }

@@ -14,7 +14,7 @@
 //! * Newton from the seed: at most [`NEWTON_ITERATIONS`] steps, each limited
 //!   to [`MAX_STEP`] rad.
 //! * Fallback, when Newton does not settle on a valid root: every real root
-//!   of `E` from its degree-8 polynomial form ([`crate::yaw_roots`]: nine
+//!   of `E` from its degree-8 polynomial form (the `yaw_roots` module: nine
 //!   samples, then root isolation with at most 100 safeguarded steps per
 //!   monotone interval), and the valid root nearest the seed.
 //!

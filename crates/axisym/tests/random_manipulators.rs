@@ -1,0 +1,188 @@
+//! Property tests on randomly generated manipulators of every clustering.
+
+mod common;
+
+use axisym::fk::{self, FkSeed};
+use axisym::ik::{self, semi_numerical, YawSeed};
+use axisym::{arm, Manipulator};
+use common::{config_diff, connected, random_manipulator, Clustering, CLUSTERINGS};
+use proptest::prelude::*;
+
+fn clustering() -> impl Strategy<Value = Clustering> {
+    prop::sample::select(CLUSTERINGS.to_vec())
+}
+
+/// The coupled arm's `f(φ) = q_j(φ) − q_k(φ)` of eq. (14)/(15), straight from
+/// the geometric sub-problem: an independent reference for the solver.
+fn paper_f(m: &Manipulator, tcp: [f64; 3], phi: f64) -> Option<f64> {
+    let s = m.structure();
+    let arm_index = s.coupled_arm();
+    let arm = &m.arms()[arm_index];
+    let [j, k] = s.coupled_links();
+    let q_of = |link: &axisym::Link| {
+        let (sp, cp) = phi.sin_cos();
+        let p = [
+            tcp[0] + cp * link.p[0] - sp * link.p[1],
+            tcp[1] + sp * link.p[0] + cp * link.p[1],
+            tcp[2] + link.p[2],
+        ];
+        arm::geometric(link, p).angle(arm.mode)
+    };
+    Some(arm::wrap(q_of(&arm.links[j])? - q_of(&arm.links[k])?))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// IK of home gives back home, and the generated configuration closes.
+    #[test]
+    fn home_solves_to_itself(seed in any::<u64>(), c in clustering()) {
+        let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
+        let m = &g.manipulator;
+        prop_assert!(m.max_closure_error(g.q, g.tcp, g.phi) < 1e-12);
+        let sol = ik::solve(m, g.tcp).unwrap();
+        prop_assert!(config_diff(sol.q, sol.phi, g.q, g.phi) < 1e-9,
+            "{:?} vs {:?} {}", sol, g.q, g.phi);
+    }
+
+    /// IK at configurations near home returns the configuration they were
+    /// generated from (by FK of perturbed arm angles), cold and warm.
+    #[test]
+    fn ik_near_home_returns_generating_configuration(
+        seed in any::<u64>(), c in clustering(),
+        dq in prop::array::uniform3(-0.05f64..0.05),
+    ) {
+        let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
+        let m = &g.manipulator;
+        let q = [g.q[0] + dq[0], g.q[1] + dq[1], g.q[2] + dq[2]];
+        let Ok(pose) = fk::solve(m, q, FkSeed::Home) else { return Ok(()) };
+        let closure = m.max_closure_error(q, pose.tcp, pose.phi);
+        prop_assert!(closure < 1e-10, "FK closure {closure}");
+        let cold = ik::solve(m, pose.tcp).unwrap();
+        prop_assert!(config_diff(cold.q, cold.phi, q, pose.phi) < 1e-9,
+            "cold {:?} vs q {:?} phi {}", cold, q, pose.phi);
+        let warm = semi_numerical::solve(m, pose.tcp, YawSeed::Near(g.phi)).unwrap();
+        prop_assert!(config_diff(warm.q, warm.phi, q, pose.phi) < 1e-9);
+        prop_assert!(m.max_closure_error(cold.q, pose.tcp, cold.phi) < 1e-10);
+    }
+
+    /// The solver's yaw is a root of the paper's own equation (14)/(15),
+    /// evaluated independently with the geometric sub-problem, and the root
+    /// of that equation nearest home's yaw for a TCP near home.
+    #[test]
+    fn yaw_is_the_papers_root(
+        seed in any::<u64>(), c in clustering(),
+        dt in prop::array::uniform3(-0.03f64..0.03),
+    ) {
+        let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
+        let m = &g.manipulator;
+        let tcp = [g.tcp[0] + dt[0], g.tcp[1] + dt[1], g.tcp[2] + dt[2]];
+        if !connected(m, tcp) {
+            return Ok(());
+        }
+        let sol = ik::solve(m, tcp).unwrap();
+        let f = paper_f(m, tcp, sol.phi).expect("reachable at the solution");
+        prop_assert!(f.abs() < 1e-9, "f(phi) = {f}");
+        // Dense scan of f near home's yaw: the sign change nearest home's
+        // yaw in the same direction as home's own root (DESIGN §2's branch
+        // invariant, evaluated independently) is ours.
+        let slope_sign = |tcp: [f64; 3], phi: f64| {
+            let (a, b) = (paper_f(m, tcp, phi - 1e-6), paper_f(m, tcp, phi + 1e-6));
+            (b.unwrap_or(0.0) - a.unwrap_or(0.0)).signum()
+        };
+        let home_rising = slope_sign(g.tcp, g.phi) > 0.0;
+        let mut nearest = f64::INFINITY;
+        let n = 4000;
+        let mut prev: Option<(f64, f64)> = None;
+        for i in 0..=n {
+            let phi = g.phi - 1.0 + 2.0 * i as f64 / n as f64;
+            let value = paper_f(m, tcp, phi);
+            if let (Some((p0, f0)), Some(f1)) = (prev, value) {
+                if f0.signum() != f1.signum() && (f0 - f1).abs() < 1.0 && (f1 > f0) == home_rising {
+                    let mid = 0.5 * (p0 + phi);
+                    if (mid - g.phi).abs() < (nearest - g.phi).abs() {
+                        nearest = mid;
+                    }
+                }
+            }
+            prev = value.map(|v| (phi, v));
+        }
+        prop_assert!(arm::wrap(nearest - sol.phi).abs() < 2e-3,
+            "scan root {nearest} vs solver {}", sol.phi);
+    }
+
+    /// Nothing depends on arm order or link order: reversing both gives the
+    /// same solution with the arm angles reversed.
+    #[test]
+    fn arm_and_link_order_do_not_matter(
+        seed in any::<u64>(), c in clustering(),
+        dt in prop::array::uniform3(-0.1f64..0.1),
+    ) {
+        let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
+        let m = &g.manipulator;
+        let mut spec = m.spec().clone();
+        spec.arms.reverse();
+        for arm in spec.arms.iter_mut() {
+            arm.links.reverse();
+        }
+        let reversed = Manipulator::new(spec).unwrap();
+        let tcp = [g.tcp[0] + dt[0], g.tcp[1] + dt[1], g.tcp[2] + dt[2]];
+        match (ik::solve(m, tcp), ik::solve(&reversed, tcp)) {
+            (Ok(a), Ok(b)) => {
+                let qb = [b.q[2], b.q[1], b.q[0]];
+                prop_assert!(config_diff(a.q, a.phi, qb, b.phi) < 1e-9, "{a:?} vs {b:?}");
+            }
+            (Err(a), Err(b)) => prop_assert_eq!(a.status(), b.status()),
+            (a, b) => prop_assert!(false, "{a:?} vs {b:?}"),
+        }
+    }
+
+    /// Nothing depends on where heights are measured from: shifting every
+    /// upper-arm joint and the TCP by the same height changes nothing.
+    #[test]
+    fn height_datum_does_not_matter(seed in any::<u64>(), c in clustering(), shift in -2.0f64..2.0) {
+        let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
+        let m = &g.manipulator;
+        let mut spec = m.spec().clone();
+        for arm in spec.arms.iter_mut() {
+            for link in arm.links.iter_mut() {
+                link.h += shift;
+            }
+        }
+        spec.home.tcp[2] += shift;
+        let shifted = Manipulator::new(spec).unwrap();
+        let tcp = [g.tcp[0] + 0.02, g.tcp[1] - 0.03, g.tcp[2] + 0.01];
+        match (ik::solve(m, tcp), ik::solve(&shifted, [tcp[0], tcp[1], tcp[2] + shift])) {
+            (Ok(a), Ok(b)) => prop_assert!(config_diff(a.q, a.phi, b.q, b.phi) < 1e-9),
+            (Err(a), Err(b)) => prop_assert_eq!(a.status(), b.status()),
+            (a, b) => prop_assert!(false, "{a:?} vs {b:?}"),
+        }
+    }
+
+    /// IK∘FK and FK∘IK on random manipulators away from home, along the
+    /// straight path from home (a cold forward solve can be ambiguous on
+    /// such manipulators: two platform poses with the same arm angles may
+    /// both be reachable from home; along a path the tracker follows the
+    /// robot's own).
+    #[test]
+    fn round_trips_along_a_path(seed in any::<u64>(), c in clustering(), dt in prop::array::uniform3(-0.3f64..0.3)) {
+        let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
+        let m = &g.manipulator;
+        if !connected(m, [g.tcp[0] + dt[0], g.tcp[1] + dt[1], g.tcp[2] + dt[2]]) {
+            return Ok(());
+        }
+        let mut ik_path = ik::PathIk::new(m);
+        let mut fk_path = fk::PathFk::new(m);
+        for k in 0..=32 {
+            let t = k as f64 / 32.0;
+            let tcp = [g.tcp[0] + t * dt[0], g.tcp[1] + t * dt[1], g.tcp[2] + t * dt[2]];
+            let sol = ik_path.solve(tcp).unwrap();
+            prop_assert!(m.max_closure_error(sol.q, tcp, sol.phi) < 1e-10);
+            let back = fk_path.solve(sol.q).unwrap();
+            let d = (0..3).map(|i| (back.tcp[i] - tcp[i]).abs()).fold(0.0, f64::max);
+            prop_assert!(d < 1e-9, "FK∘IK error {d} m at step {k}");
+            let again = ik::semi_numerical::solve(m, back.tcp, YawSeed::Near(back.phi)).unwrap();
+            prop_assert!(config_diff(again.q, again.phi, sol.q, sol.phi) < 1e-9);
+        }
+    }
+}
