@@ -38,6 +38,10 @@ enum Command {
         /// IK method.
         #[arg(long, value_name = "M", default_value = "auto", value_parser = commands::ik::MethodParser)]
         method: Method,
+        /// Every solution of each pose, one row per solution:
+        /// x,y,z,solution,q1,q2,q3,phi,modes,status (the polynomial solver).
+        #[arg(long, conflicts_with = "method")]
+        all: bool,
     },
     /// Forward kinematics: reads columns q1,q2,q3; writes q1,q2,q3,x,y,z,phi,status.
     Fk {
@@ -76,9 +80,17 @@ impl Common {
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Presets { name } => commands::presets::run(name.as_deref()),
-        Command::Ik { common, method } => {
+        Command::Ik {
+            common,
+            method,
+            all,
+        } => {
             let m = robot::resolve(&common.robot)?;
-            commands::ik::run(&m, method, common.io())
+            if all {
+                commands::ik_all::run(&m, common.io())
+            } else {
+                commands::ik::run(&m, method, common.io())
+            }
         }
         Command::Fk { common } => {
             let m = robot::resolve(&common.robot)?;

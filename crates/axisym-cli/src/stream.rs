@@ -84,14 +84,41 @@ pub fn run<F>(io: &Io<'_>, columns: &Columns, mut solve: F) -> Result<ExitCode>
 where
     F: FnMut([f64; 3]) -> Result<[f64; 4], &'static str>,
 {
+    let header: Vec<&str> = columns
+        .input
+        .iter()
+        .chain(&columns.output)
+        .copied()
+        .chain(["status"])
+        .collect();
+    run_rows(io, columns.input, &header, |fields, values, out| {
+        let result = solve(values);
+        write_row(out, fields, result)?;
+        Ok(result.map(|_| ()))
+    })
+}
+
+/// The general row loop: reads the three `input` columns of every row and
+/// calls `rows(fields, values, out)`, which writes one or more output rows
+/// (under `header`) and returns `Ok(())` or the failure's status keyword for
+/// the summary. Exit codes and error handling as [`run`].
+pub fn run_rows<F>(
+    io: &Io<'_>,
+    input: [&'static str; 3],
+    header: &[&str],
+    mut rows: F,
+) -> Result<ExitCode>
+where
+    F: FnMut([Option<f64>; 3], [f64; 3], &mut RowWriter) -> io::Result<Result<(), &'static str>>,
+{
     let in_name = csv_io::input_name(io.input);
     let out_name = csv_io::output_name(io.output);
     let mut reader = csv_io::reader(io.input)?;
-    let header = reader
+    let header_record = reader
         .byte_headers()
         .map_err(|e| csv_io::read_error(&in_name, e))?
         .clone();
-    let index = csv_io::find_columns(&in_name, &header, columns.input)?;
+    let index = csv_io::find_columns(&in_name, &header_record, input)?;
     if let (Some(i), Some(o)) = (io.input, io.output) {
         if let (Ok(a), Ok(b)) = (std::fs::canonicalize(i), std::fs::canonicalize(o)) {
             if a == b {
@@ -108,7 +135,10 @@ where
     let write_error =
         |e: io::Error| anyhow::Error::new(e).context(format!("cannot write `{out_name}`"));
     let result = (|| -> Result<()> {
-        write_header(&mut out, columns).map_err(write_error)?;
+        for name in header {
+            out.text(name).map_err(write_error)?;
+        }
+        out.end_row().map_err(write_error)?;
         let mut record = ByteRecord::new();
         while reader
             .read_byte_record(&mut record)
@@ -121,11 +151,9 @@ where
             let fields = index.map(|i| record.get(i).and_then(csv_io::parse_number));
             let values = fields.map(|v| v.unwrap_or(f64::NAN));
             stats.rows += 1;
-            let result = solve(values);
-            if let Err(status) = result {
+            if let Err(status) = rows(fields, values, &mut out).map_err(write_error)? {
                 stats.fail(status, line);
             }
-            write_row(&mut out, fields, result).map_err(write_error)?;
         }
         out.flush().map_err(write_error)
     })();
@@ -141,14 +169,6 @@ where
             Err(e)
         }
     }
-}
-
-fn write_header(out: &mut RowWriter, columns: &Columns) -> io::Result<()> {
-    for name in columns.input.iter().chain(&columns.output) {
-        out.text(name)?;
-    }
-    out.text("status")?;
-    out.end_row()
 }
 
 #[inline]

@@ -154,7 +154,7 @@ pub(crate) struct Anchor {
 
 /// Relative tolerance (times the manipulator's scale) for equal geometric
 /// parameters when detecting parallelograms.
-pub const STRUCTURE_TOLERANCE: f64 = 1e-9;
+pub const STRUCTURE_TOLERANCE: f64 = 1e-12;
 /// Relative tolerance (times the manipulator's scale) for home's closure.
 pub const HOME_TOLERANCE: f64 = 1e-6;
 

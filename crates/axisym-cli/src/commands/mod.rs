@@ -2,4 +2,5 @@
 
 pub mod fk;
 pub mod ik;
+pub mod ik_all;
 pub mod presets;

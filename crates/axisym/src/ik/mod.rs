@@ -5,6 +5,7 @@
 //! methods differ in how they find φ; each lives in its own module.
 //! [`semi_numerical`] always applies (paper §V-B).
 
+pub mod polynomial;
 pub mod semi_numerical;
 
 use crate::arm::{self, ArmRoots};

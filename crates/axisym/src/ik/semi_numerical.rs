@@ -58,7 +58,7 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
             return complete(m, tcp, phi, q);
         }
     }
-    scan(m, &coupled, tcp, phi0)
+    nearest_valid_root(m, &coupled, tcp, phi0)
 }
 
 /// Newton on E from `phi0`; `None` if it does not settle.
@@ -107,7 +107,7 @@ fn candidate(
 
 /// The fallback: every real root of E (no initial guess, see
 /// [`crate::yaw_roots`]), the valid one nearest the seed.
-fn scan(
+pub(crate) fn nearest_valid_root(
     m: &Manipulator,
     coupled: &Coupled,
     tcp: [f64; 3],
