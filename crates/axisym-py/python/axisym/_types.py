@@ -1,0 +1,228 @@
+"""The value types of axisym's Python API: results, geometry, errors.
+
+Plain Python classes (picklable, so Dask and Ray workers can send them back);
+the native module ``axisym._axisym`` builds them.
+"""
+
+from __future__ import annotations
+
+from typing import Dict, NamedTuple, Optional, Tuple
+
+import numpy as np
+
+#: Status names indexed by the codes of ``IkResult.status``/``FkResult.status``.
+#: They are the command line's status keywords.
+STATUS: Tuple[str, ...] = ("ok", "unreachable", "singular", "no-convergence", "invalid")
+#: Status codes by name: ``STATUS_CODES["unreachable"] == 1``.
+STATUS_CODES: Dict[str, int] = {name: code for code, name in enumerate(STATUS)}
+
+Triple = Tuple[float, float, float]
+
+
+class RobotFileError(ValueError):
+    """A robot file (TOML) that does not parse or describes no valid manipulator.
+
+    ``str(e)`` is the command line's message: "robot file `PATH`, line L,
+    column C: field: message" for a file, "line L, column C: field: message"
+    for text. The parts are attributes: ``path`` (None for text), ``line`` and
+    ``column`` (from 1), ``field`` (a TOML path such as ``arm[1].link[2].l``,
+    or '' when the error is not about one field).
+    """
+
+    def __init__(
+        self,
+        message: str,
+        path: Optional[str] = None,
+        line: int = 0,
+        column: int = 0,
+        field: str = "",
+    ) -> None:
+        super().__init__(message)
+        self.message = message
+        self.path = path
+        self.line = line
+        self.column = column
+        self.field = field
+
+    def __reduce__(self):
+        return (type(self), (self.message, self.path, self.line, self.column, self.field))
+
+
+class Link(NamedTuple):
+    """One lower-arm link (paper §III): metres and radians."""
+
+    #: Radial distance of the upper-arm joint U_ij from the axis.
+    a: float
+    #: Height of U_ij.
+    h: float
+    #: Link length |P_ij - U_ij|.
+    l: float  # noqa: E741 (the paper's name)
+    #: The platform joint P_ij in the tool frame M.
+    p: Triple
+    #: Angular offset of U_ij around the axis (0 in the paper).
+    theta: float
+
+
+class Arm(NamedTuple):
+    """One actuated upper arm and the links it carries."""
+
+    #: Working mode: 'right' or 'left'.
+    mode: str
+    #: The links, in robot-file order.
+    links: Tuple[Link, ...]
+
+
+class Home(NamedTuple):
+    """The home configuration, solved to machine precision."""
+
+    #: TCP position (m).
+    tcp: Triple
+    #: Platform yaw (rad).
+    phi: float
+    #: Arm angles q1, q2, q3 (rad).
+    q: Triple
+
+
+class IkPose(NamedTuple):
+    """The inverse kinematics of one pose.
+
+    ``q`` and ``phi`` are None when the pose failed; ``status`` then names
+    why ('unreachable', 'singular', 'invalid') and ``message`` says it in
+    words (which arm and link, by how much).
+    """
+
+    #: Arm angles q1, q2, q3 (rad), or None.
+    q: Optional[Triple]
+    #: Platform yaw (rad), or None.
+    phi: Optional[float]
+    #: 'ok' or the failure's status keyword.
+    status: str
+    #: Why it failed ('' when ok).
+    message: str
+
+    @property
+    def ok(self) -> bool:
+        """Whether the pose was solved."""
+        return self.status == "ok"
+
+
+class FkPose(NamedTuple):
+    """The forward kinematics of one set of arm angles.
+
+    ``xyz`` and ``phi`` are None when it failed; ``status`` then names why
+    ('no-convergence', 'singular', 'invalid') and ``message`` says it in words.
+    """
+
+    #: TCP position (m), or None.
+    xyz: Optional[Triple]
+    #: Platform yaw (rad), or None.
+    phi: Optional[float]
+    #: 'ok' or the failure's status keyword.
+    status: str
+    #: Why it failed ('' when ok).
+    message: str
+
+    @property
+    def ok(self) -> bool:
+        """Whether the configuration was solved."""
+        return self.status == "ok"
+
+
+class _Batch:
+    """Shared by IkResult and FkResult: a status per row and values that are
+    NaN exactly where the status is not ok."""
+
+    _values_name = ""
+
+    def __init__(self, values: np.ndarray, phi: np.ndarray, status: np.ndarray) -> None:
+        setattr(self, self._values_name, values)
+        self.phi: np.ndarray = phi
+        self.status: np.ndarray = status
+        self.ok: np.ndarray = status == 0
+
+    def _values(self) -> np.ndarray:
+        return getattr(self, self._values_name)
+
+    def __len__(self) -> int:
+        return int(self.status.shape[0])
+
+    def __reduce__(self):
+        return (type(self), (self._values(), self.phi, self.status))
+
+    def status_names(self) -> np.ndarray:
+        """The status of every row as a name (``axisym.STATUS[code]``), an (N,) str array."""
+        return np.asarray(STATUS)[self.status]
+
+    def counts(self) -> Dict[str, int]:
+        """How many rows have each status, e.g. ``{'ok': 98, 'unreachable': 2}``
+        (statuses that do not occur are left out)."""
+        found = np.bincount(self.status, minlength=len(STATUS))
+        return {STATUS[code]: int(n) for code, n in enumerate(found) if n}
+
+    def values(self) -> np.ndarray:
+        """An (N, 4) float64 array: the three result columns, then phi (NaN in failed rows)."""
+        return np.column_stack([self._values(), self.phi])
+
+    def masked(self) -> np.ma.MaskedArray:
+        """``values()`` as a masked array, failed rows masked."""
+        mask = np.repeat(~self.ok[:, None], 4, axis=1)
+        return np.ma.MaskedArray(self.values(), mask=mask)
+
+    def __repr__(self) -> str:
+        counts = ", ".join(f"{n} {name}" for name, n in self.counts().items())
+        return f"<axisym.{type(self).__name__}: {len(self)} rows ({counts or 'empty'})>"
+
+
+class IkResult(_Batch):
+    """The inverse kinematics of a batch of N poses (``Manipulator.ik``).
+
+    Attributes
+    ----------
+    q : (N, 3) float64 array
+        Arm angles q1, q2, q3 (rad, wrapped to (-pi, pi]); NaN in failed rows.
+    phi : (N,) float64 array
+        Platform yaw (rad); NaN in failed rows.
+    status : (N,) uint8 array
+        Status codes: ``axisym.STATUS[code]`` is the name (0 'ok',
+        1 'unreachable', 2 'singular', 3 'no-convergence', 4 'invalid').
+    ok : (N,) bool array
+        ``status == 0``. A NaN in ``q`` or ``phi`` occurs exactly in the rows
+        where ``ok`` is False.
+    """
+
+    _values_name = "q"
+    q: np.ndarray
+
+    def values(self) -> np.ndarray:
+        """An (N, 4) float64 array of q1, q2, q3, phi (NaN in failed rows)."""
+        return super().values()
+
+
+class FkResult(_Batch):
+    """The forward kinematics of a batch of N configurations (``Manipulator.fk``).
+
+    Attributes
+    ----------
+    xyz : (N, 3) float64 array
+        TCP positions (m); NaN in failed rows.
+    phi : (N,) float64 array
+        Platform yaw (rad); NaN in failed rows.
+    status : (N,) uint8 array
+        Status codes, as for ``IkResult``.
+    ok : (N,) bool array
+        ``status == 0``.
+    """
+
+    _values_name = "xyz"
+    xyz: np.ndarray
+
+    def values(self) -> np.ndarray:
+        """An (N, 4) float64 array of x, y, z, phi (NaN in failed rows)."""
+        return super().values()
+
+
+def _manipulator_from_toml(text: str):
+    """Unpickles a Manipulator from its robot file's text."""
+    from ._axisym import Manipulator
+
+    return Manipulator.from_toml(text)

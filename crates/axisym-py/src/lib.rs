@@ -1,0 +1,515 @@
+//! The native part of the `axisym` Python package (`axisym._axisym`):
+//! PyO3 bindings of the axisym library for NumPy users.
+//!
+//! Only [`Manipulator`](PyManipulator) lives here; the small value types it
+//! returns (`IkResult`, `FkResult`, `IkPose`, `FkPose`, `Arm`, `Link`,
+//! `Home`, `RobotFileError`) are plain Python classes in
+//! `python/axisym/_types.py` (picklable, so a Dask or Ray worker can send
+//! them back). The docstrings below are what `help(axisym.Manipulator)`
+//! shows, so they are written for Python users.
+//!
+//! Batches release the GIL and run on all cores (see [`batch`]).
+
+pub mod batch;
+
+use axisym::fk::{self, FkSeed};
+use axisym::ik::{semi_numerical, YawSeed};
+use axisym::{presets, robot_file, Manipulator};
+use batch::{Method, Status, METHOD_NAMES, STATUS_NAMES};
+use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyTuple};
+use std::io::ErrorKind;
+use std::path::{Path, PathBuf};
+
+/// The Python module of the value types.
+const TYPES: &str = "axisym._types";
+
+/// A Python class from `axisym._types`, imported once.
+fn py_type<'py>(
+    py: Python<'py>,
+    cell: &'static PyOnceLock<Py<PyAny>>,
+    name: &str,
+) -> PyResult<&'static Py<PyAny>> {
+    cell.get_or_try_init(py, || Ok(py.import(TYPES)?.getattr(name)?.unbind()))
+}
+
+static IK_RESULT: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static FK_RESULT: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static IK_POSE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static FK_POSE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static LINK: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static ARM: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static HOME: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static ROBOT_FILE_ERROR: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static FROM_TOML: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static ASCONTIGUOUS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// An input of poses or angles: one triple, or `n` triples row-major.
+enum Triples {
+    One([f64; 3]),
+    Many(Vec<f64>),
+}
+
+/// Converts any array-like to float64: a 1-D input of three numbers is one
+/// triple, an (N, 3) input is a batch.
+fn triples(py: Python<'_>, value: &Bound<'_, PyAny>, what: &str) -> PyResult<Triples> {
+    let array = contiguous(py, value)?;
+    let shape = array.shape().to_vec();
+    let data = array.readonly();
+    let slice = data.as_slice()?;
+    match shape.as_slice() {
+        [3] => Ok(Triples::One([slice[0], slice[1], slice[2]])),
+        [_, 3] => Ok(Triples::Many(slice.to_vec())),
+        _ => Err(PyValueError::new_err(format!(
+            "`{what}` must be one triple (3 numbers) or an (N, 3) array; got shape {shape:?}"
+        ))),
+    }
+}
+
+/// `numpy.ascontiguousarray(value, dtype=numpy.float64)`.
+fn contiguous<'py>(
+    py: Python<'py>,
+    value: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let f = ASCONTIGUOUS.get_or_try_init(py, || {
+        Ok::<_, PyErr>(py.import("numpy")?.getattr("ascontiguousarray")?.unbind())
+    })?;
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", "float64")?;
+    let array = f.bind(py).call((value,), Some(&kwargs))?;
+    Ok(array.cast_into::<PyArrayDyn<f64>>()?)
+}
+
+fn parse_method(name: &str) -> PyResult<Method> {
+    Method::parse(name).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "unknown method `{name}`; the methods are: {}",
+            METHOD_NAMES.join(", ")
+        ))
+    })
+}
+
+/// Raises `axisym.RobotFileError(message, path, line, column, field)`.
+fn robot_file_error(py: Python<'_>, e: &robot_file::RobotFileError, path: Option<&Path>) -> PyErr {
+    // The command line's message (crates/axisym-cli/src/robot.rs): the file
+    // part, then the library's "line L, column C: field: message".
+    let message = match path {
+        Some(p) => format!("robot file `{}`, {e}", p.display()),
+        None => e.to_string(),
+    };
+    let raise = || -> PyResult<PyErr> {
+        let cls = py_type(py, &ROBOT_FILE_ERROR, "RobotFileError")?.bind(py);
+        let path = path.map(|p| p.display().to_string());
+        let value = cls.call1((message.clone(), path, e.line, e.column, e.field.clone()))?;
+        Ok(PyErr::from_value(value))
+    };
+    raise().unwrap_or_else(|err| err)
+}
+
+/// Reads a robot file, with the command line's message on failure.
+fn read_robot_file(path: &Path) -> PyResult<String> {
+    std::fs::read_to_string(path).map_err(|e| {
+        let message = format!("cannot read robot file `{}`: {e}", path.display());
+        match e.kind() {
+            ErrorKind::NotFound => PyFileNotFoundError::new_err(message),
+            ErrorKind::PermissionDenied => PyPermissionError::new_err(message),
+            _ => PyOSError::new_err(message),
+        }
+    })
+}
+
+fn triple<'py>(py: Python<'py>, v: [f64; 3]) -> PyResult<Bound<'py, PyTuple>> {
+    PyTuple::new(py, v)
+}
+
+/// A validated, immutable 3-DOF axis-symmetric parallel manipulator
+/// (SCARA-Tau 3/2/1, Symmetric SCARA 2/2/2, 4/1/1), with its inverse and
+/// forward kinematics.
+///
+/// Build one with ``Manipulator.preset(name)`` (see ``Manipulator.presets()``)
+/// or ``Manipulator.from_toml(path_or_text)`` (a robot file, see the README).
+/// It is validated once, when it is built, and never changes; it can be
+/// pickled (as its robot file), so it travels to Dask or Ray workers.
+///
+/// Units: metres and radians. Arms, ``q`` columns and ``coupled_arm`` count
+/// from 0 (``q[:, 0]`` is q1, the first arm's angle); error messages count
+/// arms and links from 1, as the robot file and the paper do.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np, axisym
+/// >>> m = axisym.Manipulator.preset("tau-triangular")
+/// >>> r = m.ik(np.array([[1.2, 0.0, 0.0], [9.0, 0.0, 0.0]]))
+/// >>> r.status_names().tolist()
+/// ['ok', 'unreachable']
+#[pyclass(frozen, module = "axisym", name = "Manipulator")]
+pub struct PyManipulator {
+    inner: Manipulator,
+}
+
+#[pymethods]
+impl PyManipulator {
+    /// A built-in manipulator by name (``Manipulator.presets()`` lists them).
+    ///
+    /// Raises ``ValueError`` for an unknown name.
+    ///
+    /// >>> axisym.Manipulator.preset("symmetric-parallel").clustering
+    /// '2/2/2'
+    #[staticmethod]
+    fn preset(name: &str) -> PyResult<Self> {
+        presets::get(name)
+            .map(|inner| PyManipulator { inner })
+            .ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "unknown preset `{name}`; the presets are: {}",
+                    presets::names().collect::<Vec<_>>().join(", ")
+                ))
+            })
+    }
+
+    /// The names of the built-in manipulators, in the order of
+    /// ``axisym presets``.
+    ///
+    /// >>> axisym.Manipulator.presets()[0]
+    /// 'tau-triangular'
+    #[staticmethod]
+    fn presets() -> Vec<&'static str> {
+        presets::names().collect()
+    }
+
+    /// A manipulator from a robot file (TOML; format in the README).
+    ///
+    /// ``source`` is a path (``str`` or ``os.PathLike``) or the file's text:
+    /// a ``str`` that names an existing file is read; a ``str`` with a newline
+    /// or an ``=`` is parsed as TOML text; any other ``str`` is a missing
+    /// file (``FileNotFoundError``). An ``os.PathLike`` is always a path.
+    ///
+    /// Raises ``axisym.RobotFileError`` (a ``ValueError``) when the file does
+    /// not parse or describes no valid manipulator. Its message is the
+    /// command line's: "robot file `PATH`, line L, column C: field: message"
+    /// for a file, "line L, column C: field: message" for text; the
+    /// attributes ``path``, ``line``, ``column`` and ``field`` hold the parts.
+    /// Raises ``OSError`` (``FileNotFoundError``, ...) when a file cannot be
+    /// read.
+    ///
+    /// >>> text = axisym.Manipulator.preset("tau-triangular").to_toml()
+    /// >>> axisym.Manipulator.from_toml(text).name
+    /// 'tau-triangular'
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, source: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let (text, path) = if let Ok(s) = source.extract::<String>() {
+            if !s.contains('\n') && Path::new(&s).is_file() {
+                let path = PathBuf::from(&s);
+                (read_robot_file(&path)?, Some(path))
+            } else if !s.contains('\n') && !s.contains('=') {
+                return Err(PyFileNotFoundError::new_err(format!(
+                    "no robot file `{s}` (and the text is not a robot file: it has no `=`)"
+                )));
+            } else {
+                (s, None)
+            }
+        } else {
+            let path: PathBuf = source.extract()?;
+            (read_robot_file(&path)?, Some(path))
+        };
+        let inner = py
+            .detach(|| robot_file::parse(&text))
+            .map_err(|e| robot_file_error(py, &e, path.as_deref()))?;
+        Ok(PyManipulator { inner })
+    }
+
+    /// The robot file (TOML text) of this manipulator; floats are written
+    /// shortest round-trip, so ``Manipulator.from_toml(m.to_toml())`` is the
+    /// same manipulator bit for bit.
+    fn to_toml(&self) -> String {
+        robot_file::to_toml(self.inner.spec())
+    }
+
+    /// The manipulator's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    /// Its free-text description ('' when none).
+    #[getter]
+    fn description(&self) -> &str {
+        &self.inner.spec().description
+    }
+
+    /// The link clustering as the paper writes it: '3/2/1', '2/2/2' or '4/1/1'.
+    #[getter]
+    fn clustering(&self) -> String {
+        self.inner.structure().clustering()
+    }
+
+    /// The arm (from 0) with two independent link constraints, whose two
+    /// links determine the yaw.
+    #[getter]
+    fn coupled_arm(&self) -> usize {
+        self.inner.structure().coupled_arm()
+    }
+
+    /// The vertical parallelograms as ``(arm, (link, link, ...))`` pairs,
+    /// counted from 0.
+    #[getter]
+    fn parallelograms(&self) -> Vec<(usize, Vec<usize>)> {
+        self.inner.structure().parallelograms()
+    }
+
+    /// The length scale of every tolerance: the longest link or upper-arm
+    /// distance (m).
+    #[getter]
+    fn scale(&self) -> f64 {
+        self.inner.scale()
+    }
+
+    /// The three arms, in robot-file order, as ``axisym.Arm(mode, links)``
+    /// named tuples; ``mode`` is 'right' or 'left' and ``links`` a tuple of
+    /// ``axisym.Link(a, h, l, p, theta)`` (metres, radians; ``p`` is the
+    /// platform joint in the tool frame).
+    #[getter]
+    fn arms<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        let link_cls = py_type(py, &LINK, "Link")?.bind(py);
+        let arm_cls = py_type(py, &ARM, "Arm")?.bind(py);
+        self.inner
+            .arms()
+            .iter()
+            .map(|arm| {
+                let links = arm
+                    .links
+                    .iter()
+                    .map(|l| link_cls.call1((l.a, l.h, l.l, triple(py, l.p)?, l.theta)))
+                    .collect::<PyResult<Vec<_>>>()?;
+                arm_cls.call1((arm.mode.to_string(), PyTuple::new(py, links)?))
+            })
+            .collect()
+    }
+
+    /// The home configuration solved to machine precision, as
+    /// ``axisym.Home(tcp, phi, q)``.
+    #[getter]
+    fn home<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let h = self.inner.home();
+        py_type(py, &HOME, "Home")?
+            .bind(py)
+            .call1((triple(py, h.tcp)?, h.phi, triple(py, h.q)?))
+    }
+
+    /// Inverse kinematics: TCP positions to arm angles q1, q2, q3 and the
+    /// parasitic yaw phi.
+    ///
+    /// Parameters
+    /// ----------
+    /// xyz : array_like, shape (N, 3) or (3,)
+    ///     TCP positions (m). Anything ``numpy.asarray`` takes; converted to
+    ///     float64. A 1-D input of three numbers (a tuple, say) is a single
+    ///     pose; an (N, 3) input is a batch (N may be 0 or 1).
+    /// method : str, default 'auto'
+    ///     'auto' (the fastest exact method that applies; currently
+    ///     semi-numerical) or 'semi-numerical' (paper §V-B). Unknown names
+    ///     raise ``ValueError``.
+    /// path : bool, default False, keyword only
+    ///     How a batch is seeded. False: the rows are cut into chunks of 1024
+    ///     in order, each chunk is solved as a path (each row starts from the
+    ///     previous row's yaw, the chunk's first row from the paper's seed),
+    ///     and the chunks run in parallel on all cores with the GIL released.
+    ///     The results do not depend on the number of threads. True: one path
+    ///     over all rows on one thread, exactly as ``axisym ik`` solves a CSV
+    ///     file, so the results equal the command line's bit for bit. Either
+    ///     way, after a failed row the next starts again from the paper's seed.
+    ///
+    /// Returns
+    /// -------
+    /// axisym.IkResult, for a batch
+    ///     ``q`` (N, 3) and ``phi`` (N,) float64 (rad, wrapped to (-pi, pi]),
+    ///     ``status`` (N,) uint8 codes (``axisym.STATUS[code]`` is the name:
+    ///     0 'ok', 1 'unreachable', 2 'singular', 3 'no-convergence',
+    ///     4 'invalid'), and ``ok`` (N,) bool. Rows that fail hold NaN in
+    ///     ``q`` and ``phi`` and a non-zero status: a NaN is never a value of
+    ///     an ok row. ``r.masked()`` gives an (N, 4) masked array of
+    ///     q1, q2, q3, phi; ``r.status_names()`` the names. No exception is
+    ///     raised for a row that fails (NaN or infinite inputs are
+    ///     'invalid').
+    /// axisym.IkPose, for a single pose
+    ///     ``q`` (a tuple) and ``phi``, or None for both when it fails;
+    ///     ``status`` (name), ``ok`` and ``message`` (why it failed, '' when
+    ///     ok). Solved from the paper's seed, like the first row of a batch.
+    ///
+    /// Examples
+    /// --------
+    /// >>> m = axisym.Manipulator.preset("tau-triangular")
+    /// >>> r = m.ik(np.column_stack([np.linspace(0.5, 2.0, 151),
+    /// ...                           np.zeros(151), np.zeros(151)]))
+    /// >>> bool(r.ok.all()), r.q.shape
+    /// (True, (151, 3))
+    /// >>> m.ik((1.2, 0.0, 0.0)).status
+    /// 'ok'
+    #[pyo3(signature = (xyz, method = "auto", *, path = false))]
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        xyz: &Bound<'py, PyAny>,
+        method: &str,
+        path: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = parse_method(method)?;
+        match triples(py, xyz, "xyz")? {
+            Triples::One(tcp) => {
+                let result = match method {
+                    Method::Auto | Method::SemiNumerical => {
+                        semi_numerical::solve(&self.inner, tcp, YawSeed::Reference)
+                    }
+                };
+                let cls = py_type(py, &IK_POSE, "IkPose")?.bind(py);
+                match result {
+                    Ok(sol) => cls.call1((triple(py, sol.q)?, sol.phi, "ok", "")),
+                    Err(e) => cls.call1((py.None(), py.None(), e.status(), e.to_string())),
+                }
+            }
+            Triples::Many(xyz) => {
+                let rows = py.detach(|| batch::ik(&self.inner, method, &xyz, path));
+                let n = rows.phi.len();
+                let q = rows.values.into_pyarray(py).reshape([n, 3])?;
+                let phi = rows.phi.into_pyarray(py);
+                let status = rows.status.into_pyarray(py);
+                py_type(py, &IK_RESULT, "IkResult")?
+                    .bind(py)
+                    .call1((q, phi, status))
+            }
+        }
+    }
+
+    /// Forward kinematics: arm angles q1, q2, q3 to the TCP position and the
+    /// yaw phi.
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (N, 3) or (3,)
+    ///     Arm angles (rad), one row per configuration; a 1-D input of three
+    ///     numbers is a single configuration.
+    /// path : bool, default False, keyword only
+    ///     As for ``ik``: False solves chunks of 1024 rows as paths in
+    ///     parallel (each row seeded with the previous row's pose, a chunk's
+    ///     first row from home); True is one path over all rows, exactly as
+    ///     ``axisym fk`` solves a CSV file.
+    ///
+    /// Returns
+    /// -------
+    /// axisym.FkResult, for a batch
+    ///     ``xyz`` (N, 3) and ``phi`` (N,) float64, ``status`` (N,) uint8
+    ///     codes and ``ok`` (N,) bool, as ``IkResult``; failed rows hold NaN
+    ///     and a non-zero status ('no-convergence' when no assembly on home's
+    ///     branch is found, 'singular', 'invalid').
+    /// axisym.FkPose, for a single configuration
+    ///     ``xyz`` (a tuple) and ``phi``, or None when it fails; ``status``,
+    ///     ``ok`` and ``message``. Solved from home.
+    ///
+    /// Examples
+    /// --------
+    /// >>> m = axisym.Manipulator.preset("tau-triangular")
+    /// >>> pose = m.fk(m.home.q)
+    /// >>> pose.ok, round(pose.xyz[0], 9)
+    /// (True, 1.2)
+    #[pyo3(signature = (q, *, path = false))]
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        path: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match triples(py, q, "q")? {
+            Triples::One(q) => {
+                let cls = py_type(py, &FK_POSE, "FkPose")?.bind(py);
+                match fk::solve(&self.inner, q, FkSeed::Home) {
+                    Ok(pose) => cls.call1((triple(py, pose.tcp)?, pose.phi, "ok", "")),
+                    Err(e) => cls.call1((py.None(), py.None(), e.status(), e.to_string())),
+                }
+            }
+            Triples::Many(q) => {
+                let rows = py.detach(|| batch::fk(&self.inner, &q, path));
+                let n = rows.phi.len();
+                let xyz = rows.values.into_pyarray(py).reshape([n, 3])?;
+                let phi = rows.phi.into_pyarray(py);
+                let status = rows.status.into_pyarray(py);
+                py_type(py, &FK_RESULT, "FkResult")?
+                    .bind(py)
+                    .call1((xyz, phi, status))
+            }
+        }
+    }
+
+    /// The largest |link-length error| (m) over all six links, parallelogram
+    /// partners included: how well a configuration (q, xyz, phi) closes.
+    ///
+    /// ``q`` and ``xyz`` are (N, 3) and ``phi`` (N,) for a batch (returns an
+    /// (N,) float64 array), or a triple, a triple and a number for one
+    /// configuration (returns a float). A row with a NaN or infinite input
+    /// gives NaN (so the failed rows of an ``IkResult`` give NaN too).
+    ///
+    /// >>> m = axisym.Manipulator.preset("tau-triangular")
+    /// >>> r = m.ik([[1.1, 0.2, 0.05]])
+    /// >>> bool(m.max_closure_error(r.q, [[1.1, 0.2, 0.05]], r.phi)[0] < 1e-12)
+    /// True
+    fn max_closure_error<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        xyz: &Bound<'py, PyAny>,
+        phi: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let phi_array = contiguous(py, phi)?;
+        let phi_shape = phi_array.shape().to_vec();
+        let phi_values = phi_array.readonly().as_slice()?.to_vec();
+        match (triples(py, q, "q")?, triples(py, xyz, "xyz")?) {
+            (Triples::One(q), Triples::One(tcp)) if phi_shape.is_empty() => {
+                let out = batch::max_closure_error(&self.inner, &q, &tcp, &phi_values);
+                Ok(out[0].into_pyobject(py)?.into_any())
+            }
+            (Triples::Many(q), Triples::Many(tcp))
+                if q.len() == tcp.len() && phi_shape == [q.len() / 3] =>
+            {
+                let out =
+                    py.detach(|| batch::max_closure_error(&self.inner, &q, &tcp, &phi_values));
+                Ok(out.into_pyarray(py).into_any())
+            }
+            _ => Err(PyValueError::new_err(
+                "`q`, `xyz` and `phi` must be (N, 3), (N, 3) and (N,) arrays, or a triple, a \
+                 triple and a number",
+            )),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<axisym.Manipulator '{}': {}, coupled arm {}>",
+            self.inner.name(),
+            self.inner.structure().clustering(),
+            self.inner.structure().coupled_arm()
+        )
+    }
+
+    /// Pickles as the robot file's text.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let f = py_type(py, &FROM_TOML, "_manipulator_from_toml")?.bind(py);
+        PyTuple::new(
+            py,
+            [f.clone(), PyTuple::new(py, [self.to_toml()])?.into_any()],
+        )
+    }
+}
+
+/// The status names indexed by code, and the method names.
+#[pymodule]
+fn _axisym(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyManipulator>()?;
+    m.add("STATUS", PyTuple::new(m.py(), STATUS_NAMES)?)?;
+    m.add("METHODS", PyTuple::new(m.py(), METHOD_NAMES)?)?;
+    m.add("CHUNK", batch::CHUNK)?;
+    // Keep the codes and the names in step.
+    debug_assert_eq!(STATUS_NAMES[Status::Invalid as usize], "invalid");
+    Ok(())
+}
