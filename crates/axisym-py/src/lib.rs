@@ -45,7 +45,7 @@ static ARM: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static HOME: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static ROBOT_FILE_ERROR: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static FROM_TOML: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-static ASCONTIGUOUS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
 /// An input of poses or angles: one triple, or `n` triples row-major.
 enum Triples {
@@ -56,31 +56,35 @@ enum Triples {
 /// Converts any array-like to float64: a 1-D input of three numbers is one
 /// triple, an (N, 3) input is a batch.
 fn triples(py: Python<'_>, value: &Bound<'_, PyAny>, what: &str) -> PyResult<Triples> {
-    let array = contiguous(py, value)?;
-    let shape = array.shape().to_vec();
-    let data = array.readonly();
-    let slice = data.as_slice()?;
+    let (shape, values) = float64(py, value)?;
     match shape.as_slice() {
-        [3] => Ok(Triples::One([slice[0], slice[1], slice[2]])),
-        [_, 3] => Ok(Triples::Many(slice.to_vec())),
+        [3] => Ok(Triples::One([values[0], values[1], values[2]])),
+        [_, 3] => Ok(Triples::Many(values)),
         _ => Err(PyValueError::new_err(format!(
             "`{what}` must be one triple (3 numbers) or an (N, 3) array; got shape {shape:?}"
         ))),
     }
 }
 
-/// `numpy.ascontiguousarray(value, dtype=numpy.float64)`.
-fn contiguous<'py>(
-    py: Python<'py>,
-    value: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let f = ASCONTIGUOUS.get_or_try_init(py, || {
-        Ok::<_, PyErr>(py.import("numpy")?.getattr("ascontiguousarray")?.unbind())
+/// `numpy.asarray(value, dtype=numpy.float64)`: its shape and its values in
+/// row-major order (one copy; any strides).
+fn float64(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<f64>)> {
+    let f = ASARRAY.get_or_try_init(py, || {
+        Ok::<_, PyErr>(py.import("numpy")?.getattr("asarray")?.unbind())
     })?;
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", "float64")?;
-    let array = f.bind(py).call((value,), Some(&kwargs))?;
-    Ok(array.cast_into::<PyArrayDyn<f64>>()?)
+    let array = f
+        .bind(py)
+        .call((value,), Some(&kwargs))?
+        .cast_into::<PyArrayDyn<f64>>()?;
+    let shape = array.shape().to_vec();
+    let data = array.readonly();
+    let values = match data.as_slice() {
+        Ok(slice) => slice.to_vec(),
+        Err(_) => data.as_array().iter().copied().collect(),
+    };
+    Ok((shape, values))
 }
 
 fn parse_method(name: &str) -> PyResult<Method> {
@@ -461,9 +465,7 @@ impl PyManipulator {
         xyz: &Bound<'py, PyAny>,
         phi: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let phi_array = contiguous(py, phi)?;
-        let phi_shape = phi_array.shape().to_vec();
-        let phi_values = phi_array.readonly().as_slice()?.to_vec();
+        let (phi_shape, phi_values) = float64(py, phi)?;
         match (triples(py, q, "q")?, triples(py, xyz, "xyz")?) {
             (Triples::One(q), Triples::One(tcp)) if phi_shape.is_empty() => {
                 let out = batch::max_closure_error(&self.inner, &q, &tcp, &phi_values);

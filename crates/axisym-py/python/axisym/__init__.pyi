@@ -1,0 +1,31 @@
+"""Type stubs of the axisym package."""
+
+from ._axisym import CHUNK as CHUNK
+from ._axisym import METHODS as METHODS
+from ._axisym import Manipulator as Manipulator
+from ._types import STATUS as STATUS
+from ._types import STATUS_CODES as STATUS_CODES
+from ._types import Arm as Arm
+from ._types import FkPose as FkPose
+from ._types import FkResult as FkResult
+from ._types import Home as Home
+from ._types import IkPose as IkPose
+from ._types import IkResult as IkResult
+from ._types import Link as Link
+from ._types import RobotFileError as RobotFileError
+
+__all__ = [
+    "CHUNK",
+    "METHODS",
+    "STATUS",
+    "STATUS_CODES",
+    "Arm",
+    "FkPose",
+    "FkResult",
+    "Home",
+    "IkPose",
+    "IkResult",
+    "Link",
+    "Manipulator",
+    "RobotFileError",
+]

@@ -1,0 +1,74 @@
+"""Type stubs of the native module axisym._axisym."""
+
+from __future__ import annotations
+
+import os
+from typing import List, Literal, Sequence, Tuple, Union, overload
+
+import numpy as np
+import numpy.typing as npt
+
+from ._types import Arm, FkPose, FkResult, Home, IkPose, IkResult
+
+#: Status names indexed by code.
+STATUS: Tuple[str, ...]
+#: The IK method names: ('auto', 'semi-numerical').
+METHODS: Tuple[str, ...]
+#: Rows per chunk of a parallel batch.
+CHUNK: int
+
+Triple = Union[Tuple[float, float, float], Sequence[float]]
+Method = Literal["auto", "semi-numerical"]
+
+class Manipulator:
+    """A validated, immutable 3-DOF axis-symmetric parallel manipulator."""
+
+    @staticmethod
+    def preset(name: str) -> Manipulator:
+        """A built-in manipulator by name; ValueError for an unknown one."""
+    @staticmethod
+    def presets() -> List[str]:
+        """The names of the built-in manipulators."""
+    @staticmethod
+    def from_toml(source: Union[str, os.PathLike[str]]) -> Manipulator:
+        """A manipulator from a robot file's path or text; RobotFileError when invalid."""
+    def to_toml(self) -> str:
+        """The robot file (TOML text)."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def clustering(self) -> str:
+        """'3/2/1', '2/2/2' or '4/1/1'."""
+    @property
+    def coupled_arm(self) -> int:
+        """The arm (from 0) with two independent constraints."""
+    @property
+    def parallelograms(self) -> List[Tuple[int, List[int]]]: ...
+    @property
+    def scale(self) -> float: ...
+    @property
+    def arms(self) -> List[Arm]: ...
+    @property
+    def home(self) -> Home: ...
+    @overload
+    def ik(self, xyz: Tuple[float, float, float], method: Method = "auto", *, path: bool = False) -> IkPose:
+        """One pose: an IkPose (q and phi None when it fails)."""
+    @overload
+    def ik(self, xyz: npt.ArrayLike, method: Method = "auto", *, path: bool = False) -> Union[IkResult, IkPose]:
+        """An (N, 3) batch: an IkResult (a 1-D input of 3 numbers is one pose)."""
+    @overload
+    def fk(self, q: Tuple[float, float, float], *, path: bool = False) -> FkPose:
+        """One configuration: an FkPose."""
+    @overload
+    def fk(self, q: npt.ArrayLike, *, path: bool = False) -> Union[FkResult, FkPose]:
+        """An (N, 3) batch: an FkResult."""
+    @overload
+    def max_closure_error(
+        self, q: Tuple[float, float, float], xyz: Tuple[float, float, float], phi: float
+    ) -> float: ...
+    @overload
+    def max_closure_error(
+        self, q: npt.ArrayLike, xyz: npt.ArrayLike, phi: npt.ArrayLike
+    ) -> Union[npt.NDArray[np.float64], float]: ...

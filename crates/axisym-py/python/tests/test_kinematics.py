@@ -1,0 +1,197 @@
+"""The checks of crates/axisym/tests/presets.rs, through the Python API:
+closure, IK then FK, FK then IK, the radial sweep, axis symmetry, and the
+status of rows that cannot be solved."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+import axisym
+
+SWEEP = np.column_stack([0.5 + 0.01 * np.arange(151), np.zeros(151), np.zeros(151)])
+
+
+def angle_diff(a, b):
+    """|a - b| modulo 2 pi."""
+    d = np.remainder(np.asarray(a) - np.asarray(b) + np.pi, 2 * np.pi) - np.pi
+    return np.abs(d)
+
+
+def config_diff(q, phi, q2, phi2):
+    """The largest angle difference of two configurations, per row."""
+    return np.maximum(angle_diff(q, q2).max(axis=-1), angle_diff(phi, phi2))
+
+
+def random_poses(seed: int, n: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    r = rng.uniform(0.3, 2.3, n)
+    azimuth = rng.uniform(-np.pi, np.pi, n)
+    return np.column_stack([r * np.cos(azimuth), r * np.sin(azimuth), rng.uniform(-0.4, 0.4, n)])
+
+
+def test_radial_sweep_cold_and_along_the_path(preset):
+    chunked = preset.ik(SWEEP)
+    path = preset.ik(SWEEP, path=True)
+    assert chunked.ok.all(), chunked.counts()
+    # 151 rows are one chunk: the chunked batch is the path
+    assert np.array_equal(chunked.q, path.q) and np.array_equal(chunked.phi, path.phi)
+    for i, tcp in enumerate(SWEEP):
+        cold = preset.ik(tuple(tcp))
+        assert config_diff(np.array(cold.q), cold.phi, path.q[i], path.phi[i]) < 1e-12
+    closure = preset.max_closure_error(path.q, SWEEP, path.phi)
+    assert closure.max() < 1e-12
+
+
+def test_round_trips_over_the_workspace(preset):
+    xyz = random_poses(0x5EED + len(preset.name), 600)
+    ik = preset.ik(xyz)
+    assert ik.ok.sum() >= 200, ik.counts()
+    assert set(ik.counts()) <= {"ok", "unreachable", "singular"}
+    closure = preset.max_closure_error(ik.q, xyz, ik.phi)
+    assert closure[ik.ok].max() <= 1e-10
+    assert np.isnan(closure[~ik.ok]).all()
+    # IK then FK gives back the TCP (cold FK from home, one row at a time as in Rust,
+    # and as a batch)
+    solved = ik.q[ik.ok]
+    fk = preset.fk(solved)
+    assert fk.ok.all(), fk.counts()
+    assert np.abs(fk.xyz - xyz[ik.ok]).max() <= 1e-9
+    for q, expected in zip(solved[::25], xyz[ik.ok][::25]):
+        pose = preset.fk(tuple(q))
+        assert pose.ok and np.abs(np.array(pose.xyz) - expected).max() <= 1e-9
+    # FK then IK gives back q
+    again = preset.ik(fk.xyz)
+    assert again.ok.all()
+    assert config_diff(again.q, again.phi, solved, ik.phi[ik.ok]).max() <= 1e-9
+
+
+def test_axis_symmetry(preset):
+    tcp = np.array([1.3, 0.1, 0.05])
+    base = preset.ik(tuple(tcp))
+    alphas = np.array([-2.5, -0.7, 0.3, 1.9, 3.1])
+    c, s = np.cos(alphas), np.sin(alphas)
+    rotated = np.column_stack([c * tcp[0] - s * tcp[1], s * tcp[0] + c * tcp[1], np.full(5, tcp[2])])
+    r = preset.ik(rotated)
+    assert r.ok.all()
+    expected_q = np.array(base.q)[None, :] + alphas[:, None]
+    assert config_diff(r.q, r.phi, expected_q, base.phi + alphas).max() < 1e-10
+
+
+def test_failed_rows_have_a_status_and_nan_only_there(preset):
+    xyz = np.array(
+        [
+            [1.2, 0.0, 0.0],
+            [np.nan, 0.0, 0.0],
+            [1.2, np.inf, 0.0],
+            [50.0, 0.0, 0.0],  # far out of reach
+            [0.0, 0.0, 0.0],  # on the axis
+            [1.1, 0.2, 0.05],
+        ]
+    )
+    r = preset.ik(xyz)
+    names = r.status_names().tolist()
+    assert names[0] == "ok" and names[5] == "ok"
+    assert names[1] == names[2] == "invalid"
+    assert names[3] == "unreachable"
+    assert names[4] != "ok"
+    assert np.array_equal(r.ok, r.status == 0)
+    assert np.array_equal(np.isnan(r.q).any(axis=1), ~r.ok)
+    assert np.array_equal(np.isnan(r.q).all(axis=1), ~r.ok)
+    assert np.array_equal(np.isnan(r.phi), ~r.ok)
+    masked = r.masked()
+    assert masked.mask[~r.ok].all() and not masked.mask[r.ok].any()
+    assert not np.isnan(masked.compressed()).any()
+    assert r.counts()["invalid"] == 2
+    # a failed single pose: None, a status and a message
+    one = preset.ik((50.0, 0.0, 0.0))
+    assert not one.ok and one.q is None and one.phi is None
+    assert one.status == "unreachable" and one.message
+    bad = preset.ik((np.nan, 0.0, 0.0))
+    assert bad.status == "invalid" and "not a finite number" in bad.message
+    # FK: NaN angles are invalid, never a NaN pose with status ok
+    fk = preset.fk(np.array([preset.home.q, [np.nan, 0.0, 0.0]]))
+    assert fk.status_names().tolist() == ["ok", "invalid"]
+    assert np.isnan(fk.xyz[1]).all() and not np.isnan(fk.xyz[0]).any()
+    assert preset.fk((np.nan, 0.0, 0.0)).status == "invalid"
+
+
+def test_a_failed_row_restarts_the_path_from_the_reference_seed():
+    m = axisym.Manipulator.preset("tau-triangular")
+    xyz = np.array([[1.0, 0.3, 0.0], [50.0, 0.0, 0.0], [1.4, -0.2, 0.1]])
+    r = m.ik(xyz, path=True)
+    cold = m.ik(tuple(xyz[2]))
+    assert r.status.tolist() == [0, 1, 0]
+    assert tuple(r.q[2]) == cold.q and r.phi[2] == cold.phi
+
+
+def test_chunks_are_paths_and_independent_of_each_other():
+    m = axisym.Manipulator.preset("symmetric-parallel")
+    n = 3 * axisym.CHUNK + 17
+    t = np.linspace(0.0, 6.0, n)
+    xyz = np.column_stack([1.2 + 0.5 * np.sin(t), 0.4 * np.cos(3 * t), 0.1 * np.sin(5 * t)])
+    chunked = m.ik(xyz)
+    assert chunked.ok.all()
+    for start in range(0, n, axisym.CHUNK):
+        part = slice(start, start + axisym.CHUNK)
+        alone = m.ik(xyz[part], path=True)
+        assert np.array_equal(chunked.q[part], alone.q)
+        assert np.array_equal(chunked.phi[part], alone.phi)
+    fk = m.fk(chunked.q)
+    for start in range(0, n, axisym.CHUNK):
+        part = slice(start, start + axisym.CHUNK)
+        alone = m.fk(chunked.q[part], path=True)
+        assert np.array_equal(fk.xyz[part], alone.xyz) and np.array_equal(fk.phi[part], alone.phi)
+
+
+HASH = """
+import sys, numpy as np, axisym
+m = axisym.Manipulator.preset("tau-triangular")
+rng = np.random.default_rng(7)
+xyz = rng.uniform([-2.2, -2.2, -0.4], [2.2, 2.2, 0.4], size=(5000, 3))
+r = m.ik(xyz)
+f = m.fk(np.where(r.ok[:, None], r.q, 0.3))
+print(
+      np.bitwise_xor.reduce(r.q.view(np.uint64).ravel()),
+      np.bitwise_xor.reduce(r.phi.view(np.uint64)),
+      np.bitwise_xor.reduce(f.xyz.view(np.uint64).ravel()),
+      r.status.tolist() == m.ik(xyz).status.tolist())
+"""
+
+
+def test_results_do_not_depend_on_the_number_of_threads():
+    outputs = []
+    for threads in ("1", "2", "3"):
+        env = dict(os.environ, RAYON_NUM_THREADS=threads)
+        run = subprocess.run(
+            [sys.executable, "-c", HASH], env=env, capture_output=True, text=True, check=True
+        )
+        outputs.append(run.stdout)
+    assert outputs[0] == outputs[1] == outputs[2], outputs
+    assert outputs[0].strip().endswith("True")
+
+
+def test_concurrent_batches_from_two_threads():
+    """Two Python threads solving batches at once (the GIL is released while
+    a batch runs, so they overlap) give the same results as one alone."""
+    import threading
+
+    m = axisym.Manipulator.preset("tau-quadrilateral")
+    xyz = random_poses(3, 20000)
+    expected = m.ik(xyz)
+    results = [None, None]
+
+    def work(i):
+        results[i] = m.ik(xyz)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        assert np.array_equal(r.q, expected.q, equal_nan=True)
+        assert np.array_equal(r.status, expected.status)
