@@ -173,6 +173,16 @@ pub enum ModelError {
         /// Which singularity, with the numbers.
         what: String,
     },
+    /// A value of the `[limits]` table is out of its range.
+    #[error("limits: `{field}` must be {rule}, it is {value}")]
+    InvalidLimit {
+        /// `column_radius` or `joint_cone`.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        rule: &'static str,
+    },
 }
 
 /// Why an inverse-kinematics call gave no solution. Arms and links count from 1.

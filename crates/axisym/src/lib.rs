@@ -1,5 +1,6 @@
 #![doc = include_str!("../../../README.md")]
 
+pub mod analysis;
 pub mod arm;
 mod error;
 pub mod fk;
@@ -17,8 +18,8 @@ pub use error::{FkError, IkError, LinkField, ModelError};
 pub use fk::FkSolution;
 pub use ik::{IkSolution, YawSeed};
 pub use model::{
-    Arm, Home, HomeConfiguration, Link, Manipulator, ManipulatorSpec, WorkingMode, HOME_TOLERANCE,
-    STRUCTURE_TOLERANCE,
+    Arm, Home, HomeConfiguration, Limits, Link, Manipulator, ManipulatorSpec, WorkingMode,
+    HOME_TOLERANCE, STRUCTURE_TOLERANCE,
 };
-pub use singularity::{Singularity, ARM_LINK_SINGULAR, YAW_MERGE_SINGULAR};
+pub use singularity::{Singularity, SingularityKind, ARM_LINK_SINGULAR, YAW_MERGE_SINGULAR};
 pub use structure::Structure;

@@ -87,6 +87,44 @@ pub struct Home {
     pub yaw: f64,
 }
 
+/// Optional physical limits of the workspace, the robot file's `[limits]`
+/// table. They do not change the kinematics (IK and FK ignore them); the
+/// workspace analysis ([`crate::analysis::workspace`]) counts a pose that
+/// violates one as not reachable. `None` is no limit.
+///
+/// ```
+/// let limits = axisym::Limits { column_radius: Some(0.2), joint_cone: None };
+/// assert!(!limits.is_unlimited());
+/// assert!(axisym::Limits::default().is_unlimited());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// Radius (m, ≥ 0) of the base column: a vertical cylinder of unbounded
+    /// height around the common axis. A link collides with it when the
+    /// segment `U_ij–P_ij` comes closer to the axis than this (paper §VI: the
+    /// smallest radius is limited by the links meeting the base column).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub column_radius: Option<f64>,
+    /// Half-angle (rad, in (0, π]) of the cone the spherical and universal
+    /// joints allow (paper §III-A: ±90°). Both joints of a link have a
+    /// vertical neutral axis (the one direction fixed in the upper arm,
+    /// which turns about z, and in the platform, which never tilts): at
+    /// `U_ij` it points down, at `P_ij` up. A link violates the limit when
+    /// the angle between its direction `P_ij − U_ij` and the downward
+    /// vertical exceeds this, i.e. when `−(P_z − U_z)/l < cos(joint_cone)`.
+    /// With π/2 no platform joint may be above its upper-arm joint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_cone: Option<f64>,
+}
+
+impl Limits {
+    /// Whether no limit is set.
+    pub fn is_unlimited(&self) -> bool {
+        self.column_radius.is_none() && self.joint_cone.is_none()
+    }
+}
+
 /// A manipulator as described by a robot file: plain data, not yet checked.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ManipulatorSpec {
@@ -100,6 +138,9 @@ pub struct ManipulatorSpec {
     /// Exactly three arms; `q1` is the first one's angle.
     #[serde(rename = "arm")]
     pub arms: Vec<Arm>,
+    /// Workspace limits (optional `[limits]` table; default: none).
+    #[serde(default, skip_serializing_if = "Limits::is_unlimited")]
+    pub limits: Limits,
 }
 
 /// The home configuration, solved to machine precision.
@@ -392,6 +433,28 @@ fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
     }
     if !spec.home.yaw.is_finite() {
         return Err(ModelError::NonFiniteHome { field: "yaw" });
+    }
+    check_limits(&spec.limits)
+}
+
+fn check_limits(limits: &Limits) -> Result<(), ModelError> {
+    if let Some(value) = limits.column_radius {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(ModelError::InvalidLimit {
+                field: "column_radius",
+                value,
+                rule: "a finite radius ≥ 0 m",
+            });
+        }
+    }
+    if let Some(value) = limits.joint_cone {
+        if !(value > 0.0 && value <= std::f64::consts::PI) {
+            return Err(ModelError::InvalidLimit {
+                field: "joint_cone",
+                value,
+                rule: "a half-angle in (0, π] rad",
+            });
+        }
     }
     Ok(())
 }

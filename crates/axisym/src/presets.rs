@@ -270,6 +270,7 @@ fn build(
         description: description.to_string(),
         home: Home { tcp, yaw },
         arms,
+        limits: Default::default(),
     }
 }
 

@@ -11,7 +11,7 @@
 //! ```
 
 use crate::error::{LinkField, ModelError};
-use crate::model::{Arm, Home, Link, Manipulator, ManipulatorSpec, WorkingMode};
+use crate::model::{Arm, Home, Limits, Link, Manipulator, ManipulatorSpec, WorkingMode};
 use serde::Deserialize;
 use std::ops::Range;
 use toml::Spanned;
@@ -44,6 +44,17 @@ struct FileDoc {
     home: Spanned<HomeDoc>,
     #[serde(default)]
     arm: Vec<Spanned<ArmDoc>>,
+    #[serde(default)]
+    limits: Option<Spanned<LimitsDoc>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LimitsDoc {
+    #[serde(default)]
+    column_radius: Option<Spanned<f64>>,
+    #[serde(default)]
+    joint_cone: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -140,6 +151,13 @@ fn to_spec(doc: &FileDoc) -> ManipulatorSpec {
                     .collect(),
             })
             .collect(),
+        limits: doc.limits.as_ref().map_or(Limits::default(), |l| {
+            let l = l.get_ref();
+            Limits {
+                column_radius: l.column_radius.as_ref().map(|v| *v.get_ref()),
+                joint_cone: l.joint_cone.as_ref().map(|v| *v.get_ref()),
+            }
+        }),
     }
 }
 
@@ -212,6 +230,18 @@ fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String) {
         }
         ModelError::NonFiniteHome { .. } => (home.tcp.span(), "home.tcp".into()),
         ModelError::HomeSingular { .. } => (doc.home.span(), "home".into()),
+        ModelError::InvalidLimit { field, .. } => {
+            let table = doc.limits.as_ref();
+            let value = table.and_then(|t| match *field {
+                "column_radius" => t.get_ref().column_radius.as_ref(),
+                _ => t.get_ref().joint_cone.as_ref(),
+            });
+            let span = value
+                .map(Spanned::span)
+                .or_else(|| table.map(Spanned::span))
+                .unwrap_or(0..0);
+            (span, format!("limits.{field}"))
+        }
         ModelError::ArmCount { .. }
         | ModelError::ConstraintCount { .. }
         | ModelError::TooFewParallelograms { .. } => match doc.arm.first() {
@@ -249,6 +279,15 @@ pub fn to_toml(spec: &ManipulatorSpec) -> String {
         v3(spec.home.tcp),
         f(spec.home.yaw)
     );
+    if !spec.limits.is_unlimited() {
+        let _ = writeln!(out, "\n[limits]");
+        if let Some(r) = spec.limits.column_radius {
+            let _ = writeln!(out, "column_radius = {}", f(r));
+        }
+        if let Some(c) = spec.limits.joint_cone {
+            let _ = writeln!(out, "joint_cone = {}", f(c));
+        }
+    }
     for arm in &spec.arms {
         let _ = writeln!(out, "\n[[arm]]\nmode = \"{}\"", arm.mode);
         for link in &arm.links {
@@ -366,6 +405,38 @@ mod tests {
         let text = preset_text().replacen("h = 0.0\n", "h = 0.0\nheight = 1.0\n", 1);
         let err = parse(&text).unwrap_err();
         assert!(err.message.contains("unknown field `height`"), "{err}");
+    }
+
+    #[test]
+    fn limits_round_trip_and_bad_limits_point_at_the_field() {
+        let mut spec = crate::presets::spec("tau-triangular").unwrap();
+        spec.limits = Limits {
+            column_radius: Some(0.25),
+            joint_cone: Some(1.5),
+        };
+        let text = to_toml(&spec);
+        assert!(text.contains("[limits]\ncolumn_radius = 0.25\njoint_cone = 1.5\n"));
+        assert_eq!(parse_spec(&text).unwrap(), spec);
+        assert_eq!(parse(&text).unwrap().spec().limits, spec.limits);
+
+        let bad = text.replace("joint_cone = 1.5", "joint_cone = -1.5");
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "limits.joint_cone");
+        let line = bad
+            .lines()
+            .position(|l| l.starts_with("joint_cone"))
+            .unwrap()
+            + 1;
+        assert_eq!(err.line, line);
+        assert!(err.message.contains("(0, π]"), "{err}");
+
+        let bad = text.replace("column_radius = 0.25", "column_radius = -0.1");
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "limits.column_radius");
+
+        let unknown = text.replace("joint_cone = 1.5", "cone = 1.5");
+        let err = parse(&unknown).unwrap_err();
+        assert!(err.message.contains("unknown field `cone`"), "{err}");
     }
 
     #[test]

@@ -195,6 +195,7 @@ pub fn random_manipulator(seed: u64, clustering: Clustering, scale: f64) -> Opti
         description: String::new(),
         home: Home { tcp, yaw: phi },
         arms,
+        limits: Default::default(),
     };
     let manipulator = Manipulator::new(spec).ok()?;
     Some(Generated {
