@@ -17,7 +17,8 @@
 //! a non-zero [`Status`] code, never a NaN with an `ok` status.
 
 use axisym::fk::PathFk;
-use axisym::ik::PathIk;
+use axisym::ik::polynomial::{self, ArmMode};
+use axisym::ik::{PathIk, YawSeed};
 use axisym::{IkError, Manipulator};
 use rayon::prelude::*;
 
@@ -65,10 +66,13 @@ pub enum Method {
     Auto,
     /// Semi-numerical (paper §V-B).
     SemiNumerical,
+    /// Every real root of the degree-8 yaw polynomial, the valid one nearest
+    /// the seed (`ik::polynomial::solve`).
+    Polynomial,
 }
 
 /// The method names, as the command line spells them.
-pub const METHOD_NAMES: [&str; 2] = ["auto", "semi-numerical"];
+pub const METHOD_NAMES: [&str; 3] = ["auto", "semi-numerical", "polynomial"];
 
 impl Method {
     /// Parses a method name; `None` for an unknown one.
@@ -76,29 +80,48 @@ impl Method {
         match name {
             "auto" => Some(Method::Auto),
             "semi-numerical" => Some(Method::SemiNumerical),
+            "polynomial" => Some(Method::Polynomial),
             _ => None,
         }
     }
 }
 
-/// A path IK solver for one method.
-struct IkPath<'m> {
-    path: PathIk<'m>,
+/// A path IK solver for one method: each pose is seeded with the previous
+/// pose's yaw, after a failure from the reference seed (as `ik::PathIk`).
+enum IkPath<'m> {
+    SemiNumerical(PathIk<'m>),
+    Polynomial(&'m Manipulator, Option<f64>),
 }
 
 impl<'m> IkPath<'m> {
     fn new(m: &'m Manipulator, method: Method) -> Self {
         match method {
-            Method::Auto | Method::SemiNumerical => IkPath {
-                path: PathIk::new(m),
-            },
+            Method::Auto | Method::SemiNumerical => IkPath::SemiNumerical(PathIk::new(m)),
+            Method::Polynomial => IkPath::Polynomial(m, None),
         }
     }
 
     #[inline]
     fn solve(&mut self, tcp: [f64; 3]) -> Result<axisym::IkSolution, IkError> {
-        self.path.solve(tcp)
+        match self {
+            IkPath::SemiNumerical(path) => path.solve(tcp),
+            IkPath::Polynomial(m, previous) => {
+                let seed = previous.map_or(YawSeed::Reference, YawSeed::Near);
+                let result = polynomial::solve(m, tcp, seed);
+                *previous = result.as_ref().ok().map(|s| s.phi);
+                result
+            }
+        }
     }
+}
+
+/// Solves one pose from the reference seed (a single-pose call).
+pub fn ik_one(
+    m: &Manipulator,
+    method: Method,
+    tcp: [f64; 3],
+) -> Result<axisym::IkSolution, IkError> {
+    IkPath::new(m, method).solve(tcp)
 }
 
 /// Results of a batch: `values` has `width` numbers per row.
@@ -210,4 +233,78 @@ pub fn max_closure_error(m: &Manipulator, q: &[f64], xyz: &[f64], phi: &[f64]) -
             }
         });
     out
+}
+
+/// Every solution of every pose (`ik::polynomial::solve_all`), flattened:
+/// solution `k` belongs to pose `pose[k]`; poses in order, each pose's
+/// solutions in the library's order (home's branch first).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AllRows {
+    /// The pose (row of the input) of each solution.
+    pub pose: Vec<i64>,
+    /// q1, q2, q3 per solution, row-major.
+    pub q: Vec<f64>,
+    /// Yaw per solution.
+    pub phi: Vec<f64>,
+    /// The arms' modes per solution, as letters ("RLL"; M for mixed).
+    pub modes: Vec<String>,
+    /// Whether each solution is on home's branch.
+    pub home_branch: Vec<bool>,
+    /// Per pose: the status (`invalid` for a non-finite TCP, `unreachable`
+    /// when it has no solution in any mode).
+    pub status: Vec<u8>,
+    /// Per pose: how many solutions.
+    pub count: Vec<i64>,
+}
+
+/// All solutions of every pose of `xyz` (3 numbers per row), in parallel
+/// (no seed: the result does not depend on chunks or threads).
+pub fn ik_all(m: &Manipulator, xyz: &[f64]) -> AllRows {
+    let parts: Vec<AllRows> = xyz
+        .par_chunks(3 * CHUNK)
+        .enumerate()
+        .map(|(c, inp)| {
+            let mut out = AllRows::default();
+            for (i, tcp) in inp.chunks_exact(3).enumerate() {
+                let row = (c * CHUNK + i) as i64;
+                match polynomial::solve_all(m, [tcp[0], tcp[1], tcp[2]]) {
+                    Ok(all) => {
+                        for s in &all {
+                            out.pose.push(row);
+                            out.q.extend_from_slice(&s.q);
+                            out.phi.push(s.phi);
+                            out.modes.push(s.modes.iter().map(|&m| letter(m)).collect());
+                            out.home_branch.push(s.home_branch);
+                        }
+                        out.count.push(all.len() as i64);
+                        out.status.push(if all.is_empty() {
+                            Status::Unreachable as u8
+                        } else {
+                            Status::Ok as u8
+                        });
+                    }
+                    Err(e) => {
+                        out.count.push(0);
+                        out.status.push(Status::from_keyword(e.status()) as u8);
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    let mut all = AllRows::default();
+    for p in parts {
+        all.pose.extend(p.pose);
+        all.q.extend(p.q);
+        all.phi.extend(p.phi);
+        all.modes.extend(p.modes);
+        all.home_branch.extend(p.home_branch);
+        all.status.extend(p.status);
+        all.count.extend(p.count);
+    }
+    all
+}
+
+fn letter(mode: ArmMode) -> char {
+    mode.letter()
 }

@@ -13,13 +13,13 @@
 pub mod batch;
 
 use axisym::fk::{self, FkSeed};
-use axisym::ik::{semi_numerical, YawSeed};
 use axisym::{presets, robot_file, Manipulator};
 use batch::{Method, Status, METHOD_NAMES, STATUS_NAMES};
 use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
+use pyo3::types::PyList;
 use pyo3::types::{PyDict, PyTuple};
 use std::io::ErrorKind;
 use std::path::{Path, PathBuf};
@@ -44,6 +44,7 @@ static LINK: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static ARM: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static HOME: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static ROBOT_FILE_ERROR: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static IK_ALL: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static FROM_TOML: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
@@ -314,8 +315,11 @@ impl PyManipulator {
     ///     pose; an (N, 3) input is a batch (N may be 0 or 1).
     /// method : str, default 'auto'
     ///     'auto' (the fastest exact method that applies; currently
-    ///     semi-numerical) or 'semi-numerical' (paper §V-B). Unknown names
-    ///     raise ``ValueError``.
+    ///     semi-numerical), 'semi-numerical' (paper §V-B: Newton on the
+    ///     coupled arm's yaw equation from the seed, a root-isolating
+    ///     fallback) or 'polynomial' (every real root of the degree-8 yaw
+    ///     polynomial, the valid one nearest the seed; no Newton). Unknown
+    ///     names raise ``ValueError``.
     /// path : bool, default False, keyword only
     ///     How a batch is seeded. False: the rows are cut into chunks of 1024
     ///     in order, each chunk is solved as a path (each row starts from the
@@ -363,11 +367,7 @@ impl PyManipulator {
         let method = parse_method(method)?;
         match triples(py, xyz, "xyz")? {
             Triples::One(tcp) => {
-                let result = match method {
-                    Method::Auto | Method::SemiNumerical => {
-                        semi_numerical::solve(&self.inner, tcp, YawSeed::Reference)
-                    }
-                };
+                let result = batch::ik_one(&self.inner, method, tcp);
                 let cls = py_type(py, &IK_POSE, "IkPose")?.bind(py);
                 match result {
                     Ok(sol) => cls.call1((triple(py, sol.q)?, sol.phi, "ok", "")),
@@ -385,6 +385,52 @@ impl PyManipulator {
                     .call1((q, phi, status))
             }
         }
+    }
+
+    /// Every solution of the inverse kinematics, in every working mode and
+    /// assembly (the polynomial method, no initial guess): up to 32 per pose.
+    ///
+    /// Parameters
+    /// ----------
+    /// xyz : array_like, shape (N, 3) or (3,)
+    ///     TCP positions (m); a 1-D input of three numbers is one pose.
+    ///
+    /// Returns
+    /// -------
+    /// axisym.IkAllResult
+    ///     Flat arrays over all M solutions: ``pose`` (M,) int64, the input
+    ///     row each belongs to (non-decreasing); ``q`` (M, 3); ``phi`` (M,);
+    ///     ``modes`` (M,) str, the arms' working modes as letters in arm order
+    ///     ('R', 'L', 'M' for a coupled arm whose two links are in different
+    ///     modes); ``home_branch`` (M,) bool, the solutions on home's branch
+    ///     (the one ``ik`` returns is among them). Per pose: ``count`` (N,)
+    ///     and ``status`` (N,) codes: 'ok', 'unreachable' when the pose has no
+    ///     solution in any mode, 'invalid' for a NaN or infinite TCP.
+    ///     ``r.solutions(i)`` gives pose i's solutions as named tuples. For a
+    ///     single pose N is 1. Runs in parallel with the GIL released; no
+    ///     seed, so the result depends on nothing but the poses.
+    ///
+    /// >>> m = axisym.Manipulator.preset("tau-triangular")
+    /// >>> r = m.ik_all((1.2, 0.0, 0.0))
+    /// >>> bool(r.home_branch.any()), r.status_names().tolist()
+    /// (True, ['ok'])
+    fn ik_all<'py>(&self, py: Python<'py>, xyz: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let xyz = match triples(py, xyz, "xyz")? {
+            Triples::One(tcp) => tcp.to_vec(),
+            Triples::Many(xyz) => xyz,
+        };
+        let all = py.detach(|| batch::ik_all(&self.inner, &xyz));
+        let m = all.phi.len();
+        let q = all.q.into_pyarray(py).reshape([m, 3])?;
+        py_type(py, &IK_ALL, "IkAllResult")?.bind(py).call1((
+            all.pose.into_pyarray(py),
+            q,
+            all.phi.into_pyarray(py),
+            PyList::new(py, all.modes)?,
+            all.home_branch.into_pyarray(py),
+            all.status.into_pyarray(py),
+            all.count.into_pyarray(py),
+        ))
     }
 
     /// Forward kinematics: arm angles q1, q2, q3 to the TCP position and the

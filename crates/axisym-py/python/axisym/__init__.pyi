@@ -9,6 +9,8 @@ from ._types import Arm as Arm
 from ._types import FkPose as FkPose
 from ._types import FkResult as FkResult
 from ._types import Home as Home
+from ._types import IkAllResult as IkAllResult
+from ._types import IkAllSolution as IkAllSolution
 from ._types import IkPose as IkPose
 from ._types import IkResult as IkResult
 from ._types import Link as Link
@@ -23,6 +25,8 @@ __all__ = [
     "FkPose",
     "FkResult",
     "Home",
+    "IkAllResult",
+    "IkAllSolution",
     "IkPose",
     "IkResult",
     "Link",

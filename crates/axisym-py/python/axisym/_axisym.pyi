@@ -8,17 +8,17 @@ from typing import List, Literal, Sequence, Tuple, Union, overload
 import numpy as np
 import numpy.typing as npt
 
-from ._types import Arm, FkPose, FkResult, Home, IkPose, IkResult
+from ._types import Arm, FkPose, FkResult, Home, IkAllResult, IkPose, IkResult
 
 #: Status names indexed by code.
 STATUS: Tuple[str, ...]
-#: The IK method names: ('auto', 'semi-numerical').
+#: The IK method names: ('auto', 'semi-numerical', 'polynomial').
 METHODS: Tuple[str, ...]
 #: Rows per chunk of a parallel batch.
 CHUNK: int
 
 Triple = Union[Tuple[float, float, float], Sequence[float]]
-Method = Literal["auto", "semi-numerical"]
+Method = Literal["auto", "semi-numerical", "polynomial"]
 
 class Manipulator:
     """A validated, immutable 3-DOF axis-symmetric parallel manipulator."""
@@ -58,6 +58,8 @@ class Manipulator:
     @overload
     def ik(self, xyz: npt.ArrayLike, method: Method = "auto", *, path: bool = False) -> Union[IkResult, IkPose]:
         """An (N, 3) batch: an IkResult (a 1-D input of 3 numbers is one pose)."""
+    def ik_all(self, xyz: npt.ArrayLike) -> IkAllResult:
+        """Every solution of every pose (the polynomial method)."""
     @overload
     def fk(self, q: Tuple[float, float, float], *, path: bool = False) -> FkPose:
         """One configuration: an FkPose."""

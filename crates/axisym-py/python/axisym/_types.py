@@ -221,6 +221,79 @@ class FkResult(_Batch):
         return super().values()
 
 
+class IkAllSolution(NamedTuple):
+    """One solution of ``Manipulator.ik_all``."""
+
+    #: Arm angles q1, q2, q3 (rad).
+    q: Triple
+    #: Platform yaw (rad).
+    phi: float
+    #: The arms' working modes as letters, e.g. 'RLL' ('M': mixed).
+    modes: str
+    #: Whether the solution is on home's branch.
+    home_branch: bool
+
+
+class IkAllResult:
+    """Every solution of N poses (``Manipulator.ik_all``), as flat arrays over M solutions.
+
+    Attributes
+    ----------
+    pose : (M,) int64 array
+        The input row each solution belongs to (non-decreasing).
+    q : (M, 3) float64 array
+        Arm angles (rad, wrapped to (-pi, pi]).
+    phi : (M,) float64 array
+        Platform yaw (rad).
+    modes : (M,) str array
+        The arms' working modes as letters in arm order: 'R', 'L', or 'M' for
+        a coupled arm whose two links are in different modes.
+    home_branch : (M,) bool array
+        Whether a solution is on home's branch.
+    count : (N,) int64 array
+        Solutions per pose.
+    status : (N,) uint8 array
+        Per pose: 0 'ok', 1 'unreachable' (no solution in any mode),
+        4 'invalid' (a NaN or infinite TCP).
+    ok : (N,) bool array
+        ``status == 0``.
+    """
+
+    def __init__(self, pose, q, phi, modes, home_branch, status, count) -> None:
+        self.pose: np.ndarray = pose
+        self.q: np.ndarray = q
+        self.phi: np.ndarray = phi
+        self.modes: np.ndarray = np.asarray(modes, dtype="<U3").reshape(len(phi))
+        self.home_branch: np.ndarray = home_branch
+        self.status: np.ndarray = status
+        self.count: np.ndarray = count
+        self.ok: np.ndarray = status == 0
+
+    def __len__(self) -> int:
+        return int(self.status.shape[0])
+
+    def __reduce__(self):
+        return (
+            type(self),
+            (self.pose, self.q, self.phi, self.modes.tolist(), self.home_branch, self.status, self.count),
+        )
+
+    def status_names(self) -> np.ndarray:
+        """The status of every pose as a name, an (N,) str array."""
+        return np.asarray(STATUS)[self.status]
+
+    def solutions(self, i: int) -> Tuple[IkAllSolution, ...]:
+        """The solutions of pose ``i`` (home's branch first)."""
+        lo, hi = np.searchsorted(self.pose, [i, i + 1])
+        return tuple(
+            IkAllSolution(tuple(map(float, self.q[k])), float(self.phi[k]), str(self.modes[k]), bool(self.home_branch[k]))
+            for k in range(lo, hi)
+        )
+
+    def __repr__(self) -> str:
+        return f"<axisym.IkAllResult: {len(self)} poses, {len(self.phi)} solutions>"
+
+
 def _manipulator_from_toml(text: str):
     """Unpickles a Manipulator from its robot file's text."""
     from ._axisym import Manipulator

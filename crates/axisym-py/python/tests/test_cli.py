@@ -47,7 +47,10 @@ def parse(field):
 def test_ik_equals_the_command_line_bit_for_bit(cli, name):
     m = axisym.Manipulator.preset(name)
     xyz = poses()
-    rows = run_cli(cli, ["ik", "--robot", name], to_csv(["x", "y", "z"], xyz))
+    # The method is pinned on both sides: what "auto" picks may grow with the library.
+    rows = run_cli(
+        cli, ["ik", "--robot", name, "--method", "semi-numerical"], to_csv(["x", "y", "z"], xyz)
+    )
     assert len(rows) == len(xyz)
     cli_q = np.array([[parse(r[k]) for k in ("q1", "q2", "q3")] for r in rows])
     cli_phi = np.array([parse(r["phi"]) for r in rows])
@@ -55,7 +58,7 @@ def test_ik_equals_the_command_line_bit_for_bit(cli, name):
     cli_xyz = np.array([[parse(r[k]) for k in ("x", "y", "z")] for r in rows])
     assert np.array_equal(cli_xyz, xyz, equal_nan=True)  # the echo round-trips too
 
-    r = m.ik(xyz, path=True)
+    r = m.ik(xyz, "semi-numerical", path=True)
     assert r.status_names().tolist() == cli_status
     # bit for bit: == on floats, NaN exactly where the CLI left the fields empty
     assert np.array_equal(r.q, cli_q, equal_nan=True)
@@ -64,14 +67,14 @@ def test_ik_equals_the_command_line_bit_for_bit(cli, name):
     assert "unreachable" in cli_status and "invalid" in cli_status
 
     # fewer than 1024 rows: the parallel default is the same single path
-    chunked = m.ik(xyz)
+    chunked = m.ik(xyz, "semi-numerical")
     assert np.array_equal(chunked.q, cli_q, equal_nan=True)
 
 
 @pytest.mark.parametrize("name", ["tau-triangular", "symmetric-quadrilateral", "triangular-411-a"])
 def test_fk_equals_the_command_line_bit_for_bit(cli, name):
     m = axisym.Manipulator.preset(name)
-    ik = m.ik(poses(), path=True)
+    ik = m.ik(poses(), "semi-numerical", path=True)
     q = np.vstack([ik.q[ik.ok], [[np.nan, 0.0, 0.0], [3.0, -3.0, 3.0]]])
     rows = run_cli(cli, ["fk", "--robot", name], to_csv(["q1", "q2", "q3"], q))
     assert len(rows) == len(q)

@@ -195,3 +195,34 @@ def test_concurrent_batches_from_two_threads():
     for r in results:
         assert np.array_equal(r.q, expected.q, equal_nan=True)
         assert np.array_equal(r.status, expected.status)
+
+
+def test_ik_all_contains_the_ik_solution_and_every_solution_closes(preset):
+    xyz = np.vstack([random_poses(21 + len(preset.name), 200), [[np.nan, 0.0, 0.0], [50.0, 0.0, 0.0]]])
+    allr = preset.ik_all(xyz)
+    assert len(allr) == len(xyz) and allr.count.sum() == len(allr.phi)
+    assert np.all(np.diff(allr.pose) >= 0)
+    assert allr.status_names()[-2:].tolist() == ["invalid", "unreachable"]
+    assert allr.count[-2:].tolist() == [0, 0]
+    closure = preset.max_closure_error(allr.q, xyz[allr.pose], allr.phi)
+    assert closure.max() < 1e-10
+    assert set("".join(allr.modes.tolist())) <= set("RLM")
+    ik = preset.ik(xyz)
+    for i in np.nonzero(ik.ok)[0]:
+        sols = [s for s in allr.solutions(i) if s.home_branch]
+        assert sols, i
+        d = min(config_diff(np.array(s.q), s.phi, ik.q[i], ik.phi[i]) for s in sols)
+        assert d < 1e-9, (i, d)
+    # a single pose is a batch of one, and the batch is the poses one by one
+    one = preset.ik_all(tuple(xyz[5]))
+    assert len(one) == 1 and one.solutions(0) == allr.solutions(5)
+
+
+def test_polynomial_method_agrees_with_semi_numerical(preset):
+    xyz = random_poses(99, 300)
+    semi = preset.ik(xyz, method="semi-numerical")
+    poly = preset.ik(xyz, method="polynomial")
+    both = semi.ok & poly.ok
+    assert both.sum() >= 0.9 * semi.ok.sum()
+    assert config_diff(semi.q[both], semi.phi[both], poly.q[both], poly.phi[both]).max() < 1e-9
+    assert preset.ik(tuple(xyz[0]), method="polynomial").status == poly.status_names()[0]
