@@ -226,7 +226,7 @@ pub enum IkError {
         /// The method's name.
         method: &'static str,
         /// Why not.
-        why: &'static str,
+        why: crate::WhyNot,
     },
 }
 

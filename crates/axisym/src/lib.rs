@@ -1,6 +1,7 @@
 #![doc = include_str!("../../../README.md")]
 
 pub mod analysis;
+mod applicability;
 pub mod arm;
 mod error;
 pub mod fk;
@@ -14,6 +15,7 @@ mod singularity;
 mod structure;
 mod yaw_roots;
 
+pub use applicability::{Applicability, ParallelMismatch, WhyNot, EXACT_GEOMETRY};
 pub use error::{FkError, IkError, LinkField, ModelError};
 pub use fk::FkSolution;
 pub use ik::{IkSolution, YawSeed};

@@ -183,6 +183,8 @@ pub struct Manipulator {
     /// half-plane y = 0 (the workspace is the same in every half-plane): the
     /// forward kinematics seeds from the nearest one, rotated about the axis.
     pub(crate) anchors: Vec<Anchor>,
+    /// Which IK methods apply (found from the geometry at build time).
+    applicability: crate::applicability::Applicability,
 }
 
 /// An assembled configuration used as a seed.
@@ -225,6 +227,7 @@ impl Manipulator {
         structure::check_parallelogram_planes(&structure, &spec.arms, &home)?;
         let branch = crate::ik::branch_sign(&constraints, home.tcp, home.phi, home.q)?;
         let yaw_offset = home.phi - home.tcp[1].atan2(home.tcp[0]);
+        let applicability = crate::applicability::Applicability::new(&constraints, &home, scale);
         let mut m = Manipulator {
             spec,
             structure,
@@ -235,6 +238,7 @@ impl Manipulator {
             branch,
             assembly: true,
             anchors: Vec::new(),
+            applicability,
         };
         let (_, jac) = crate::fk::residuals(&m, home.q, home.tcp, home.phi);
         let det = jac.determinant();
@@ -280,6 +284,18 @@ impl Manipulator {
     /// distance (m).
     pub fn scale(&self) -> f64 {
         self.scale
+    }
+
+    /// Which IK methods apply to this manipulator, and why the others do not
+    /// (see [`crate::Applicability`]).
+    ///
+    /// ```
+    /// use axisym::ik::Method;
+    /// let m = axisym::presets::get("symmetric-quadrilateral").unwrap();
+    /// assert!(m.applicability().applies(Method::TcpAtJoint).is_ok());
+    /// ```
+    pub fn applicability(&self) -> &crate::applicability::Applicability {
+        &self.applicability
     }
 
     /// The paper's seed for the yaw at a TCP, `atan2(y, x) + φ_m` (eq. 13),

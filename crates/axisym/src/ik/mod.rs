@@ -5,8 +5,15 @@
 //! methods differ in how they find φ; each lives in its own module.
 //! [`semi_numerical`] always applies (paper §V-B).
 
+mod method;
+pub mod numerical;
+pub mod parallel;
 pub mod polynomial;
 pub mod semi_numerical;
+pub mod tcp_at_joint;
+pub mod triangular;
+
+pub use method::{solve_with, Method, UnknownMethod};
 
 use crate::arm::{self, ArmRoots};
 use crate::error::{IkError, ModelError};

@@ -235,3 +235,109 @@ pub fn connected(m: &Manipulator, tcp: [f64; 3]) -> bool {
         path.solve(p).is_ok()
     })
 }
+
+/// The special geometries of the paper's analytical IK methods (§V-C, §V-D).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Special {
+    /// The TCP has the horizontal position of a coupled-arm platform joint.
+    TcpAtJoint,
+    /// The coupled arm's two independent links are parallel.
+    Parallel,
+    /// The coupled arm's two upper-arm joints share their horizontal position.
+    Triangular,
+}
+
+pub const SPECIALS: [Special; 3] = [Special::TcpAtJoint, Special::Parallel, Special::Triangular];
+
+/// A random manipulator of a clustering with a special geometry: one drawn
+/// by [`random_manipulator`], whose coupled arm is then reshaped at its home
+/// configuration (the links' lengths recomputed so that home still closes):
+///
+/// * `TcpAtJoint`: the first independent link's platform joint (its whole
+///   class, parallelogram partner included) moved to `Mp_xy = 0`;
+/// * `Parallel`: the second link's class made parallel to the first: same
+///   drop `Mp_z − h`, platform joint offset equal to the upper-arm joints'
+///   offset turned into the platform frame at home;
+/// * `Triangular`: the second link's class given the first's `a` and `θ`.
+///
+/// `None` if the draw is degenerate or the reshaped manipulator is rejected
+/// (e.g. a link no longer in its arm's mode at home).
+pub fn random_special(
+    seed: u64,
+    clustering: Clustering,
+    special: Special,
+    scale: f64,
+) -> Option<Generated> {
+    let g = random_manipulator(seed, clustering, scale)?;
+    let m = &g.manipulator;
+    let arm = m.structure().coupled_arm();
+    let [j, k] = m.structure().coupled_links();
+    let class_of = |link: usize| -> Vec<usize> {
+        m.structure()
+            .parallelograms()
+            .into_iter()
+            .find(|(a, links)| *a == arm && links.contains(&link))
+            .map_or(vec![link], |(_, links)| links)
+    };
+    let mut spec = m.spec().clone();
+    spec.name = format!("{}-{special:?}", spec.name);
+    let links = &mut spec.arms[arm].links;
+    let first = links[j];
+    let q = g.q[arm];
+    let (sp, cp) = g.phi.sin_cos();
+    match special {
+        Special::TcpAtJoint => {
+            for n in class_of(j) {
+                links[n].p[0] = 0.0;
+                links[n].p[1] = 0.0;
+            }
+        }
+        Special::Parallel => {
+            // R(φ)·(Mp_k − Mp_j) = R(q)·(u_k − u_j) at home
+            let upper = |l: &Link| [l.a * l.theta.cos(), l.a * l.theta.sin()];
+            let uj = upper(&first);
+            let drop = first.p[2] - first.h;
+            let (sd, cd) = (q - g.phi).sin_cos();
+            for n in class_of(k) {
+                let uk = upper(&links[n]);
+                let du = [uk[0] - uj[0], uk[1] - uj[1]];
+                links[n].p[0] = first.p[0] + cd * du[0] - sd * du[1];
+                links[n].p[1] = first.p[1] + sd * du[0] + cd * du[1];
+                links[n].p[2] = links[n].h + drop;
+            }
+        }
+        Special::Triangular => {
+            for n in class_of(k) {
+                links[n].a = first.a;
+                links[n].theta = first.theta;
+            }
+        }
+    }
+    // every link of the coupled arm closes at home again
+    for link in links.iter_mut() {
+        let [mx, my, mz] = link.p;
+        let p = [
+            g.tcp[0] + cp * mx - sp * my,
+            g.tcp[1] + sp * mx + cp * my,
+            g.tcp[2] + mz,
+        ];
+        let psi = q + link.theta;
+        let u = [link.a * psi.cos(), link.a * psi.sin(), link.h];
+        link.l = ((p[0] - u[0]).powi(2) + (p[1] - u[1]).powi(2) + (p[2] - u[2]).powi(2)).sqrt();
+        // well away from an arm–link singularity at home, as random_manipulator
+        let cross = (psi.cos() * p[1] - psi.sin() * p[0]) / p[0].hypot(p[1]);
+        if cross.abs() < 0.2 {
+            return None;
+        }
+    }
+    if special == Special::Parallel {
+        let (a, b) = (&links[j], &links[k]);
+        let du = (a.a * a.theta.cos() - b.a * b.theta.cos())
+            .hypot(a.a * a.theta.sin() - b.a * b.theta.sin());
+        if du < 0.1 * scale {
+            return None;
+        }
+    }
+    let manipulator = Manipulator::new(spec).ok()?;
+    Some(Generated { manipulator, ..g })
+}

@@ -1,0 +1,146 @@
+//! The TCP at a platform joint of the coupled arm (paper §V-C, eq. 16–17).
+//!
+//! When the TCP (the origin of M) has the horizontal position of the
+//! platform joint `P_ij` of one of the coupled arm's links (`Mp_ij,xy = 0`),
+//! that joint is at `(x, y, z + Mp_ij,z)` whatever the yaw, so the arm's
+//! angle `q_i` follows at once from the arm sub-problem (eq. 9/11) in the
+//! arm's working mode. The length equation of the arm's other link `L_ik`
+//! is then eq. (16),
+//!
+//! ```text
+//! d_a(q_i) + d_b(q_i)·sin φ + d_c(q_i)·cos φ = 0
+//! ```
+//!
+//! with the coefficients of eq. (17) (for θ ≠ 0 rotated into the arm's
+//! frame). It is of the type of eq. (7) and has the two closed-form roots
+//! `φ = atan2(d_b, d_c) ± acos(−d_a / hypot(d_b, d_c))` (evaluated as
+//! cosines and sines, without `atan2`/`acos`). The one on home's
+//! branch (the arm's working mode for both links and the sign of
+//! `df/dφ`, see [`crate::ik`]) is the solution; the two other arms follow
+//! from their sub-problems.
+//!
+//! Applies when [`crate::Applicability`] finds such a joint (the Quadrilateral
+//! Symmetric SCARA preset, paper Fig. 5b). Cost: one arm sub-problem, two
+//! square roots, no iteration.
+
+use super::method::{select, trig_roots, Candidate};
+use super::{check_tcp, IkSolution, YawSeed};
+use crate::arm::{self, ArmRoots};
+use crate::error::IkError;
+use crate::model::{Manipulator, WorkingMode};
+use crate::singularity::Singularity;
+
+/// Solves one pose. The seed only chooses between two valid roots.
+///
+/// ```
+/// use axisym::ik::{tcp_at_joint, semi_numerical, YawSeed};
+/// let m = axisym::presets::get("symmetric-quadrilateral").unwrap();
+/// let tcp = [1.5, 0.4, -0.1];
+/// let exact = tcp_at_joint::solve(&m, tcp, YawSeed::Reference).unwrap();
+/// let semi = semi_numerical::solve(&m, tcp, YawSeed::Reference).unwrap();
+/// assert!((exact.phi - semi.phi).abs() < 1e-13);
+/// assert!(m.max_closure_error(exact.q, tcp, exact.phi) < 1e-12);
+/// ```
+///
+/// # Errors
+///
+/// [`IkError::NotApplicable`] when no coupled-arm platform joint is at the
+/// TCP's horizontal position; [`IkError::OutOfReach`], [`IkError::NoYaw`],
+/// [`IkError::OtherAssembly`] or [`IkError::Singular`] as the semi-numerical
+/// method; [`IkError::NonFinite`] for a non-finite TCP.
+pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution, IkError> {
+    let at = m
+        .applicability()
+        .tcp_at_joint
+        .map_err(|why| IkError::NotApplicable {
+            method: "tcp-at-joint",
+            why,
+        })?;
+    check_tcp(tcp)?;
+    let (cj, ck) = (&m.constraints[at.joint], &m.constraints[1 - at.joint]);
+    let link = &m.arms()[cj.arm].links[cj.link];
+    // P_ij = (x, y, z + Mp_ij,z): independent of φ.
+    let p = [tcp[0], tcp[1], tcp[2] + cj.m[2]];
+    let q = match arm::geometric(link, p) {
+        ArmRoots::Two { right, left } => match cj.mode {
+            WorkingMode::Right => right,
+            WorkingMode::Left => left,
+        },
+        ArmRoots::None { shortfall } => {
+            return Err(IkError::OutOfReach {
+                arm: cj.arm + 1,
+                link: cj.link + 1,
+                shortfall,
+            })
+        }
+        ArmRoots::Any => {
+            return Err(IkError::Singular(Singularity::ArmLinkCollinear {
+                arm: cj.arm + 1,
+                link: cj.link + 1,
+                sin_qd: 0.0,
+            }))
+        }
+    };
+    // Eq. (16)/(17): the other link's g = A + B sin q + C cos q with
+    // X = X0 + X1 cos φ + X2 sin φ, collected in φ.
+    let e = ck.equation(tcp);
+    let (sq, cq) = q.sin_cos();
+    let d_a = e.a[0] + e.b[0] * sq + e.c[0] * cq;
+    let d_c = e.a[1] + e.b[1] * sq + e.c[1] * cq;
+    let d_b = e.a[2] + e.b[2] * sq + e.c[2] * cq;
+    let Some(roots) = trig_roots(d_a, d_b, d_c) else {
+        // g = |P − U|² − l² ranges over [d_a − ρ, d_a + ρ] as φ turns.
+        let rho = d_b.hypot(d_c);
+        let l = ck.l;
+        let shortfall = if d_a > 0.0 {
+            (l * l + d_a - rho).max(0.0).sqrt() - l
+        } else {
+            l - (l * l + d_a + rho).max(0.0).sqrt()
+        };
+        return Err(IkError::OutOfReach {
+            arm: ck.arm + 1,
+            link: ck.link + 1,
+            shortfall: shortfall.max(f64::MIN_POSITIVE),
+        });
+    };
+    let candidates = roots.map(|(cos_phi, sin_phi)| Candidate {
+        cos_phi,
+        sin_phi,
+        cos_q: cq,
+        sin_q: sq,
+    });
+    select(m, tcp, &candidates, seed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ik::semi_numerical;
+
+    #[test]
+    fn agrees_with_semi_numerical_on_the_preset() {
+        let m = crate::presets::get("symmetric-quadrilateral").unwrap();
+        for i in 0..=30 {
+            let tcp = [0.6 + 0.05 * i as f64, 0.1, 0.05];
+            let a = solve(&m, tcp, YawSeed::Reference).unwrap();
+            let b = semi_numerical::solve(&m, tcp, YawSeed::Reference).unwrap();
+            assert!(arm::wrap(a.phi - b.phi).abs() < 1e-12, "{tcp:?}");
+            for n in 0..3 {
+                assert!(arm::wrap(a.q[n] - b.q[n]).abs() < 1e-12, "{tcp:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn does_not_apply_elsewhere() {
+        let m = crate::presets::get("tau-triangular").unwrap();
+        let err = solve(&m, [1.0, 0.0, 0.0], YawSeed::Reference).unwrap_err();
+        assert!(matches!(
+            err,
+            IkError::NotApplicable {
+                method: "tcp-at-joint",
+                ..
+            }
+        ));
+    }
+}
