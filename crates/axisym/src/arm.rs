@@ -79,13 +79,17 @@ pub fn wrap(angle: f64) -> f64 {
 /// How far (m) a joint at horizontal distance `r` and vertical offset `dz`
 /// from the upper-arm joint circle is out of reach of a link, or 0.
 fn shortfall(link: &Link, r: f64, dz: f64) -> f64 {
-    let vertical = dz.abs() - link.l;
+    shortfall_of(link.a, link.l, r, dz)
+}
+
+pub(crate) fn shortfall_of(a: f64, l: f64, r: f64, dz: f64) -> f64 {
+    let vertical = dz.abs() - l;
     if vertical > 0.0 {
         return vertical;
     }
-    let l_proj = (link.l * link.l - dz * dz).max(0.0).sqrt();
-    let far = l_proj - (r + link.a);
-    let near = (r - link.a).abs() - l_proj;
+    let l_proj = (l * l - dz * dz).max(0.0).sqrt();
+    let far = l_proj - (r + a);
+    let near = (r - a).abs() - l_proj;
     far.max(near).max(0.0)
 }
 

@@ -23,6 +23,7 @@ use crate::arm::wrap;
 use crate::error::FkError;
 use crate::ik::{judge, Coupled, Verdict};
 use crate::model::Manipulator;
+use crate::seed_table::Anchor;
 use nalgebra::{Matrix4, Vector4};
 
 /// Below this |det| of the scaled forward Jacobian (rows: unit link
@@ -82,24 +83,19 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
             return Err(FkError::NonFinite { arm: i + 1 });
         }
     }
-    // Starting configurations: the seed (when given), then the three
-    // assembled anchors nearest in joint space up to a rotation about the
-    // axis, under which the manipulator is symmetric.
-    let mut starts = [(
-        f64::INFINITY,
-        [0.0; 3],
-        FkSolution {
-            tcp: [0.0; 3],
-            phi: 0.0,
-        },
-    ); 4];
+    let mut worst = f64::INFINITY;
+    // The seed first, when given.
     if let FkSeed::Near { q: q0, pose } = seed {
         if pose.tcp.iter().chain(&q0).all(|v| v.is_finite()) && pose.phi.is_finite() {
-            starts[0] = (0.0, q0, pose);
+            if let Some(result) = follow(m, q, q0, pose, &mut worst) {
+                return result;
+            }
         }
     }
-    let mut nearest = [(f64::INFINITY, 0usize, 0.0f64); 3];
-    for (i, anchor) in m.anchors.iter().enumerate() {
+    // Then the three tabulated configurations nearest in joint space, up to
+    // a rotation about the axis, under which the manipulator is symmetric.
+    let mut nearest: [(f64, Option<Anchor>, f64); 3] = [(f64::INFINITY, None, 0.0); 3];
+    for anchor in m.table.anchors() {
         let d = [
             wrap(q[0] - anchor.q[0]),
             wrap(q[1] - anchor.q[1]),
@@ -112,68 +108,66 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
             .map(|di| wrap(di - alpha).abs())
             .fold(0.0, f64::max);
         if distance < nearest[2].0 {
-            nearest[2] = (distance, i, alpha);
+            nearest[2] = (distance, Some(*anchor), alpha);
             nearest.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
     }
-    for (slot, &(distance, index, alpha)) in starts[1..].iter_mut().zip(&nearest) {
-        if distance.is_finite() {
-            let anchor = m.anchors[index];
-            let (sa, ca) = alpha.sin_cos();
-            *slot = (
-                distance,
-                [
-                    anchor.q[0] + alpha,
-                    anchor.q[1] + alpha,
-                    anchor.q[2] + alpha,
-                ],
-                FkSolution {
-                    tcp: [
-                        ca * anchor.tcp[0] - sa * anchor.tcp[1],
-                        sa * anchor.tcp[0] + ca * anchor.tcp[1],
-                        anchor.tcp[2],
-                    ],
-                    phi: anchor.phi + alpha,
-                },
-            );
-        }
-    }
-    let mut worst = f64::INFINITY;
-    for &(distance, q0, start) in &starts {
-        if !distance.is_finite() {
-            continue;
-        }
-        // Continuation along the straight joint-space line from the start,
-        // in steps of at most MAX_JOINT_STEP, so that Newton follows the
-        // start's assembly sheet.
-        let dq = [wrap(q[0] - q0[0]), wrap(q[1] - q0[1]), wrap(q[2] - q0[2])];
-        let largest = dq.iter().fold(0.0_f64, |acc, d| acc.max(d.abs()));
-        let steps = ((largest / MAX_JOINT_STEP).ceil() as usize).max(1);
-        let mut current = start;
-        let mut reached = true;
-        for n in 1..=steps {
-            let t = n as f64 / steps as f64;
-            let qt = [q0[0] + t * dq[0], q0[1] + t * dq[1], q0[2] + t * dq[2]];
-            match newton(m, qt, current) {
-                Ok(sol) => current = sol,
-                Err(residual) => {
-                    worst = worst.min(residual);
-                    reached = false;
-                    break;
-                }
-            }
-        }
-        if reached {
-            match branch(m, q, &current) {
-                Ok(true) => return finish(current),
-                Ok(false) => {}
-                Err(e) => return Err(e),
-            }
+    for (_, anchor, alpha) in nearest {
+        let Some(anchor) = anchor else { continue };
+        let (sa, ca) = alpha.sin_cos();
+        let q0 = anchor.q.map(|qi| qi + alpha);
+        let start = FkSolution {
+            tcp: [
+                ca * anchor.tcp[0] - sa * anchor.tcp[1],
+                sa * anchor.tcp[0] + ca * anchor.tcp[1],
+                anchor.tcp[2],
+            ],
+            phi: anchor.phi + alpha,
+        };
+        if let Some(result) = follow(m, q, q0, start, &mut worst) {
+            return result;
         }
     }
     Err(FkError::NoAssembly {
         residual: if worst.is_finite() { worst } else { m.scale },
     })
+}
+
+/// Continuation along the straight joint-space line from a start
+/// configuration `(q0, start)` to `q`, in steps of at most
+/// [`MAX_JOINT_STEP`], so that Newton follows the start's assembly sheet.
+/// `None` if it does not get there on home's branch.
+fn follow(
+    m: &Manipulator,
+    q: [f64; 3],
+    q0: [f64; 3],
+    start: FkSolution,
+    worst: &mut f64,
+) -> Option<Result<FkSolution, FkError>> {
+    let dq = [wrap(q[0] - q0[0]), wrap(q[1] - q0[1]), wrap(q[2] - q0[2])];
+    let largest = dq.iter().fold(0.0_f64, |acc, d| acc.max(d.abs()));
+    let steps = ((largest / MAX_JOINT_STEP).ceil() as usize).max(1);
+    let mut current = (start, [[0.0; 4]; 4]);
+    for n in 1..=steps {
+        let qt = if n == steps {
+            q
+        } else {
+            let t = n as f64 / steps as f64;
+            [q0[0] + t * dq[0], q0[1] + t * dq[1], q0[2] + t * dq[2]]
+        };
+        match newton(m, qt, current.0) {
+            Ok(sol) => current = sol,
+            Err(residual) => {
+                *worst = worst.min(residual);
+                return None;
+            }
+        }
+    }
+    match branch(m, q, &current.0, &current.1) {
+        Ok(true) => Some(finish(current.0)),
+        Ok(false) => None,
+        Err(e) => Some(Err(e)),
+    }
 }
 
 fn finish(sol: FkSolution) -> Result<FkSolution, FkError> {
@@ -183,8 +177,14 @@ fn finish(sol: FkSolution) -> Result<FkSolution, FkError> {
     })
 }
 
-/// Whether a converged assembly is on home's branch.
-fn branch(m: &Manipulator, q: [f64; 3], sol: &FkSolution) -> Result<bool, FkError> {
+/// Whether a converged assembly is on home's branch (`rows`: the scaled
+/// forward Jacobian there).
+fn branch(
+    m: &Manipulator,
+    q: [f64; 3],
+    sol: &FkSolution,
+    rows: &[[f64; 4]; 4],
+) -> Result<bool, FkError> {
     let (s, c) = sol.phi.sin_cos();
     for constraint in &m.constraints[2..] {
         let eq = constraint.equation(sol.tcp).at(c, s);
@@ -200,8 +200,7 @@ fn branch(m: &Manipulator, q: [f64; 3], sol: &FkSolution) -> Result<bool, FkErro
     let root = coupled.classify(c, s, sq, cq);
     match judge(m, &root) {
         Verdict::Valid => {
-            let (_, jac) = residuals(m, q, sol.tcp, sol.phi);
-            let det = jac.determinant();
+            let det = crate::ik::det4(rows);
             if det.abs() < DIRECT_SINGULAR {
                 return Err(FkError::Singular(crate::Singularity::Direct {
                     det: det.abs(),
@@ -246,20 +245,60 @@ pub(crate) fn residuals(
     (r, jac)
 }
 
-/// Newton on the four length equations; `Err(residual)` if it does not converge.
-fn newton(m: &Manipulator, q: [f64; 3], start: FkSolution) -> Result<FkSolution, f64> {
-    let mut v = Vector4::new(start.tcp[0], start.tcp[1], start.tcp[2], start.phi);
+/// Newton on the four length equations; `Err(residual)` if it does not
+/// converge. Returns the solution and the scaled Jacobian rows there (as
+/// [`residuals`] gives them).
+fn newton(
+    m: &Manipulator,
+    q: [f64; 3],
+    start: FkSolution,
+) -> Result<(FkSolution, [[f64; 4]; 4]), f64> {
     let scale = m.scale;
+    // The upper-arm joints do not move during the solve.
+    let mut upper = [[0.0; 2]; 4];
+    for (row, c) in m.constraints.iter().enumerate() {
+        let (sp, cp) = (q[c.arm] + c.theta).sin_cos();
+        upper[row] = [c.a * cp, c.a * sp];
+    }
+    let mut v = [start.tcp[0], start.tcp[1], start.tcp[2], start.phi];
     let mut residual = f64::INFINITY;
-    for _ in 0..NEWTON_ITERATIONS {
-        let (r, mut jac) = residuals(m, q, [v[0], v[1], v[2]], v[3]);
-        // unscale the yaw column for the step
-        for row in 0..4 {
-            jac[(row, 3)] *= scale;
+    for iteration in 0..=NEWTON_ITERATIONS {
+        let (s, c) = v[3].sin_cos();
+        let mut r = Vector4::zeros();
+        let mut jac = Matrix4::zeros();
+        let mut rows = [[0.0; 4]; 4];
+        residual = 0.0_f64;
+        for (row, constraint) in m.constraints.iter().enumerate() {
+            let [mx, my, _] = constraint.m;
+            let (rx, ry) = (c * mx - s * my, s * mx + c * my);
+            let d = [
+                v[0] + rx - upper[row][0],
+                v[1] + ry - upper[row][1],
+                v[2] + constraint.dz,
+            ];
+            let l = constraint.l;
+            let inv_l = 1.0 / l;
+            r[row] = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - l * l) * 0.5 * inv_l;
+            residual = residual.max(r[row].abs());
+            let yaw = (d[1] * rx - d[0] * ry) * inv_l;
+            rows[row] = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l, yaw / scale];
+            jac[(row, 0)] = rows[row][0];
+            jac[(row, 1)] = rows[row][1];
+            jac[(row, 2)] = rows[row][2];
+            jac[(row, 3)] = yaw;
         }
-        residual = r.amax();
         if !residual.is_finite() {
             return Err(f64::INFINITY);
+        }
+        let solution = FkSolution {
+            tcp: [v[0], v[1], v[2]],
+            phi: v[3],
+        };
+        if residual <= 1e-14 * scale {
+            return Ok((solution, rows));
+        }
+        if iteration == NEWTON_ITERATIONS {
+            break;
         }
         let Some(delta) = jac.lu().solve(&(-r)) else {
             return Err(residual);
@@ -267,19 +306,13 @@ fn newton(m: &Manipulator, q: [f64; 3], start: FkSolution) -> Result<FkSolution,
         // Limit the step: a tenth of the scale in position, 0.3 rad in yaw.
         let norm = delta.fixed_rows::<3>(0).norm() / (0.1 * scale) + delta[3].abs() / 0.3;
         let delta = if norm > 1.0 { delta / norm } else { delta };
-        v += delta;
-        if residual <= 1e-13 * scale && delta.norm() <= 1e-12 * scale {
-            return Ok(FkSolution {
-                tcp: [v[0], v[1], v[2]],
-                phi: v[3],
-            });
+        for (vi, di) in v.iter_mut().zip(delta.iter()) {
+            *vi += di;
         }
-    }
-    if residual <= 1e-11 * scale {
-        return Ok(FkSolution {
-            tcp: [v[0], v[1], v[2]],
-            phi: v[3],
-        });
+        if iteration + 1 == NEWTON_ITERATIONS && residual <= 1e-11 * scale {
+            // the last step from a nearly converged iterate: accept it below
+            continue;
+        }
     }
     Err(residual)
 }

@@ -163,6 +163,6 @@ impl Abc {
     /// `r = |P_xy|`, with `2 a r = hypot(B, C)`.
     #[inline]
     pub(crate) fn two_a_r(&self) -> f64 {
-        self.b.hypot(self.c)
+        (self.b * self.b + self.c * self.c).sqrt()
     }
 }

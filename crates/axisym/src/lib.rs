@@ -1,4 +1,5 @@
 #![doc = include_str!("../../../README.md")]
+#![forbid(unsafe_code)]
 
 pub mod analysis;
 mod applicability;
@@ -11,6 +12,7 @@ mod length_equation;
 mod model;
 pub mod presets;
 pub mod robot_file;
+mod seed_table;
 mod singularity;
 mod structure;
 mod yaw_roots;

@@ -179,20 +179,11 @@ pub struct Manipulator {
     /// Whether det of the forward Jacobian is positive at home: identifies
     /// home's assembly mode.
     pub(crate) assembly: bool,
-    /// Assembled configurations on home's branch spread over the radial
-    /// half-plane y = 0 (the workspace is the same in every half-plane): the
-    /// forward kinematics seeds from the nearest one, rotated about the axis.
-    pub(crate) anchors: Vec<Anchor>,
+    /// Configurations on home's branch tabulated over the radial half-plane:
+    /// seeds for IK and FK.
+    pub(crate) table: crate::seed_table::SeedTable,
     /// Which IK methods apply (found from the geometry at build time).
     applicability: crate::applicability::Applicability,
-}
-
-/// An assembled configuration used as a seed.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Anchor {
-    pub q: [f64; 3],
-    pub tcp: [f64; 3],
-    pub phi: f64,
 }
 
 /// Relative tolerance (times the manipulator's scale) for equal geometric
@@ -237,7 +228,7 @@ impl Manipulator {
             yaw_offset,
             branch,
             assembly: true,
-            anchors: Vec::new(),
+            table: Default::default(),
             applicability,
         };
         let (_, jac) = crate::fk::residuals(&m, home.q, home.tcp, home.phi);
@@ -251,7 +242,7 @@ impl Manipulator {
             });
         }
         m.assembly = det > 0.0;
-        m.anchors = anchors(&m);
+        m.table = crate::seed_table::SeedTable::build(&m);
         Ok(m)
     }
 
@@ -336,45 +327,6 @@ impl Manipulator {
         }
         worst
     }
-}
-
-/// IK along radial lines of the half-plane y = 0 at a few heights around
-/// home, continued from home's radius outwards and inwards.
-fn anchors(m: &Manipulator) -> Vec<Anchor> {
-    let home = m.home;
-    let r_home = home.tcp[0].hypot(home.tcp[1]);
-    let mut out = vec![Anchor {
-        q: home.q,
-        tcp: home.tcp,
-        phi: home.phi,
-    }];
-    // rotate home into the half-plane y = 0
-    let alpha = -home.tcp[1].atan2(home.tcp[0]);
-    let start_phi = home.phi + alpha;
-    for dz in [-0.4, -0.2, 0.0, 0.2, 0.4] {
-        for direction in [1.0, -1.0] {
-            let mut seed = crate::ik::YawSeed::Near(start_phi);
-            for step in 0..40 {
-                let r = r_home + direction * m.scale * 0.05 * step as f64;
-                if r <= 0.0 {
-                    break;
-                }
-                let tcp = [r, 0.0, home.tcp[2] + dz * m.scale];
-                match crate::ik::semi_numerical::solve(m, tcp, seed) {
-                    Ok(sol) => {
-                        seed = crate::ik::YawSeed::Near(sol.phi);
-                        out.push(Anchor {
-                            q: sol.q,
-                            tcp,
-                            phi: sol.phi,
-                        });
-                    }
-                    Err(_) => break,
-                }
-            }
-        }
-    }
-    out
 }
 
 pub(crate) fn link_error(link: &Link, q: f64, tcp: [f64; 3], cos_phi: f64, sin_phi: f64) -> f64 {

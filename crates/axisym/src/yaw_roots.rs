@@ -113,7 +113,7 @@ pub(crate) fn find(coupled: &Coupled) -> YawRoots {
     let mut samples = [0.0; 9];
     let mut far = 0;
     for (n, &(c, s)) in NINTHS.iter().enumerate() {
-        samples[n] = coupled.value(c, s).e;
+        samples[n] = coupled.e(c, s);
         if samples[n].abs() > samples[far].abs() {
             far = n;
         }
@@ -209,12 +209,18 @@ pub(crate) fn real_roots(p: &[f64; 9], out: &mut [f64; MAX_ROOTS]) -> usize {
     if degree == 0 {
         return 0;
     }
+    // Fujiwara's bound on the roots' magnitude: 2 max |a_{n−k}/a_n|^(1/k)
+    // (the last term halved), far tighter than Cauchy's.
     let lead = p[degree];
-    let bound = 1.0
-        + p[..degree]
-            .iter()
-            .map(|c| (c / lead).abs())
-            .fold(0.0, f64::max);
+    let mut bound = 0.0_f64;
+    for k in 1..=degree {
+        let mut ratio = (p[degree - k] / lead).abs();
+        if k == degree {
+            ratio *= 0.5;
+        }
+        bound = bound.max(ratio.powf(1.0 / k as f64));
+    }
+    let bound = 2.0 * bound * (1.0 + 1e-12) + f64::MIN_POSITIVE;
     roots_in(&p[..=degree], -bound, bound, out)
 }
 
@@ -253,7 +259,7 @@ fn roots_in(p: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
             continue;
         }
         if pu.signum() != pv.signum() && pv != 0.0 && n < MAX_ROOTS.min(degree) {
-            out[n] = monotone_root(p, u, v, pu);
+            out[n] = monotone_root(p, u, v, pu, pv);
             n += 1;
         } else if pv == 0.0 && w == nc && n < MAX_ROOTS.min(degree) {
             out[n] = v;
@@ -264,9 +270,15 @@ fn roots_in(p: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
 }
 
 /// The root of `p` in [u, v] where it is monotone with a sign change.
-fn monotone_root(p: &[f64], mut u: f64, mut v: f64, pu: f64) -> f64 {
+fn monotone_root(p: &[f64], mut u: f64, mut v: f64, pu: f64, pv: f64) -> f64 {
     let u_negative = pu < 0.0;
-    let mut t = 0.5 * (u + v);
+    // start at the secant point
+    let secant = u - pu * (v - u) / (pv - pu);
+    let mut t = if secant > u && secant < v {
+        secant
+    } else {
+        0.5 * (u + v)
+    };
     for _ in 0..100 {
         let (mut value, mut slope) = (0.0, 0.0);
         for &c in p.iter().rev() {
@@ -287,9 +299,11 @@ fn monotone_root(p: &[f64], mut u: f64, mut v: f64, pu: f64) -> f64 {
         } else {
             0.5 * (u + v)
         };
-        if (next - t).abs() <= 2.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE)
-            || v - u <= 2.0 * f64::EPSILON * t.abs()
-        {
+        // Quadratic convergence: a step below the tolerance leaves an error
+        // far below it. The roots are polished on E afterwards, and the
+        // critical points only bracket (p is flat there), so 1e-12 suffices.
+        let tol = 1e-12 * (1.0 + t.abs());
+        if (next - t).abs() <= tol || v - u <= tol {
             return next;
         }
         t = next;

@@ -15,7 +15,7 @@ pub mod triangular;
 
 pub use method::{solve_with, Method, UnknownMethod};
 
-use crate::arm::{self, ArmRoots};
+use crate::arm;
 use crate::error::{IkError, ModelError};
 use crate::length_equation::{Abc, LinkConstants, LinkEquation};
 use crate::model::{Manipulator, WorkingMode};
@@ -33,7 +33,10 @@ pub struct IkSolution {
 /// Where the yaw search starts.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum YawSeed {
-    /// The paper's seed `atan2(y, x) + φ_m` (eq. 13, `φ_m` from home).
+    /// Home's branch: the yaw tabulated over the workspace by continuation
+    /// from home when the manipulator was built, at the TCP's radius, height
+    /// and azimuth; where the table has no entry, the paper's seed
+    /// `atan2(y, x) + φ_m` (eq. 13, `φ_m` from home).
     #[default]
     Reference,
     /// A known nearby yaw, e.g. the previous pose's on a path.
@@ -43,7 +46,7 @@ pub enum YawSeed {
 impl YawSeed {
     pub(crate) fn value(self, m: &Manipulator, tcp: [f64; 3]) -> f64 {
         match self {
-            YawSeed::Reference => m.reference_yaw(tcp),
+            YawSeed::Reference => m.table.yaw(tcp).unwrap_or_else(|| m.reference_yaw(tcp)),
             YawSeed::Near(phi) if phi.is_finite() => phi,
             YawSeed::Near(_) => m.reference_yaw(tcp),
         }
@@ -113,11 +116,24 @@ impl Coupled {
         }
     }
 
+    /// E alone (no derivative), for sampling.
+    #[inline]
+    pub(crate) fn e(&self, cos_phi: f64, sin_phi: f64) -> f64 {
+        let j = self.j.at(cos_phi, sin_phi);
+        let k = self.k.at(cos_phi, sin_phi);
+        let ns = k.a * j.c - j.a * k.c;
+        let nc = j.a * k.b - k.a * j.b;
+        let d = j.b * k.c - k.b * j.c;
+        ns * ns + nc * nc - d * d
+    }
+
     /// The coupled arm's angle at a root φ: (sin q, cos q) from Cramer's rule,
     /// normalised.
     #[inline]
     pub(crate) fn arm_angle(&self, v: &CoupledValue) -> Option<(f64, f64)> {
-        let n = v.ns.hypot(v.nc);
+        // sqrt rather than hypot: the terms are far from overflow for any
+        // finite manipulator, and an infinite TCP fails the closure check.
+        let n = (v.ns * v.ns + v.nc * v.nc).sqrt();
         if !(n > 0.0) || v.d == 0.0 {
             return None;
         }
@@ -233,7 +249,8 @@ pub(crate) fn judge(m: &Manipulator, root: &Root) -> Verdict {
 }
 
 /// With φ and the coupled arm's angle known, solves the two other arms
-/// (geometric sub-problem, eq. 10–12) in their working modes.
+/// (geometric sub-problem, eq. 10–12) in their working modes and checks the
+/// assembly (the forward Jacobian's sign, DESIGN §3).
 pub(crate) fn complete(
     m: &Manipulator,
     tcp: [f64; 3],
@@ -241,45 +258,107 @@ pub(crate) fn complete(
     q_coupled: f64,
 ) -> Result<IkSolution, IkError> {
     let (s, c) = phi.sin_cos();
-    let mut q = [0.0; 3];
-    q[m.constraints[0].arm] = arm::wrap(q_coupled);
-    for constraint in &m.constraints[2..] {
-        let link = &m.arms()[constraint.arm].links[constraint.link];
-        let p = constraint.platform_joint(tcp, c, s);
-        match arm::geometric(link, p) {
-            ArmRoots::Two { right, left } => {
-                let angle = match constraint.mode {
-                    WorkingMode::Right => right,
-                    WorkingMode::Left => left,
-                };
-                let (_, sin_qd) = arm::mode_of(link, angle, p);
-                if sin_qd < ARM_LINK_SINGULAR {
-                    return Err(IkError::Singular(Singularity::ArmLinkCollinear {
-                        arm: constraint.arm + 1,
-                        link: constraint.link + 1,
-                        sin_qd,
-                    }));
-                }
-                q[constraint.arm] = angle;
+    let (sq, cq) = q_coupled.sin_cos();
+    complete_at(m, tcp, phi, c, s, cq, sq)
+}
+
+/// The arm direction `(cos ψ, sin ψ)`, `ψ = q + θ`, of a link's working mode
+/// for its platform joint `p`: eq. (10)–(12) in vector form, without
+/// trigonometric calls (`q_m` and `q_d` enter only through their cosines
+/// and sines).
+#[inline]
+pub(crate) fn arm_direction(
+    constraint: &LinkConstants,
+    p: [f64; 3],
+    vertical: f64,
+    scale: f64,
+) -> Result<(f64, f64), IkError> {
+    let r2 = p[0] * p[0] + p[1] * p[1];
+    let r = r2.sqrt();
+    let (a, l) = (constraint.a, constraint.l);
+    let error = |sin_qd: f64| {
+        IkError::Singular(Singularity::ArmLinkCollinear {
+            arm: constraint.arm + 1,
+            link: constraint.link + 1,
+            sin_qd,
+        })
+    };
+    if !(r > f64::EPSILON * scale) {
+        let c_a = r2 + vertical * vertical + a * a - l * l;
+        return Err(if c_a.abs() <= arm::ACOS_ROUNDING * scale * scale {
+            error(0.0)
+        } else {
+            IkError::OutOfReach {
+                arm: constraint.arm + 1,
+                link: constraint.link + 1,
+                shortfall: arm::shortfall_of(a, l, r, vertical).max(f64::MIN_POSITIVE),
             }
-            ArmRoots::None { shortfall } => {
-                return Err(IkError::OutOfReach {
-                    arm: constraint.arm + 1,
-                    link: constraint.link + 1,
-                    shortfall,
-                })
-            }
-            ArmRoots::Any => {
-                return Err(IkError::Singular(Singularity::ArmLinkCollinear {
-                    arm: constraint.arm + 1,
-                    link: constraint.link + 1,
-                    sin_qd: 0.0,
-                }))
-            }
-        }
+        });
     }
-    let (_, jac) = crate::fk::residuals(m, q, tcp, phi);
-    let det = jac.determinant();
+    // eq. (12): cos q_d = (r² + a² − l_proj²) / (2 a r), l_proj² from eq. (10)
+    let cos_qd = (r2 + vertical * vertical + a * a - l * l) / (2.0 * a * r);
+    let cos_qd = if cos_qd.abs() <= 1.0 {
+        cos_qd
+    } else if cos_qd.abs() <= 1.0 + arm::ACOS_ROUNDING {
+        cos_qd.signum()
+    } else {
+        return Err(IkError::OutOfReach {
+            arm: constraint.arm + 1,
+            link: constraint.link + 1,
+            shortfall: arm::shortfall_of(a, l, r, vertical).max(f64::MIN_POSITIVE),
+        });
+    };
+    let sin_qd = (1.0 - cos_qd * cos_qd).max(0.0).sqrt();
+    if sin_qd < ARM_LINK_SINGULAR {
+        return Err(error(sin_qd));
+    }
+    let (cm, sm) = (p[0] / r, p[1] / r);
+    // eq. (11): right ψ = q_m − q_d, left ψ = q_m + q_d
+    Ok(match constraint.mode {
+        WorkingMode::Right => (cm * cos_qd + sm * sin_qd, sm * cos_qd - cm * sin_qd),
+        WorkingMode::Left => (cm * cos_qd - sm * sin_qd, sm * cos_qd + cm * sin_qd),
+    })
+}
+
+/// [`complete`] with φ and the coupled arm's angle given by their cosines
+/// and sines.
+pub(crate) fn complete_at(
+    m: &Manipulator,
+    tcp: [f64; 3],
+    phi: f64,
+    cos_phi: f64,
+    sin_phi: f64,
+    cos_q: f64,
+    sin_q: f64,
+) -> Result<IkSolution, IkError> {
+    // Rows of the forward Jacobian (fk::residuals), from the joints.
+    let mut rows = [[0.0; 4]; 4];
+    let mut q = [0.0; 3];
+    for (row, constraint) in m.constraints.iter().enumerate() {
+        let p = constraint.platform_joint(tcp, cos_phi, sin_phi);
+        let vertical = tcp[2] + constraint.dz;
+        let (cp, sp) = if row < 2 {
+            let (ct, st) = (constraint.cos_theta, constraint.sin_theta);
+            (cos_q * ct - sin_q * st, sin_q * ct + cos_q * st)
+        } else {
+            let (cp, sp) = arm_direction(constraint, p, vertical, m.scale)?;
+            let (ct, st) = (constraint.cos_theta, constraint.sin_theta);
+            // q = ψ − θ
+            q[constraint.arm] = arm::wrap((sp * ct - cp * st).atan2(cp * ct + sp * st));
+            (cp, sp)
+        };
+        let d = [p[0] - constraint.a * cp, p[1] - constraint.a * sp, vertical];
+        let (rx, ry) = (p[0] - tcp[0], p[1] - tcp[1]);
+        let inv_l = 1.0 / constraint.l;
+        rows[row] = [
+            d[0] * inv_l,
+            d[1] * inv_l,
+            d[2] * inv_l,
+            (d[1] * rx - d[0] * ry) * inv_l / m.scale,
+        ];
+    }
+    q[m.constraints[0].arm] = arm::wrap(sin_q.atan2(cos_q));
+    let det = det4(&rows);
     if !(det.abs() >= crate::fk::DIRECT_SINGULAR) {
         return Err(IkError::Singular(Singularity::Direct { det: det.abs() }));
     }
@@ -290,6 +369,25 @@ pub(crate) fn complete(
         q,
         phi: arm::wrap(phi),
     })
+}
+
+/// Determinant of a 4×4 matrix by 2×2 minors of its first two and last
+/// two columns.
+#[inline]
+pub(crate) fn det4(a: &[[f64; 4]; 4]) -> f64 {
+    let s0 = a[0][0] * a[1][1] - a[1][0] * a[0][1];
+    let s1 = a[0][0] * a[2][1] - a[2][0] * a[0][1];
+    let s2 = a[0][0] * a[3][1] - a[3][0] * a[0][1];
+    let s3 = a[1][0] * a[2][1] - a[2][0] * a[1][1];
+    let s4 = a[1][0] * a[3][1] - a[3][0] * a[1][1];
+    let s5 = a[2][0] * a[3][1] - a[3][0] * a[2][1];
+    let c5 = a[2][2] * a[3][3] - a[3][2] * a[2][3];
+    let c4 = a[1][2] * a[3][3] - a[3][2] * a[1][3];
+    let c3 = a[1][2] * a[2][3] - a[2][2] * a[1][3];
+    let c2 = a[0][2] * a[3][3] - a[3][2] * a[0][3];
+    let c1 = a[0][2] * a[2][3] - a[2][2] * a[0][3];
+    let c0 = a[0][2] * a[1][3] - a[1][2] * a[0][3];
+    s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0
 }
 
 /// Solves the inverse kinematics of one pose with the semi-numerical method

@@ -20,7 +20,7 @@
 //!
 //! Typical cost: 3–6 evaluations of `E`.
 
-use super::{check_tcp, complete, judge, Coupled, IkSolution, Verdict, YawSeed};
+use super::{check_tcp, complete_at, judge, Coupled, IkSolution, Verdict, YawSeed};
 use crate::arm::wrap;
 use crate::error::IkError;
 use crate::model::Manipulator;
@@ -54,18 +54,25 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
     let coupled = Coupled::new(&m.constraints, tcp);
     let phi0 = seed.value(m, tcp);
     if let Some(phi) = newton(&coupled, phi0) {
-        if let Some((Verdict::Valid, q)) = candidate(m, &coupled, tcp, phi) {
-            return complete(m, tcp, phi, q);
+        if let Some(c) = candidate(m, &coupled, phi) {
+            if let Verdict::Valid = c.verdict {
+                return complete_at(m, tcp, phi, c.cos_phi, c.sin_phi, c.cos_q, c.sin_q);
+            }
         }
     }
     nearest_valid_root(m, &coupled, tcp, phi0)
 }
 
 /// Newton on E from `phi0`; `None` if it does not settle.
+///
+/// (cos φ, sin φ) are carried along and rotated by each small step with a
+/// Taylor series instead of calling `sin_cos` again; once a step is below
+/// 1e-8 rad the iteration has entered its quadratic regime and the next step
+/// would be below rounding, so it stops.
 pub(crate) fn newton(coupled: &Coupled, phi0: f64) -> Option<f64> {
     let mut phi = phi0;
+    let (mut s, mut c) = phi.sin_cos();
     for _ in 0..NEWTON_ITERATIONS {
-        let (s, c) = phi.sin_cos();
         let v = coupled.value(c, s);
         if v.e == 0.0 {
             return Some(phi);
@@ -75,34 +82,57 @@ pub(crate) fn newton(coupled: &Coupled, phi0: f64) -> Option<f64> {
         }
         let step = (-v.e / v.de).clamp(-MAX_STEP, MAX_STEP);
         phi += step;
-        if step.abs() <= 1e-14 * (1.0 + phi.abs()) {
+        if step.abs() <= 1e-8 {
             return Some(phi);
+        }
+        if step.abs() < 1e-2 {
+            // cos δ, sin δ to 1e-17 for |δ| < 0.01
+            let d2 = step * step;
+            let cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0));
+            let sd = step * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)));
+            let (c1, s1) = (c * cd - s * sd, s * cd + c * sd);
+            c = c1;
+            s = s1;
+        } else {
+            (s, c) = phi.sin_cos();
         }
     }
     None
 }
 
+/// A root φ of E with the coupled arm's angle and its verdict.
+pub(crate) struct Candidate {
+    pub verdict: Verdict,
+    pub phi: f64,
+    pub cos_phi: f64,
+    pub sin_phi: f64,
+    pub cos_q: f64,
+    pub sin_q: f64,
+}
+
 /// Tests a root φ of E: its arm angle, closure and verdict.
-fn candidate(
-    m: &Manipulator,
-    coupled: &Coupled,
-    _tcp: [f64; 3],
-    phi: f64,
-) -> Option<(Verdict, f64)> {
-    let (s, c) = phi.sin_cos();
-    let v = coupled.value(c, s);
-    let (sq, cq) = coupled.arm_angle(&v)?;
+pub(crate) fn candidate(m: &Manipulator, coupled: &Coupled, phi: f64) -> Option<Candidate> {
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    let v = coupled.value(cos_phi, sin_phi);
+    let (sin_q, cos_q) = coupled.arm_angle(&v)?;
     // Both links must close: |g| = |d² − l²| ≈ 2 l |d − l|.
-    let j = coupled.j.at(c, s);
-    let k = coupled.k.at(c, s);
+    let j = coupled.j.at(cos_phi, sin_phi);
+    let k = coupled.k.at(cos_phi, sin_phi);
     let tol = 1e-9 * m.scale;
-    let ej = j.g(sq, cq).abs() / (2.0 * m.constraints[0].l);
-    let ek = k.g(sq, cq).abs() / (2.0 * m.constraints[1].l);
+    let ej = j.g(sin_q, cos_q).abs() / (2.0 * m.constraints[0].l);
+    let ek = k.g(sin_q, cos_q).abs() / (2.0 * m.constraints[1].l);
     if !(ej <= tol && ek <= tol) {
         return None;
     }
-    let root = coupled.classify(c, s, sq, cq);
-    Some((judge(m, &root), sq.atan2(cq)))
+    let root = coupled.classify(cos_phi, sin_phi, sin_q, cos_q);
+    Some(Candidate {
+        verdict: judge(m, &root),
+        phi,
+        cos_phi,
+        sin_phi,
+        cos_q,
+        sin_q,
+    })
 }
 
 /// The fallback: every real root of E (no initial guess, see
@@ -114,22 +144,25 @@ pub(crate) fn nearest_valid_root(
     phi0: f64,
 ) -> Result<IkSolution, IkError> {
     let roots = yaw_roots::find(coupled);
-    let mut best: Option<(f64, f64, f64)> = None; // (distance, phi, q)
+    let mut best: Option<(f64, Candidate)> = None;
     let mut singular: Option<Singularity> = None;
     for &phi in roots.as_slice() {
-        match candidate(m, coupled, tcp, phi) {
-            Some((Verdict::Valid, q)) => {
+        let Some(c) = candidate(m, coupled, phi) else {
+            continue;
+        };
+        match c.verdict {
+            Verdict::Valid => {
                 let distance = wrap(phi - phi0).abs();
-                if best.is_none_or(|(d, _, _)| distance < d) {
-                    best = Some((distance, phi, q));
+                if best.as_ref().is_none_or(|(d, _)| distance < *d) {
+                    best = Some((distance, c));
                 }
             }
-            Some((Verdict::Singular(s), _)) => singular = singular.or(Some(s)),
-            _ => {}
+            Verdict::Singular(s) => singular = singular.or(Some(s)),
+            Verdict::Other => {}
         }
     }
     match (best, singular) {
-        (Some((_, phi, q)), _) => complete(m, tcp, phi, q),
+        (Some((_, c)), _) => complete_at(m, tcp, c.phi, c.cos_phi, c.sin_phi, c.cos_q, c.sin_q),
         (None, Some(s)) => Err(IkError::Singular(s)),
         (None, None) => Err(IkError::NoYaw {
             arm: m.constraints[0].arm + 1,
