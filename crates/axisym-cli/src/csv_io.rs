@@ -74,8 +74,10 @@ pub fn reader(path: Option<&Path>) -> Result<csv::Reader<Box<dyn Read>>> {
 
 /// Opens the output (a file, or standard output), buffered.
 pub fn writer(path: Option<&Path>) -> Result<RowWriter> {
-    let raw: Box<dyn Write> = if is_std(path) {
-        Box::new(io::stdout().lock())
+    // Send, so that a writer thread can own it (stdout's lock is taken per
+    // 64 KiB flush, not per row).
+    let raw: Box<dyn Write + Send> = if is_std(path) {
+        Box::new(io::stdout())
     } else {
         let name = output_name(path);
         let file = File::create(path.unwrap_or(Path::new("")))
@@ -174,7 +176,7 @@ pub fn parse_number(field: &[u8]) -> Option<f64> {
 
 /// A buffered CSV writer for rows of numbers, empty fields and keywords.
 pub struct RowWriter {
-    out: BufWriter<Box<dyn Write>>,
+    out: BufWriter<Box<dyn Write + Send>>,
     ryu: ryu::Buffer,
     at_start: bool,
 }

@@ -77,6 +77,11 @@ impl Stats {
 /// field that is not a number) and writes the results. `solve` returns the
 /// four result values or the status keyword of the failure.
 ///
+/// Two threads: this one reads, parses and solves, in order (a path's
+/// continuation stays sequential); a second one formats and writes. Rows
+/// travel between them in blocks that are recycled, so memory stays
+/// constant and nothing is allocated per row.
+///
 /// Exit code 0 when every row is ok, 1 otherwise (with a summary on
 /// stderr). Malformed CSV and I/O errors are `Err` (exit 2). A closed output
 /// pipe ends the loop quietly with the status so far.
@@ -84,18 +89,118 @@ pub fn run<F>(io: &Io<'_>, columns: &Columns, mut solve: F) -> Result<ExitCode>
 where
     F: FnMut([f64; 3]) -> Result<[f64; 4], &'static str>,
 {
-    let header: Vec<&str> = columns
-        .input
-        .iter()
-        .chain(&columns.output)
-        .copied()
-        .chain(["status"])
-        .collect();
-    run_rows(io, columns.input, &header, |fields, values, out| {
-        let result = solve(values);
-        write_row(out, fields, result)?;
-        Ok(result.map(|_| ()))
-    })
+    type Row = ([Option<f64>; 3], Result<[f64; 4], &'static str>);
+    const BLOCK: usize = 4096;
+    let in_name = csv_io::input_name(io.input);
+    let out_name = csv_io::output_name(io.output);
+    let (mut reader, index) = open_input(io, &in_name, &out_name, columns.input)?;
+    let mut out = csv_io::writer(io.output)?;
+    let mut stats = Stats::default();
+    let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Vec<Row>>(2);
+    let (empty_tx, empty_rx) = std::sync::mpsc::channel::<Vec<Row>>();
+    for _ in 0..3 {
+        let _ = empty_tx.send(Vec::with_capacity(BLOCK));
+    }
+    let (read_result, write_result) = std::thread::scope(|scope| {
+        let writer = scope.spawn(move || -> io::Result<()> {
+            for name in columns.input.iter().chain(&columns.output) {
+                out.text(name)?;
+            }
+            out.text("status")?;
+            out.end_row()?;
+            for mut block in full_rx {
+                for &(fields, result) in &block {
+                    write_row(&mut out, fields, result)?;
+                }
+                block.clear();
+                // the reader may have stopped already
+                let _ = empty_tx.send(block);
+            }
+            out.flush()
+        });
+        let read = (|| -> Result<()> {
+            let mut record = ByteRecord::new();
+            let mut block = empty_rx.recv().unwrap_or_default();
+            loop {
+                let more = reader
+                    .read_byte_record(&mut record)
+                    .map_err(|e| csv_io::read_error(&in_name, e));
+                let more = match more {
+                    Ok(more) => more,
+                    Err(e) => {
+                        // keep the rows solved so far
+                        let _ = full_tx.send(block);
+                        return Err(e);
+                    }
+                };
+                if more {
+                    let line = record.position().map_or(0, csv::Position::line);
+                    if std::str::from_utf8(record.as_slice()).is_err() {
+                        let _ = full_tx.send(block);
+                        bail!("{in_name}, line {line}: the row is not valid UTF-8");
+                    }
+                    let fields = index.map(|i| record.get(i).and_then(csv_io::parse_number));
+                    let result = solve(fields.map(|v| v.unwrap_or(f64::NAN)));
+                    stats.rows += 1;
+                    if let Err(status) = result {
+                        stats.fail(status, line);
+                    }
+                    block.push((fields, result));
+                }
+                if block.len() == BLOCK || (!more && !block.is_empty()) {
+                    if full_tx.send(block).is_err() {
+                        // the writer stopped on an error: it reports it
+                        return Ok(());
+                    }
+                    block = empty_rx.recv().unwrap_or_default();
+                }
+                if !more {
+                    return Ok(());
+                }
+            }
+        })();
+        drop(full_tx);
+        let written = writer
+            .join()
+            .unwrap_or_else(|_| Err(io::Error::other("the output thread panicked")));
+        (read, written)
+    });
+    let write_result = write_result
+        .map_err(|e| anyhow::Error::new(e).context(format!("cannot write `{out_name}`")));
+    match (read_result, write_result) {
+        (Ok(()), Ok(())) => {
+            stats.report(&in_name);
+            Ok(stats.code())
+        }
+        (_, Err(e)) if csv_io::is_broken_pipe(&e) => Ok(stats.code()),
+        (Err(e), _) | (Ok(()), Err(e)) => Err(e),
+    }
+}
+
+/// Opens the input, reads its header and finds the columns; refuses an
+/// output that is the input file.
+fn open_input(
+    io: &Io<'_>,
+    in_name: &str,
+    out_name: &str,
+    input: [&'static str; 3],
+) -> Result<(csv::Reader<Box<dyn std::io::Read>>, [usize; 3])> {
+    let mut reader = csv_io::reader(io.input)?;
+    let header_record = reader
+        .byte_headers()
+        .map_err(|e| csv_io::read_error(in_name, e))?
+        .clone();
+    let index = csv_io::find_columns(in_name, &header_record, input)?;
+    if let (Some(i), Some(o)) = (io.input, io.output) {
+        if let (Ok(a), Ok(b)) = (std::fs::canonicalize(i), std::fs::canonicalize(o)) {
+            if a == b {
+                bail!(
+                    "the output `{out_name}` is the input file; writing it would destroy the input"
+                );
+            }
+        }
+    }
+    Ok((reader, index))
 }
 
 /// The general row loop: reads the three `input` columns of every row and
@@ -113,21 +218,7 @@ where
 {
     let in_name = csv_io::input_name(io.input);
     let out_name = csv_io::output_name(io.output);
-    let mut reader = csv_io::reader(io.input)?;
-    let header_record = reader
-        .byte_headers()
-        .map_err(|e| csv_io::read_error(&in_name, e))?
-        .clone();
-    let index = csv_io::find_columns(&in_name, &header_record, input)?;
-    if let (Some(i), Some(o)) = (io.input, io.output) {
-        if let (Ok(a), Ok(b)) = (std::fs::canonicalize(i), std::fs::canonicalize(o)) {
-            if a == b {
-                bail!(
-                    "the output `{out_name}` is the input file; writing it would destroy the input"
-                );
-            }
-        }
-    }
+    let (mut reader, index) = open_input(io, &in_name, &out_name, input)?;
     let mut out = csv_io::writer(io.output)?;
     let mut stats = Stats::default();
 
