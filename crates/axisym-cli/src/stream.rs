@@ -177,6 +177,9 @@ where
     }
 }
 
+/// The CSV reader of the input.
+type InputReader = csv::Reader<Box<dyn std::io::Read>>;
+
 /// Opens the input, reads its header and finds the columns; refuses an
 /// output that is the input file.
 fn open_input(
@@ -184,7 +187,7 @@ fn open_input(
     in_name: &str,
     out_name: &str,
     input: [&'static str; 3],
-) -> Result<(csv::Reader<Box<dyn std::io::Read>>, [usize; 3])> {
+) -> Result<(InputReader, [usize; 3])> {
     let mut reader = csv_io::reader(io.input)?;
     let header_record = reader
         .byte_headers()
