@@ -48,9 +48,48 @@ enum Command {
         #[command(flatten)]
         common: Common,
     },
+    /// Kinematic analysis per pose: reads x,y,z; writes the IK, the IK
+    /// Jacobian j11..j33 (∂q_i/∂(x,y,z)_k), the yaw gradient, the condition
+    /// number, the singular values, φ_p and the distance to the nearest
+    /// singularity.
+    Analyze {
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Maps of the reachable workspace over (r, z): reachability, condition
+    /// number, parasitic yaw (PNG, SVG), the grid as CSV, and a summary.
+    Workspace {
+        /// A preset name (see `axisym presets`) or the path of a robot file.
+        #[arg(short, long, value_name = "R")]
+        robot: String,
+        /// Cells per side of the grid.
+        #[arg(long, value_name = "N", default_value_t = 200)]
+        resolution: usize,
+        /// Directory for the files (created if needed).
+        #[arg(long, value_name = "DIR", default_value = ".")]
+        out: PathBuf,
+        /// Base column radius (m), overriding the robot file's `[limits]`.
+        #[arg(long, value_name = "M", value_parser = commands::workspace::parse_radius)]
+        column_radius: Option<f64>,
+        /// Joint cone half-angle (rad), overriding the robot file's `[limits]`.
+        #[arg(long, value_name = "RAD", value_parser = commands::workspace::parse_cone)]
+        joint_cone: Option<f64>,
+    },
+    /// A 3D picture of the manipulator at a pose (.svg or .png).
+    Draw {
+        /// A preset name (see `axisym presets`) or the path of a robot file.
+        #[arg(short, long, value_name = "R")]
+        robot: String,
+        /// The TCP position x,y,z (m); default: home.
+        #[arg(long, value_name = "X,Y,Z", value_parser = commands::draw::parse_tcp, allow_hyphen_values = true)]
+        tcp: Option<[f64; 3]>,
+        /// The picture; the extension chooses the format.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+    },
 }
 
-/// Options shared by `ik` and `fk`.
+/// Options shared by `ik`, `fk` and `analyze`.
 #[derive(Args)]
 struct Common {
     /// A preset name (see `axisym presets`) or the path of a robot file.
@@ -95,6 +134,30 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Fk { common } => {
             let m = robot::resolve(&common.robot)?;
             commands::fk::run(&m, common.io())
+        }
+        Command::Analyze { common } => {
+            let m = robot::resolve(&common.robot)?;
+            commands::analyze::run(&m, common.io())
+        }
+        Command::Workspace {
+            robot,
+            resolution,
+            out,
+            column_radius,
+            joint_cone,
+        } => {
+            let m = robot::resolve(&robot)?;
+            let options = commands::workspace::Options {
+                resolution,
+                out,
+                column_radius,
+                joint_cone,
+            };
+            commands::workspace::run(&m, &options)
+        }
+        Command::Draw { robot, tcp, output } => {
+            let m = robot::resolve(&robot)?;
+            commands::draw::run(&m, tcp, &output)
         }
     }
 }

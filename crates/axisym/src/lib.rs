@@ -4,6 +4,7 @@
 pub mod analysis;
 mod applicability;
 pub mod arm;
+pub mod batch;
 mod error;
 pub mod fk;
 mod home;

@@ -1,6 +1,9 @@
 //! The subcommands.
 
+pub mod analyze;
+pub mod draw;
 pub mod fk;
 pub mod ik;
 pub mod ik_all;
 pub mod presets;
+pub mod workspace;

@@ -1,0 +1,535 @@
+//! `axisym workspace`: maps of the reachable workspace over the radial
+//! half-plane (r, z): reachability, condition number of the IK Jacobian and
+//! parasitic yaw φ_p, as PNG and SVG, the grid as CSV, and a summary on
+//! standard output.
+//!
+//! Files in `--out DIR`, named after the robot: `NAME-reachability.{png,svg}`,
+//! `NAME-condition.{png,svg}`, `NAME-parasitic-yaw.{png,svg}`,
+//! `NAME-workspace.csv`. The maps show the part of the grid where the IK
+//! solves; colour scales are fixed (condition number 1…1000 on a log scale,
+//! φ_p ±20°, saturated beyond) so that maps of different robots compare.
+
+use super::draw::{plot_error, render, Picture};
+use crate::csv_io;
+use anyhow::{anyhow, Result};
+use axisym::analysis::workspace::{CellStatus, Summary, Workspace, WorkspaceOptions};
+use axisym::{Limits, Manipulator};
+use indicatif::{ProgressBar, ProgressStyle};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// What to scan and where to write.
+pub struct Options {
+    /// Cells per side.
+    pub resolution: usize,
+    /// Output directory.
+    pub out: PathBuf,
+    /// Limits overriding the robot's own (each field separately).
+    pub column_radius: Option<f64>,
+    /// Joint cone half-angle (rad) overriding the robot's.
+    pub joint_cone: Option<f64>,
+}
+
+/// Runs `axisym workspace`.
+pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
+    let own = m.spec().limits;
+    let limits = Limits {
+        column_radius: options.column_radius.or(own.column_radius),
+        joint_cone: options.joint_cone.or(own.joint_cone),
+    };
+    std::fs::create_dir_all(&options.out)
+        .map_err(|e| anyhow!("cannot create `{}`: {e}", options.out.display()))?;
+    let n = options.resolution.max(2);
+    let bar = ProgressBar::new(n as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} rows, {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(format!("scanning {}", m.name()));
+    let start = Instant::now();
+    let w = Workspace::scan_with_progress(
+        m,
+        &WorkspaceOptions {
+            resolution: n,
+            bounds: None,
+            limits: Some(limits),
+        },
+        |rows| bar.set_position(rows as u64),
+    );
+    let scan_time = start.elapsed();
+    bar.finish_and_clear();
+
+    let stem = file_stem(m.name());
+    let path = |suffix: &str| options.out.join(format!("{stem}-{suffix}"));
+    let csv = path("workspace.csv");
+    write_csv(&w, &csv)?;
+    let mut files = vec![csv];
+    for kind in [
+        MapKind::Reachability,
+        MapKind::Condition,
+        MapKind::ParasiticYaw,
+    ] {
+        let map = Map { w: &w, kind, m };
+        for ext in ["png", "svg"] {
+            let file = path(&format!("{}.{ext}", kind.file()));
+            render(&file, (760, 640), &map)?;
+            files.push(file);
+        }
+    }
+    let s = w.summary();
+    print_summary(m, &w, &s, &limits, scan_time.as_secs_f64(), &files)?;
+    Ok(if s.reachable > 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn file_stem(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    if s.is_empty() {
+        "robot".into()
+    } else {
+        s
+    }
+}
+
+fn write_csv(w: &Workspace, path: &Path) -> Result<()> {
+    let name = path.display().to_string();
+    let err = |e: std::io::Error| anyhow!("cannot write `{name}`: {e}");
+    let mut out = csv_io::writer(Some(path))?;
+    for c in [
+        "r",
+        "z",
+        "status",
+        "q1",
+        "q2",
+        "q3",
+        "phi",
+        "phi_p",
+        "cond",
+        "sv1",
+        "sv2",
+        "sv3",
+        "singularity",
+    ] {
+        out.text(c).map_err(err)?;
+    }
+    out.end_row().map_err(err)?;
+    let n = w.resolution();
+    for j in 0..n {
+        for i in 0..n {
+            let cell = w.cell(i, j);
+            out.number(w.r(i)).map_err(err)?;
+            out.number(w.z(j)).map_err(err)?;
+            out.text(cell.status.name()).map_err(err)?;
+            match cell.figures {
+                Some(f) => {
+                    for v in f.q {
+                        out.number(v).map_err(err)?;
+                    }
+                    for v in [f.phi, f.phi_p, f.condition] {
+                        out.number(v).map_err(err)?;
+                    }
+                    for v in f.singular_values {
+                        out.number(v).map_err(err)?;
+                    }
+                    out.number(f.singularity).map_err(err)?;
+                }
+                None => {
+                    for _ in 0..10 {
+                        out.maybe(None).map_err(err)?;
+                    }
+                }
+            }
+            out.end_row().map_err(err)?;
+        }
+    }
+    out.flush().map_err(err)
+}
+
+fn print_summary(
+    m: &Manipulator,
+    w: &Workspace,
+    s: &Summary,
+    limits: &Limits,
+    seconds: f64,
+    files: &[PathBuf],
+) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    let b = w.bounds();
+    let n = w.resolution();
+    let limit_text = match (limits.column_radius, limits.joint_cone) {
+        (None, None) => "none".to_string(),
+        (c, j) => [
+            c.map(|r| format!("column radius {r} m")),
+            j.map(|a| format!("joint cone {:.1}°", a.to_degrees())),
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>()
+        .join(", "),
+    };
+    writeln!(out, "robot: {} ({})", m.name(), m.structure().clustering())?;
+    writeln!(
+        out,
+        "grid: {n} x {n} cells over r {:.3}..{:.3} m, z {:.3}..{:.3} m; limits: {limit_text}",
+        b.r[0], b.r[1], b.z[0], b.z[1]
+    )?;
+    writeln!(
+        out,
+        "reachable: {} of {} cells, area {:.4} m^2 of the half-plane (r, z)",
+        s.reachable, s.cells, s.area
+    )?;
+    let mut counts = std::collections::BTreeMap::new();
+    for c in w.cells() {
+        *counts.entry(c.status.name()).or_insert(0usize) += 1;
+    }
+    let others = counts
+        .iter()
+        .filter(|(k, _)| **k != "reachable")
+        .map(|(k, v)| format!("{v} {k}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    writeln!(out, "other cells: {others}")?;
+    if let Some(phi_m) = s.phi_m {
+        writeln!(out, "phi_m: {phi_m:.6} rad ({:.3} deg)", phi_m.to_degrees())?;
+    }
+    if let Some(r) = s.condition {
+        writeln!(out, "condition number: min {:.4}, max {:.4e}", r.min, r.max)?;
+    }
+    if let Some(r) = s.phi_p {
+        writeln!(
+            out,
+            "phi_p: min {:.6} rad ({:.3} deg), max {:.6} rad ({:.3} deg)",
+            r.min,
+            r.min.to_degrees(),
+            r.max,
+            r.max.to_degrees()
+        )?;
+    }
+    if let Some(r) = s.singularity {
+        writeln!(
+            out,
+            "distance to the nearest singularity: min {:.3e}, max {:.3e}",
+            r.min, r.max
+        )?;
+    }
+    writeln!(out, "scan: {seconds:.3} s")?;
+    for f in files {
+        writeln!(out, "wrote {}", f.display())?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum MapKind {
+    Reachability,
+    Condition,
+    ParasiticYaw,
+}
+
+impl MapKind {
+    fn file(self) -> &'static str {
+        match self {
+            MapKind::Reachability => "reachability",
+            MapKind::Condition => "condition",
+            MapKind::ParasiticYaw => "parasitic-yaw",
+        }
+    }
+}
+
+struct Map<'a> {
+    w: &'a Workspace,
+    kind: MapKind,
+    m: &'a Manipulator,
+}
+
+/// Colour levels of the continuous maps.
+const LEVELS: usize = 24;
+/// φ_p colour range (±, degrees).
+const PHI_P_RANGE: f64 = 20.0;
+/// log10 of the largest condition number on the colour scale.
+const COND_RANGE: f64 = 3.0;
+
+fn status_color(s: CellStatus) -> RGBColor {
+    match s {
+        CellStatus::Reachable => RGBColor(110, 190, 120),
+        CellStatus::Unreachable => RGBColor(245, 245, 245),
+        CellStatus::Singular => RGBColor(200, 40, 40),
+        CellStatus::Collision => RGBColor(240, 160, 60),
+        CellStatus::JointLimit => RGBColor(150, 110, 200),
+        CellStatus::Disconnected => RGBColor(110, 160, 220),
+        _ => RGBColor(0, 0, 0),
+    }
+}
+
+const ALL_STATUSES: [CellStatus; 6] = [
+    CellStatus::Reachable,
+    CellStatus::Unreachable,
+    CellStatus::Singular,
+    CellStatus::Collision,
+    CellStatus::JointLimit,
+    CellStatus::Disconnected,
+];
+
+fn lerp(stops: &[(f64, [u8; 3])], t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    for pair in stops.windows(2) {
+        let ((t0, c0), (t1, c1)) = (pair[0], pair[1]);
+        if t <= t1 {
+            let u = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+            let mix = |a: u8, b: u8| (a as f64 + u * (b as f64 - a as f64)).round() as u8;
+            return RGBColor(mix(c0[0], c1[0]), mix(c0[1], c1[1]), mix(c0[2], c1[2]));
+        }
+    }
+    let c = stops[stops.len() - 1].1;
+    RGBColor(c[0], c[1], c[2])
+}
+
+/// Viridis, approximately.
+fn sequential(t: f64) -> RGBColor {
+    lerp(
+        &[
+            (0.0, [68, 1, 84]),
+            (0.25, [59, 82, 139]),
+            (0.5, [33, 145, 140]),
+            (0.75, [94, 201, 98]),
+            (1.0, [253, 231, 37]),
+        ],
+        t,
+    )
+}
+
+/// Blue, white, red.
+fn diverging(t: f64) -> RGBColor {
+    lerp(
+        &[
+            (0.0, [33, 102, 172]),
+            (0.25, [146, 197, 222]),
+            (0.5, [247, 247, 247]),
+            (0.75, [244, 165, 130]),
+            (1.0, [178, 24, 43]),
+        ],
+        t,
+    )
+}
+
+impl Map<'_> {
+    /// The quantised colour level (0..LEVELS) of a cell, or its status colour.
+    fn color(&self, i: usize, j: usize) -> Option<RGBColor> {
+        let cell = self.w.cell(i, j);
+        match self.kind {
+            MapKind::Reachability => Some(status_color(cell.status)),
+            MapKind::Condition | MapKind::ParasiticYaw => {
+                if cell.status != CellStatus::Reachable {
+                    return (cell.status != CellStatus::Unreachable)
+                        .then_some(RGBColor(215, 215, 215))
+                        .or(Some(WHITE));
+                }
+                let f = cell.figures?;
+                let t = self.level(match self.kind {
+                    MapKind::Condition => f.condition.log10() / COND_RANGE,
+                    _ => 0.5 + f.phi_p.to_degrees() / (2.0 * PHI_P_RANGE),
+                });
+                Some(self.palette(t))
+            }
+        }
+    }
+
+    fn level(&self, t: f64) -> f64 {
+        let k = (t.clamp(0.0, 1.0) * LEVELS as f64)
+            .floor()
+            .min(LEVELS as f64 - 1.0);
+        (k + 0.5) / LEVELS as f64
+    }
+
+    fn palette(&self, t: f64) -> RGBColor {
+        match self.kind {
+            MapKind::ParasiticYaw => diverging(t),
+            _ => sequential(t),
+        }
+    }
+
+    /// The cell range to show: where the IK solves, with a margin.
+    fn crop(&self) -> ([usize; 2], [usize; 2]) {
+        let n = self.w.resolution();
+        let (mut i0, mut i1, mut j0, mut j1) = (n, 0, n, 0);
+        for j in 0..n {
+            for i in 0..n {
+                if self.w.cell(i, j).figures.is_some() {
+                    i0 = i0.min(i);
+                    i1 = i1.max(i);
+                    j0 = j0.min(j);
+                    j1 = j1.max(j);
+                }
+            }
+        }
+        if i0 > i1 {
+            return ([0, n - 1], [0, n - 1]);
+        }
+        let pad = n / 40 + 1;
+        (
+            [0, (i1 + pad).min(n - 1)],
+            [j0.saturating_sub(pad), (j1 + pad).min(n - 1)],
+        )
+    }
+
+    fn title(&self) -> String {
+        let what = match self.kind {
+            MapKind::Reachability => "reachable workspace",
+            MapKind::Condition => "condition number of ∂q/∂(x, y, z)",
+            MapKind::ParasiticYaw => "parasitic yaw φ_p",
+        };
+        format!("{}: {what}", self.m.name())
+    }
+}
+
+impl Picture for Map<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        root.fill(&WHITE).map_err(plot_error)?;
+        let (width, _) = root.dim_in_pixel();
+        let (left, right) = root.split_horizontally(width as i32 - 130);
+        let w = self.w;
+        let ([i0, i1], [j0, j1]) = self.crop();
+        let (dr, dz) = (w.dr(), w.dz());
+        let r_range = (w.r(i0) - dr / 2.0)..(w.r(i1) + dr / 2.0);
+        let z_range = (w.z(j0) - dz / 2.0)..(w.z(j1) + dz / 2.0);
+        let mut chart = ChartBuilder::on(&left)
+            .caption(self.title(), ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(52)
+            .build_cartesian_2d(r_range, z_range)
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("r (m)")
+            .y_desc("z (m)")
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(plot_error)?;
+        // runs of equal colour along each row
+        let mut rects = Vec::new();
+        for j in j0..=j1 {
+            let mut i = i0;
+            while i <= i1 {
+                let color = self.color(i, j);
+                let mut k = i + 1;
+                while k <= i1 && self.color(k, j) == color {
+                    k += 1;
+                }
+                if let Some(c) = color.filter(|c| *c != WHITE) {
+                    let (ra, rb) = (w.r(i) - dr / 2.0, w.r(k - 1) + dr / 2.0);
+                    let (za, zb) = (w.z(j) - dz / 2.0, w.z(j) + dz / 2.0);
+                    rects.push(Rectangle::new([(ra, za), (rb, zb)], c.filled()));
+                }
+                i = k;
+            }
+        }
+        chart.draw_series(rects).map_err(plot_error)?;
+        let h = self.m.home().tcp;
+        chart
+            .draw_series(std::iter::once(Cross::new(
+                (h[0].hypot(h[1]), h[2]),
+                6,
+                BLACK.stroke_width(2),
+            )))
+            .map_err(plot_error)?;
+        // the key
+        match self.kind {
+            MapKind::Reachability => {
+                let font = ("sans-serif", 13).into_font();
+                right
+                    .draw(&Text::new("cells", (8, 40), font.clone()))
+                    .map_err(plot_error)?;
+                for (k, s) in ALL_STATUSES.iter().enumerate() {
+                    let y = 64 + 22 * k as i32;
+                    right
+                        .draw(&Rectangle::new(
+                            [(8, y), (24, y + 14)],
+                            status_color(*s).filled(),
+                        ))
+                        .map_err(plot_error)?;
+                    right
+                        .draw(&Rectangle::new(
+                            [(8, y), (24, y + 14)],
+                            BLACK.stroke_width(1),
+                        ))
+                        .map_err(plot_error)?;
+                    right
+                        .draw(&Text::new(s.name(), (30, y), font.clone()))
+                        .map_err(plot_error)?;
+                }
+                right
+                    .draw(&Text::new("× home", (8, 64 + 22 * 7), font))
+                    .map_err(plot_error)?;
+            }
+            MapKind::Condition | MapKind::ParasiticYaw => {
+                let (lo, hi, desc) = match self.kind {
+                    MapKind::Condition => (0.0, COND_RANGE, "log10(cond)"),
+                    _ => (-PHI_P_RANGE, PHI_P_RANGE, "φ_p (°)"),
+                };
+                let mut bar = ChartBuilder::on(&right)
+                    .margin_top(50)
+                    .margin_bottom(52)
+                    .margin_right(56)
+                    .y_label_area_size(0)
+                    .right_y_label_area_size(40)
+                    .caption(desc, ("sans-serif", 13))
+                    .build_cartesian_2d(0.0..1.0, lo..hi)
+                    .map_err(plot_error)?;
+                bar.configure_mesh()
+                    .disable_mesh()
+                    .disable_x_axis()
+                    .label_style(("sans-serif", 12))
+                    .draw()
+                    .map_err(plot_error)?;
+                let step = (hi - lo) / LEVELS as f64;
+                bar.draw_series((0..LEVELS).map(|k| {
+                    let t = (k as f64 + 0.5) / LEVELS as f64;
+                    let a = lo + k as f64 * step;
+                    Rectangle::new([(0.0, a), (1.0, a + step)], self.palette(t).filled())
+                }))
+                .map_err(plot_error)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Parses `--column-radius` (m, finite, ≥ 0).
+pub fn parse_radius(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!(
+            "`{s}`: the column radius is a finite number ≥ 0 (metres)"
+        )),
+    }
+}
+
+/// Parses `--joint-cone` (rad, in (0, π]).
+pub fn parse_cone(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= std::f64::consts::PI => Ok(v),
+        _ => Err(format!(
+            "`{s}`: the joint cone half-angle is in (0, π] (radians)"
+        )),
+    }
+}
