@@ -60,8 +60,8 @@ fn analyze_writes_every_column_and_agrees_with_ik() {
         let singularity = num(&a[24]);
         assert!(singularity > 0.0 && singularity <= 1.0);
         // |J| bounded by its largest singular value
-        for k in 8..17 {
-            assert!(num(&a[k]).abs() <= sv[0] * (1.0 + 1e-12));
+        for j in &a[8..17] {
+            assert!(num(j).abs() <= sv[0] * (1.0 + 1e-12));
         }
     }
     // along y = z = 0 the yaw is the parasitic part plus φ_m: phi − phi_p is constant
