@@ -87,6 +87,17 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
     },
+    /// Reproduces the paper's §VI: the radial sweep of three presets by the
+    /// semi-numerical and the analytical method (and numerical, polynomial);
+    /// prints the largest differences, writes Fig. 5 (PNG, SVG).
+    Verify {
+        /// Folder for the plots.
+        #[arg(long, value_name = "DIR", default_value = "out/verify")]
+        out: PathBuf,
+        /// Step of the sweep x = 0.5..2.0 m (m).
+        #[arg(long, value_name = "M", default_value_t = 0.001)]
+        step: f64,
+    },
 }
 
 /// Options shared by `ik`, `fk` and `analyze`.
@@ -135,6 +146,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             let m = robot::resolve(&common.robot)?;
             commands::fk::run(&m, common.io())
         }
+        Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Analyze { common } => {
             let m = robot::resolve(&common.robot)?;
             commands::analyze::run(&m, common.io())

@@ -141,20 +141,22 @@ fn ik_radial_sweep_is_all_ok() {
 
 #[test]
 fn ik_methods_agree_and_unknown_method_exits_2() {
+    // auto is the analytical method that applies (tests/verify.rs compares
+    // every method with semi-numerical)
     let auto = run(&["ik", "-r", "symmetric-parallel", CIRCLE], b"");
-    let semi = run(
+    let parallel = run(
         &[
             "ik",
             "-r",
             "symmetric-parallel",
             "--method",
-            "semi-numerical",
+            "parallel",
             CIRCLE,
         ],
         b"",
     );
     assert_eq!(auto.0, 0);
-    assert_eq!(auto, semi);
+    assert_eq!(auto, parallel);
     axisym()
         .args(["ik", "-r", "tau-triangular", "--method", "magic", RADIAL])
         .assert()

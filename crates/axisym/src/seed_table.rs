@@ -99,7 +99,10 @@ impl SeedTable {
         let r = tcp[0].hypot(tcp[1]);
         let u = (r - self.r0) / self.dr;
         let v = ((tcp[2] - self.z0) / self.dz).round();
-        if !(u >= 0.0 && v >= 0.0) {
+        // beyond the table (or NaN): no entry; checked before the casts so
+        // that a huge TCP cannot overflow the indices
+        let rows = self.cells.len() / self.nr;
+        if !(u >= 0.0 && v >= 0.0 && u < self.nr as f64 && v < rows as f64) {
             return None;
         }
         let (k, j) = (u.floor() as usize, v as usize);

@@ -7,7 +7,8 @@ mod common;
 use axisym::ik::{self, Method, YawSeed};
 use axisym::{presets, IkError, IkSolution, Manipulator, WhyNot};
 use common::{
-    config_diff, random_manipulator, random_special, Clustering, Rng, Special, CLUSTERINGS, SPECIALS,
+    config_diff, random_manipulator, random_special, Clustering, Rng, Special, CLUSTERINGS,
+    SPECIALS,
 };
 use std::f64::consts::PI;
 

@@ -1,25 +1,18 @@
 //! `axisym ik`: TCP positions to arm angles and yaw, row by row.
 
 use crate::stream::{self, Columns, Io};
-use anyhow::Result;
-use axisym::ik::PathIk;
+use anyhow::{bail, Result};
+use axisym::ik::{self, YawSeed};
 use axisym::{IkError, IkSolution, Manipulator};
-use clap::builder::{EnumValueParser, PossibleValue, TypedValueParser};
+use clap::builder::{PossibleValue, TypedValueParser};
 use clap::error::ErrorKind;
-use clap::ValueEnum;
 use std::process::ExitCode;
 
-/// The IK method of `--method` (DESIGN §2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
-pub enum Method {
-    /// The fastest exact method that applies (currently semi-numerical).
-    #[default]
-    Auto,
-    /// Semi-numerical: solve for the yaw on the coupled arm, then the other arms (paper §V-B).
-    SemiNumerical,
-}
+/// The IK method of `--method` (DESIGN §2): the library's.
+pub use axisym::ik::Method;
 
-/// Parses `--method` like clap's enum parser, but says "unknown method".
+/// Parses `--method` with the library's names; an unknown name says
+/// "unknown method" and lists the methods.
 #[derive(Clone)]
 pub struct MethodParser;
 
@@ -29,60 +22,51 @@ impl TypedValueParser for MethodParser {
     fn parse_ref(
         &self,
         cmd: &clap::Command,
-        arg: Option<&clap::Arg>,
+        _arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
     ) -> Result<Method, clap::Error> {
-        EnumValueParser::<Method>::new()
-            .parse_ref(cmd, arg, value)
-            .map_err(|_| {
-                let known = Method::value_variants()
-                    .iter()
-                    .filter_map(|m| m.to_possible_value())
-                    .map(|p| p.get_name().to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                clap::Error::raw(
-                    ErrorKind::InvalidValue,
-                    format!(
-                        "unknown method `{}` for `--method`; the methods are: {known}\n",
-                        value.to_string_lossy()
-                    ),
-                )
+        value.to_string_lossy().parse::<Method>().map_err(|e| {
+            clap::Error::raw(ErrorKind::InvalidValue, format!("{e} (for `--method`)\n"))
                 .with_cmd(cmd)
-            })
+        })
     }
 
     fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
         Some(Box::new(
-            Method::value_variants()
+            Method::ALL
                 .iter()
-                .filter_map(ValueEnum::to_possible_value),
+                .map(|m| PossibleValue::new(m.name()).help(m.summary())),
         ))
     }
 }
 
-/// A path solver for one method.
-enum Solver<'m> {
-    SemiNumerical(PathIk<'m>),
+/// A path solver for one (concrete) method: continuation from the previous
+/// pose's yaw, as [`axisym::ik::PathIk`]; after a failed pose the next one
+/// starts again from the reference seed.
+struct Solver<'m> {
+    manipulator: &'m Manipulator,
+    method: Method,
+    previous: Option<f64>,
 }
 
-impl<'m> Solver<'m> {
-    fn new(m: &'m Manipulator, method: Method) -> Self {
-        match method {
-            Method::Auto | Method::SemiNumerical => Solver::SemiNumerical(PathIk::new(m)),
-        }
-    }
-
+impl Solver<'_> {
     #[inline]
     fn solve(&mut self, tcp: [f64; 3]) -> Result<IkSolution, IkError> {
-        match self {
-            Solver::SemiNumerical(path) => path.solve(tcp),
-        }
+        let seed = self.previous.map_or(YawSeed::Reference, YawSeed::Near);
+        let result = ik::solve_with(self.manipulator, tcp, self.method, seed);
+        self.previous = result.as_ref().ok().map(|s| s.phi);
+        result
     }
 }
 
-/// Runs the inverse kinematics on every row of the input (DESIGN §4).
+/// Runs the inverse kinematics on every row of the input (DESIGN §4). A
+/// method that does not apply to the robot is an error (exit 2) before any
+/// row is read.
 pub fn run(m: &Manipulator, method: Method, io: Io<'_>) -> Result<ExitCode> {
+    let method = match method.resolve(m) {
+        Ok(method) => method,
+        Err(e) => bail!("robot `{}`: {e}", m.name()),
+    };
     let columns = Columns {
         input: ["x", "y", "z"],
         output: ["q1", "q2", "q3", "phi"],
@@ -92,7 +76,11 @@ pub fn run(m: &Manipulator, method: Method, io: Io<'_>) -> Result<ExitCode> {
     } else {
         std::convert::identity
     };
-    let mut solver = Solver::new(m, method);
+    let mut solver = Solver {
+        manipulator: m,
+        method,
+        previous: None,
+    };
     stream::run(&io, &columns, |tcp| {
         let sol = solver.solve(tcp).map_err(|e| e.status())?;
         let [q1, q2, q3] = sol.q;

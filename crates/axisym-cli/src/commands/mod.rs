@@ -6,4 +6,5 @@ pub mod fk;
 pub mod ik;
 pub mod ik_all;
 pub mod presets;
+pub mod verify;
 pub mod workspace;

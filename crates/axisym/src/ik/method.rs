@@ -277,7 +277,7 @@ pub(crate) fn select(
 /// is clamped only within rounding. `None` when there is no real root, or
 /// when `B = C = 0` (the equation does not depend on φ).
 pub(crate) fn trig_roots(a: f64, b: f64, c: f64) -> Option<[(f64, f64); 2]> {
-    let rho = b.hypot(c);
+    let rho = (b * b + c * c).sqrt();
     if !(rho > 0.0) {
         return None;
     }

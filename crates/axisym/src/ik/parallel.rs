@@ -67,7 +67,7 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
     let l = cj.l;
     let vz = tcp[2] + cj.dz;
     let l_proj2 = l * l - vz * vz;
-    let r = tcp[0].hypot(tcp[1]);
+    let r = (tcp[0] * tcp[0] + tcp[1] * tcp[1]).sqrt();
     let w = par.w_norm;
     // cos(q + ω − α) = (l_proj² − r² − |w|²) / (2 r |w|)
     let roots = if l_proj2 >= 0.0 {

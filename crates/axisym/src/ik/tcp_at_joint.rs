@@ -20,12 +20,12 @@
 //! from their sub-problems.
 //!
 //! Applies when [`crate::Applicability`] finds such a joint (the Quadrilateral
-//! Symmetric SCARA preset, paper Fig. 5b). Cost: one arm sub-problem, two
-//! square roots, no iteration.
+//! Symmetric SCARA preset, paper Fig. 5b). Cost: a few square roots, no
+//! `acos`, no `atan2` but for the result, no iteration.
 
 use super::method::{select, trig_roots, Candidate};
 use super::{check_tcp, IkSolution, YawSeed};
-use crate::arm::{self, ArmRoots};
+use crate::arm::{self, ACOS_ROUNDING};
 use crate::error::IkError;
 use crate::model::{Manipulator, WorkingMode};
 use crate::singularity::Singularity;
@@ -58,33 +58,36 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
         })?;
     check_tcp(tcp)?;
     let (cj, ck) = (&m.constraints[at.joint], &m.constraints[1 - at.joint]);
-    let link = &m.arms()[cj.arm].links[cj.link];
-    // P_ij = (x, y, z + Mp_ij,z): independent of φ.
-    let p = [tcp[0], tcp[1], tcp[2] + cj.m[2]];
-    let q = match arm::geometric(link, p) {
-        ArmRoots::Two { right, left } => match cj.mode {
-            WorkingMode::Right => right,
-            WorkingMode::Left => left,
-        },
-        ArmRoots::None { shortfall } => {
-            return Err(IkError::OutOfReach {
-                arm: cj.arm + 1,
-                link: cj.link + 1,
-                shortfall,
-            })
-        }
-        ArmRoots::Any => {
+    // P_ij = (x, y, z + Mp_ij,z) whatever φ: the link's equation
+    // A + B sin q + C cos q = 0 has φ-free coefficients (eq. 7/9), and of its
+    // two roots the one with ∂g/∂q = B cos q − C sin q < 0 is the right mode.
+    let ej = cj.equation(tcp);
+    let (a, b, c) = (ej.a[0], ej.b[0], ej.c[0]);
+    let Some(roots) = trig_roots(a, b, c) else {
+        let r = (tcp[0] * tcp[0] + tcp[1] * tcp[1]).sqrt();
+        let vz = tcp[2] + cj.dz;
+        if !(r > f64::EPSILON * m.scale) && a.abs() <= ACOS_ROUNDING * m.scale * m.scale {
+            // on the axis, every arm angle closes the link
             return Err(IkError::Singular(Singularity::ArmLinkCollinear {
                 arm: cj.arm + 1,
                 link: cj.link + 1,
                 sin_qd: 0.0,
-            }))
+            }));
         }
+        return Err(IkError::OutOfReach {
+            arm: cj.arm + 1,
+            link: cj.link + 1,
+            shortfall: arm::shortfall_of(cj.a, cj.l, r, vz).max(f64::MIN_POSITIVE),
+        });
+    };
+    let right = |(cq, sq): (f64, f64)| b * cq - c * sq < 0.0;
+    let (cq, sq) = match (cj.mode, right(roots[0])) {
+        (WorkingMode::Right, true) | (WorkingMode::Left, false) => roots[0],
+        _ => roots[1],
     };
     // Eq. (16)/(17): the other link's g = A + B sin q + C cos q with
     // X = X0 + X1 cos φ + X2 sin φ, collected in φ.
     let e = ck.equation(tcp);
-    let (sq, cq) = q.sin_cos();
     let d_a = e.a[0] + e.b[0] * sq + e.c[0] * cq;
     let d_c = e.a[1] + e.b[1] * sq + e.c[1] * cq;
     let d_b = e.a[2] + e.b[2] * sq + e.c[2] * cq;

@@ -110,7 +110,7 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
     });
     // 2. U: distance a from the axis, |Mu| from the TCP.
     let a = cj.a;
-    let r = tcp[0].hypot(tcp[1]);
+    let r = (tcp[0] * tcp[0] + tcp[1] * tcp[1]).sqrt();
     let on_axis = !(r > f64::EPSILON * m.scale);
     let t = if on_axis {
         [1.0, 0.0]
@@ -148,9 +148,9 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
             let u = [sp * t[0] + sign * hp * tn[0], sp * t[1] + sign * hp * tn[1]];
             // R(φ)·Mu = U − t, U = a·(cos(q + θ), sin(q + θ))
             let d = [u[0] - tcp[0], u[1] - tcp[1]];
-            let norm = c2.sqrt() * d[0].hypot(d[1]);
-            let u_norm = u[0].hypot(u[1]);
-            if !(norm > 0.0 && u_norm > 0.0) {
+            // |U − t| = |Mu| and |U| = a by construction
+            let (norm, u_norm) = (c2, a);
+            if !(norm > 0.0) {
                 singular = true;
                 continue;
             }
@@ -166,7 +166,8 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
                 tcp[0] + cos_phi * mjx - sin_phi * mjy,
                 tcp[1] + sin_phi * mjx + cos_phi * mjy,
             ];
-            let cross = (cos_psi * pj[1] - sin_psi * pj[0]) / pj[0].hypot(pj[1]);
+            let cross =
+                (cos_psi * pj[1] - sin_psi * pj[0]) / (pj[0] * pj[0] + pj[1] * pj[1]).sqrt();
             if cross.abs() >= ARM_LINK_SINGULAR && (cross > 0.0) != (cj.mode == WorkingMode::Right)
             {
                 other_mode = true;
