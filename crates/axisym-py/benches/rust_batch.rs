@@ -1,6 +1,6 @@
 //! The Rust side of the Python batch timing (`python/bench_batch.py`): the
-//! same batch code the bindings run (`src/batch.rs`, included as a module, so
-//! this program does not link Python), on the same poses.
+//! library's batch API, `axisym::batch::ik_path` (what `Manipulator.ik(xyz,
+//! "semi-numerical")` runs), on the same poses.
 //!
 //! ```sh
 //! cargo bench -p axisym-py --bench rust_batch -- [N] [PRESET] [RUNS]
@@ -9,10 +9,6 @@
 //! Prints the median wall time over the runs and a hash of the results
 //! (XOR of the bits of q and phi, and the status counts) that the Python
 //! script prints too, to show that both computed the same numbers.
-
-#[allow(dead_code, missing_docs)]
-#[path = "../src/batch.rs"]
-mod batch;
 
 use std::time::Instant;
 
@@ -51,30 +47,43 @@ fn main() {
         eprintln!("unknown preset `{name}`");
         std::process::exit(2);
     };
-    let xyz = poses(n);
+    let xyz: Vec<[f64; 3]> = poses(n)
+        .chunks_exact(3)
+        .map(|t| [t[0], t[1], t[2]])
+        .collect();
+    let mut out = vec![Err(axisym::IkError::OtherAssembly); n];
     let mut times = Vec::new();
-    let mut last = None;
     for _ in 0..runs {
         let start = Instant::now();
-        let rows = batch::ik(&m, batch::Method::Auto, &xyz, false);
+        if let Err(e) = axisym::batch::ik_path(&m, &xyz, &mut out) {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
         times.push(start.elapsed().as_secs_f64());
-        last = Some(rows);
     }
     times.sort_by(f64::total_cmp);
-    let Some(rows) = last else {
+    if times.is_empty() {
         return;
-    };
-    let hash = rows
-        .values
+    }
+    // the bits of q (row-major) then phi, NaN for a failed row, as the Python side
+    let q = out
         .iter()
-        .chain(&rows.phi)
-        .fold(0u64, |h, v| h ^ v.to_bits());
+        .flat_map(|r| r.as_ref().map_or([f64::NAN; 3], |s| s.q));
+    let phi = out.iter().map(|r| r.as_ref().map_or(f64::NAN, |s| s.phi));
+    let hash = q.chain(phi).fold(0u64, |h, v| h ^ v.to_bits());
     let mut counts = [0usize; 5];
-    for &s in &rows.status {
-        counts[usize::from(s)] += 1;
+    for r in &out {
+        let code = match r {
+            Ok(_) => 0,
+            Err(e) => ["ok", "unreachable", "singular", "no-convergence", "invalid"]
+                .iter()
+                .position(|s| *s == e.status())
+                .unwrap_or(4),
+        };
+        counts[code] += 1;
     }
     println!(
-        "rust batch ik: {n} poses on {name}, {} threads: median {:.3} s over {runs} runs \
+        "rust batch ik (axisym::batch::ik_path): {n} poses on {name}, {} threads: median {:.3} s over {runs} runs \
          (min {:.3}, max {:.3}); hash {hash:016x}; status counts {counts:?}",
         rayon::current_num_threads(),
         times[times.len() / 2],

@@ -5,9 +5,10 @@
 Defaults: 1,000,000 poses on tau-triangular, 5 runs. The poses are the Weyl
 sequence of crates/axisym-py/benches/rust_batch.rs (computed with the same
 floating-point operations), over |x|, |y| <= 2.2 m, |z| <= 0.4 m, so both
-sides solve exactly the same rows. The script times ``Manipulator.ik`` (the
-whole call: conversion of the input, the batch with the GIL released,
-building the result), then runs the Rust program
+sides solve exactly the same rows. The script times
+``Manipulator.ik(xyz, "semi-numerical")`` (the whole call: conversion of the
+input, the library's batch API ``axisym::batch::ik_path`` with the GIL
+released, building the result), then runs the Rust program
 (``cargo bench -p axisym-py --bench rust_batch``), and prints both medians,
 their ratio and the result hashes (equal hashes: the same numbers bit for bit).
 """
@@ -50,7 +51,7 @@ def main() -> int:
     times = []
     for _ in range(runs):
         start = time.perf_counter()
-        r = m.ik(xyz)
+        r = m.ik(xyz, "semi-numerical")
         times.append(time.perf_counter() - start)
     py_median = float(np.median(times))
     counts = [int(c) for c in np.bincount(r.status, minlength=len(axisym.STATUS))]

@@ -1,29 +1,33 @@
-//! Batches of poses: the work behind `Manipulator.ik` and `Manipulator.fk`,
-//! in plain Rust (no Python types), so that `benches/rust_batch.rs` times
-//! exactly the code the bindings run.
+//! Batches of poses: the work behind `Manipulator.ik`, `Manipulator.fk` and
+//! `Manipulator.ik_all`, in plain Rust (no Python types): the library's
+//! batch API where it applies, and the flat row-major buffers NumPy wants.
 //!
-//! Two modes:
+//! Three ways to seed a batch ([`Seeding`]):
 //!
-//! * **chunked** (the default): the rows are cut into chunks of [`CHUNK`]
-//!   rows, in order; each chunk is one path (`ik::PathIk` / `fk::PathFk`,
-//!   started afresh), and the chunks are solved in parallel with rayon. The
-//!   chunk boundaries do not depend on the number of threads, so neither do
-//!   the results.
+//! * **chunks** (the default): the rows are cut into chunks of [`CHUNK`]
+//!   rows, in order; each chunk is one path (each row starts from the
+//!   previous row's solution, the chunk's first row from the reference
+//!   seed), and the chunks are solved in parallel with rayon. This is
+//!   `axisym::batch::ik_path` / `fk_path`. The chunk boundaries do not depend
+//!   on the number of threads, so neither do the results.
 //! * **path**: one path over all rows, on one thread, exactly as the command
-//!   line solves a file (each row starts from the previous one's solution;
-//!   after a failed row the next starts again from the reference seed).
+//!   line solves a file.
+//! * **independent**: every row from the reference seed, in parallel
+//!   (`axisym::batch::ik` / `fk`), as single-pose calls would.
 //!
-//! Outputs are flat row-major buffers; a failed row gets NaN in its values and
-//! a non-zero [`Status`] code, never a NaN with an `ok` status.
+//! After a failed row a path starts again from the reference seed. A failed
+//! row gets NaN in its values and a non-zero [`Status`] code, never a NaN
+//! with an `ok` status.
 
 use axisym::fk::PathFk;
+use axisym::fk::{FkSeed, FkSolution};
 use axisym::ik::polynomial::{self, ArmMode};
-use axisym::ik::{PathIk, YawSeed};
-use axisym::{IkError, Manipulator};
+use axisym::ik::{self, Method, YawSeed};
+use axisym::{analysis, FkError, IkError, IkSolution, Manipulator};
 use rayon::prelude::*;
 
 /// Rows per chunk in the chunked mode.
-pub const CHUNK: usize = 1024;
+pub const CHUNK: usize = axisym::batch::CHUNK;
 
 /// The status of one row, as a small integer (the array `status` in Python).
 /// The names are the command line's status keywords.
@@ -59,69 +63,52 @@ impl Status {
     }
 }
 
-/// The IK methods the bindings know (the command line's `--method`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Method {
-    /// The fastest exact method that applies (currently semi-numerical).
-    Auto,
-    /// Semi-numerical (paper §V-B).
-    SemiNumerical,
-    /// Every real root of the degree-8 yaw polynomial, the valid one nearest
-    /// the seed (`ik::polynomial::solve`).
-    Polynomial,
-}
-
-/// The method names, as the command line spells them.
-pub const METHOD_NAMES: [&str; 3] = ["auto", "semi-numerical", "polynomial"];
-
-impl Method {
-    /// Parses a method name; `None` for an unknown one.
-    pub fn parse(name: &str) -> Option<Method> {
-        match name {
-            "auto" => Some(Method::Auto),
-            "semi-numerical" => Some(Method::SemiNumerical),
-            "polynomial" => Some(Method::Polynomial),
-            _ => None,
-        }
-    }
+/// The method names (`ik::Method::ALL`), as the command line spells them.
+pub fn method_names() -> Vec<&'static str> {
+    Method::ALL.iter().map(|m| m.name()).collect()
 }
 
 /// A path IK solver for one method: each pose is seeded with the previous
-/// pose's yaw, after a failure from the reference seed (as `ik::PathIk`).
-enum IkPath<'m> {
-    SemiNumerical(PathIk<'m>),
-    Polynomial(&'m Manipulator, Option<f64>),
+/// pose's yaw, after a failure from the reference seed (as `ik::PathIk`,
+/// which it is for the semi-numerical method).
+struct IkPath<'m> {
+    m: &'m Manipulator,
+    method: Method,
+    previous: Option<f64>,
 }
 
 impl<'m> IkPath<'m> {
     fn new(m: &'m Manipulator, method: Method) -> Self {
-        match method {
-            Method::Auto | Method::SemiNumerical => IkPath::SemiNumerical(PathIk::new(m)),
-            Method::Polynomial => IkPath::Polynomial(m, None),
+        IkPath {
+            m,
+            method,
+            previous: None,
         }
     }
 
     #[inline]
-    fn solve(&mut self, tcp: [f64; 3]) -> Result<axisym::IkSolution, IkError> {
-        match self {
-            IkPath::SemiNumerical(path) => path.solve(tcp),
-            IkPath::Polynomial(m, previous) => {
-                let seed = previous.map_or(YawSeed::Reference, YawSeed::Near);
-                let result = polynomial::solve(m, tcp, seed);
-                *previous = result.as_ref().ok().map(|s| s.phi);
-                result
-            }
-        }
+    fn solve(&mut self, tcp: [f64; 3]) -> Result<IkSolution, IkError> {
+        let seed = self.previous.map_or(YawSeed::Reference, YawSeed::Near);
+        let result = ik::solve_with(self.m, tcp, self.method, seed);
+        self.previous = result.as_ref().ok().map(|s| s.phi);
+        result
     }
 }
 
 /// Solves one pose from the reference seed (a single-pose call).
-pub fn ik_one(
-    m: &Manipulator,
-    method: Method,
-    tcp: [f64; 3],
-) -> Result<axisym::IkSolution, IkError> {
-    IkPath::new(m, method).solve(tcp)
+pub fn ik_one(m: &Manipulator, method: Method, tcp: [f64; 3]) -> Result<IkSolution, IkError> {
+    ik::solve_with(m, tcp, method, YawSeed::Reference)
+}
+
+/// How the rows of a batch are seeded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Seeding {
+    /// Chunks of [`CHUNK`] rows, each a path, in parallel (`axisym::batch::ik_path`).
+    Chunks,
+    /// One path over all rows, on one thread (the command line).
+    Path,
+    /// Every row from the reference seed, in parallel (`axisym::batch::ik`).
+    Independent,
 }
 
 /// Results of a batch: `values` has `width` numbers per row.
@@ -145,69 +132,104 @@ impl Rows {
     }
 }
 
-/// Runs `solve_chunk` over the rows, chunked and parallel or as one path.
-fn run<F>(input: &[f64], path: bool, solve_chunk: F) -> Rows
-where
-    F: Fn(&[f64], &mut [f64], &mut [f64], &mut [u8]) + Sync,
-{
-    let n = input.len() / 3;
-    let mut rows = Rows::new(n, 3);
-    let input = &input[..3 * n];
-    if path {
-        solve_chunk(input, &mut rows.values, &mut rows.phi, &mut rows.status);
-    } else {
-        input
-            .par_chunks(3 * CHUNK)
-            .zip(rows.values.par_chunks_mut(3 * CHUNK))
-            .zip(rows.phi.par_chunks_mut(CHUNK))
-            .zip(rows.status.par_chunks_mut(CHUNK))
-            .for_each(|(((inp, values), phi), status)| solve_chunk(inp, values, phi, status));
+/// Converts the library's per-row results into flat buffers.
+fn collect<T, E>(
+    results: &[Result<T, E>],
+    split: impl Fn(&T) -> ([f64; 3], f64),
+    status: impl Fn(&E) -> &'static str,
+) -> Rows {
+    let mut rows = Rows::new(results.len(), 3);
+    for (((r, values), phi), code) in results
+        .iter()
+        .zip(rows.values.chunks_exact_mut(3))
+        .zip(rows.phi.iter_mut())
+        .zip(rows.status.iter_mut())
+    {
+        match r {
+            Ok(sol) => {
+                let (v, p) = split(sol);
+                values.copy_from_slice(&v);
+                *phi = p;
+                *code = Status::Ok as u8;
+            }
+            Err(e) => *code = Status::from_keyword(status(e)) as u8,
+        }
     }
     rows
 }
 
+fn triples(flat: &[f64]) -> Vec<[f64; 3]> {
+    flat.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect()
+}
+
 /// Inverse kinematics of `xyz` (3 numbers per row): `values` are q1, q2, q3.
-pub fn ik(m: &Manipulator, method: Method, xyz: &[f64], path: bool) -> Rows {
-    run(xyz, path, |inp, q, phi, status| {
-        let mut solver = IkPath::new(m, method);
-        for (((tcp, q), phi), status) in inp
-            .chunks_exact(3)
-            .zip(q.chunks_exact_mut(3))
-            .zip(phi.iter_mut())
-            .zip(status.iter_mut())
-        {
-            match solver.solve([tcp[0], tcp[1], tcp[2]]) {
-                Ok(sol) => {
-                    q.copy_from_slice(&sol.q);
-                    *phi = sol.phi;
-                    *status = Status::Ok as u8;
-                }
-                Err(e) => *status = Status::from_keyword(e.status()) as u8,
+///
+/// The semi-numerical method in the chunked and independent modes runs the
+/// library's batch API (`axisym::batch::ik_path`, `axisym::batch::ik`);
+/// other methods the same chunking with `ik::solve_with`.
+pub fn ik(m: &Manipulator, method: Method, xyz: &[f64], seeding: Seeding) -> Rows {
+    let tcps = triples(xyz);
+    let mut out: Vec<Result<IkSolution, IkError>> = vec![Err(IkError::OtherAssembly); tcps.len()];
+    let semi = method.resolve(m) == Ok(Method::SemiNumerical);
+    match seeding {
+        Seeding::Path => {
+            let mut path = IkPath::new(m, method);
+            for (slot, &tcp) in out.iter_mut().zip(&tcps) {
+                *slot = path.solve(tcp);
             }
         }
-    })
+        Seeding::Chunks if semi => {
+            // lengths are equal by construction
+            let _ = axisym::batch::ik_path(m, &tcps, &mut out);
+        }
+        Seeding::Independent if semi => {
+            let _ = axisym::batch::ik(m, &tcps, &mut out);
+        }
+        Seeding::Chunks | Seeding::Independent => {
+            let independent = seeding == Seeding::Independent;
+            out.par_chunks_mut(CHUNK)
+                .zip(tcps.par_chunks(CHUNK))
+                .for_each(|(o, t)| {
+                    let mut path = IkPath::new(m, method);
+                    for (slot, &tcp) in o.iter_mut().zip(t) {
+                        if independent {
+                            path.previous = None;
+                        }
+                        *slot = path.solve(tcp);
+                    }
+                });
+        }
+    }
+    collect(&out, |s| (s.q, s.phi), IkError::status)
 }
 
 /// Forward kinematics of `q` (3 angles per row): `values` are x, y, z.
-pub fn fk(m: &Manipulator, q: &[f64], path: bool) -> Rows {
-    run(q, path, |inp, xyz, phi, status| {
-        let mut solver = PathFk::new(m);
-        for (((angles, xyz), phi), status) in inp
-            .chunks_exact(3)
-            .zip(xyz.chunks_exact_mut(3))
-            .zip(phi.iter_mut())
-            .zip(status.iter_mut())
-        {
-            match solver.solve([angles[0], angles[1], angles[2]]) {
-                Ok(pose) => {
-                    xyz.copy_from_slice(&pose.tcp);
-                    *phi = pose.phi;
-                    *status = Status::Ok as u8;
-                }
-                Err(e) => *status = Status::from_keyword(e.status()) as u8,
+/// Chunked: `axisym::batch::fk_path`; independent: `axisym::batch::fk`
+/// (every row from home); path: one `fk::PathFk` over all rows.
+pub fn fk(m: &Manipulator, q: &[f64], seeding: Seeding) -> Rows {
+    let qs = triples(q);
+    let mut out: Vec<Result<FkSolution, FkError>> =
+        vec![Err(FkError::NonFinite { arm: 1 }); qs.len()];
+    match seeding {
+        Seeding::Path => {
+            let mut path = PathFk::new(m);
+            for (slot, &q) in out.iter_mut().zip(&qs) {
+                *slot = path.solve(q);
             }
         }
-    })
+        Seeding::Chunks => {
+            let _ = axisym::batch::fk_path(m, &qs, &mut out);
+        }
+        Seeding::Independent => {
+            let _ = axisym::batch::fk(m, &qs, &mut out);
+        }
+    }
+    collect(&out, |s| (s.tcp, s.phi), FkError::status)
+}
+
+/// FK of one set of angles from home (a single-configuration call).
+pub fn fk_one(m: &Manipulator, q: [f64; 3]) -> Result<FkSolution, FkError> {
+    axisym::fk::solve(m, q, FkSeed::Home)
 }
 
 /// The largest |link-length error| (m) over all six links per row, see
@@ -307,4 +329,56 @@ pub fn ik_all(m: &Manipulator, xyz: &[f64]) -> AllRows {
 
 fn letter(mode: ArmMode) -> char {
     mode.letter()
+}
+
+/// The inverse-kinematics Jacobian of every pose: the IK of [`ik`] (same
+/// method and seeding), then `analysis::jacobian::ik_jacobian` at each solved
+/// configuration. Returns the IK rows and, per row, `∂(q1, q2, q3, φ)/∂(x, y,
+/// z)` as 12 numbers (4 rows of 3, row-major; NaN where the IK or the
+/// Jacobian fails, with the status of the failure).
+pub fn jacobian(
+    m: &Manipulator,
+    method: Method,
+    xyz: &[f64],
+    seeding: Seeding,
+) -> (Rows, Vec<f64>) {
+    let mut rows = ik(m, method, xyz, seeding);
+    let mut jac = vec![f64::NAN; 12 * rows.phi.len()];
+    jac.par_chunks_mut(12 * CHUNK)
+        .zip(rows.status.par_chunks_mut(CHUNK))
+        .zip(rows.values.par_chunks(3 * CHUNK))
+        .zip(rows.phi.par_chunks(CHUNK))
+        .zip(xyz.par_chunks(3 * CHUNK))
+        .for_each(|((((jac, status), q), phi), tcp)| {
+            for ((((j, s), q), &phi), tcp) in jac
+                .chunks_exact_mut(12)
+                .zip(status.iter_mut())
+                .zip(q.chunks_exact(3))
+                .zip(phi)
+                .zip(tcp.chunks_exact(3))
+            {
+                if *s != Status::Ok as u8 {
+                    continue;
+                }
+                let c = analysis::Configuration {
+                    tcp: [tcp[0], tcp[1], tcp[2]],
+                    phi,
+                    q: [q[0], q[1], q[2]],
+                };
+                match analysis::jacobian::ik_jacobian(m, &c) {
+                    Ok(d) => {
+                        for i in 0..3 {
+                            for k in 0..3 {
+                                j[3 * i + k] = d.dq_dx[(i, k)];
+                            }
+                        }
+                        for k in 0..3 {
+                            j[9 + k] = d.dphi_dx[k];
+                        }
+                    }
+                    Err(e) => *s = Status::from_keyword(e.status()) as u8,
+                }
+            }
+        });
+    (rows, jac)
 }

@@ -12,9 +12,9 @@
 
 pub mod batch;
 
-use axisym::fk::{self, FkSeed};
+use axisym::ik::Method;
 use axisym::{presets, robot_file, Manipulator};
-use batch::{Method, Status, METHOD_NAMES, STATUS_NAMES};
+use batch::{Seeding, Status, STATUS_NAMES};
 use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError};
 use pyo3::prelude::*;
@@ -45,6 +45,7 @@ static ARM: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static HOME: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static ROBOT_FILE_ERROR: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static IK_ALL: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static JACOBIAN: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static FROM_TOML: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
@@ -89,12 +90,19 @@ fn float64(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Ve
 }
 
 fn parse_method(name: &str) -> PyResult<Method> {
-    Method::parse(name).ok_or_else(|| {
-        PyValueError::new_err(format!(
-            "unknown method `{name}`; the methods are: {}",
-            METHOD_NAMES.join(", ")
-        ))
-    })
+    name.parse::<Method>()
+        .map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+fn seeding(path: bool, independent: bool) -> PyResult<Seeding> {
+    match (path, independent) {
+        (false, false) => Ok(Seeding::Chunks),
+        (true, false) => Ok(Seeding::Path),
+        (false, true) => Ok(Seeding::Independent),
+        (true, true) => Err(PyValueError::new_err(
+            "`path=True` and `independent=True` exclude each other",
+        )),
+    }
 }
 
 /// Raises `axisym.RobotFileError(message, path, line, column, field)`.
@@ -314,21 +322,29 @@ impl PyManipulator {
     ///     float64. A 1-D input of three numbers (a tuple, say) is a single
     ///     pose; an (N, 3) input is a batch (N may be 0 or 1).
     /// method : str, default 'auto'
-    ///     'auto' (the fastest exact method that applies; currently
-    ///     semi-numerical), 'semi-numerical' (paper §V-B: Newton on the
-    ///     coupled arm's yaw equation from the seed, a root-isolating
-    ///     fallback) or 'polynomial' (every real root of the degree-8 yaw
-    ///     polynomial, the valid one nearest the seed; no Newton). Unknown
-    ///     names raise ``ValueError``.
+    ///     An ``axisym.METHODS`` name: 'auto' (the fastest exact method that
+    ///     applies to this manipulator: one of the paper's closed forms
+    ///     'tcp-at-joint', 'parallel', 'triangular' where the geometry allows,
+    ///     else 'semi-numerical'), 'semi-numerical' (paper §V-B, the command
+    ///     line's and the Rust batch API's method), 'polynomial' (every real
+    ///     root of the degree-8 yaw polynomial, the valid one nearest the
+    ///     seed) or 'numerical' (Newton on all four unknowns, the baseline).
+    ///     Unknown names raise ``ValueError``; a method that does not apply
+    ///     gives rows of status 'invalid'.
     /// path : bool, default False, keyword only
     ///     How a batch is seeded. False: the rows are cut into chunks of 1024
     ///     in order, each chunk is solved as a path (each row starts from the
     ///     previous row's yaw, the chunk's first row from the paper's seed),
-    ///     and the chunks run in parallel on all cores with the GIL released.
-    ///     The results do not depend on the number of threads. True: one path
-    ///     over all rows on one thread, exactly as ``axisym ik`` solves a CSV
-    ///     file, so the results equal the command line's bit for bit. Either
-    ///     way, after a failed row the next starts again from the paper's seed.
+    ///     and the chunks run in parallel on all cores with the GIL released
+    ///     (the Rust batch API ``axisym::batch::ik_path``). The results do not
+    ///     depend on the number of threads. True: one path over all rows on
+    ///     one thread, exactly as ``axisym ik`` solves a CSV file, so the
+    ///     results equal the command line's bit for bit. Either way, after a
+    ///     failed row the next starts again from the paper's seed.
+    /// independent : bool, default False, keyword only
+    ///     True: every row from the paper's seed, in parallel
+    ///     (``axisym::batch::ik``), as single-pose calls would; for scattered
+    ///     poses that have nothing to do with each other. Not with ``path``.
     ///
     /// Returns
     /// -------
@@ -356,15 +372,17 @@ impl PyManipulator {
     /// (True, (151, 3))
     /// >>> m.ik((1.2, 0.0, 0.0)).status
     /// 'ok'
-    #[pyo3(signature = (xyz, method = "auto", *, path = false))]
+    #[pyo3(signature = (xyz, method = "auto", *, path = false, independent = false))]
     fn ik<'py>(
         &self,
         py: Python<'py>,
         xyz: &Bound<'py, PyAny>,
         method: &str,
         path: bool,
+        independent: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let method = parse_method(method)?;
+        let seeding = seeding(path, independent)?;
         match triples(py, xyz, "xyz")? {
             Triples::One(tcp) => {
                 let result = batch::ik_one(&self.inner, method, tcp);
@@ -375,7 +393,7 @@ impl PyManipulator {
                 }
             }
             Triples::Many(xyz) => {
-                let rows = py.detach(|| batch::ik(&self.inner, method, &xyz, path));
+                let rows = py.detach(|| batch::ik(&self.inner, method, &xyz, seeding));
                 let n = rows.phi.len();
                 let q = rows.values.into_pyarray(py).reshape([n, 3])?;
                 let phi = rows.phi.into_pyarray(py);
@@ -433,6 +451,53 @@ impl PyManipulator {
         ))
     }
 
+    /// The inverse-kinematics Jacobian at every pose: how the arm angles and
+    /// the yaw follow the TCP, by implicit differentiation of the link
+    /// equations at the IK solution.
+    ///
+    /// ``xyz``, ``method``, ``path`` and ``independent`` are as for ``ik``
+    /// (a 1-D input of three numbers is a batch of one here).
+    ///
+    /// Returns
+    /// -------
+    /// axisym.JacobianResult
+    ///     ``q`` (N, 3) and ``phi`` (N,): the IK solutions; ``dq_dx``
+    ///     (N, 3, 3), ``dq_dx[n, i, k]`` = dq_i/dx_k (rad/m, arms by rows,
+    ///     x, y, z by columns); ``dphi_dx`` (N, 3), the yaw's gradient
+    ///     (rad/m); ``status`` (N,) and ``ok`` (N,) as ``IkResult``: a row
+    ///     whose IK fails, or whose Jacobian does not exist (an inverse
+    ///     singularity: 'singular'), is NaN in the Jacobian.
+    ///
+    /// >>> m = axisym.Manipulator.preset("tau-triangular")
+    /// >>> j = m.jacobian([[1.2, 0.1, 0.0]])
+    /// >>> j.dq_dx.shape, bool(j.ok[0])
+    /// ((1, 3, 3), True)
+    #[pyo3(signature = (xyz, method = "auto", *, path = false, independent = false))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        xyz: &Bound<'py, PyAny>,
+        method: &str,
+        path: bool,
+        independent: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = parse_method(method)?;
+        let seeding = seeding(path, independent)?;
+        let xyz = match triples(py, xyz, "xyz")? {
+            Triples::One(tcp) => tcp.to_vec(),
+            Triples::Many(xyz) => xyz,
+        };
+        let (rows, jac) = py.detach(|| batch::jacobian(&self.inner, method, &xyz, seeding));
+        let n = rows.phi.len();
+        let jac = jac.into_pyarray(py).reshape([n, 4, 3])?;
+        py_type(py, &JACOBIAN, "JacobianResult")?.bind(py).call1((
+            rows.values.into_pyarray(py).reshape([n, 3])?,
+            rows.phi.into_pyarray(py),
+            jac,
+            rows.status.into_pyarray(py),
+        ))
+    }
+
     /// Forward kinematics: arm angles q1, q2, q3 to the TCP position and the
     /// yaw phi.
     ///
@@ -444,8 +509,11 @@ impl PyManipulator {
     /// path : bool, default False, keyword only
     ///     As for ``ik``: False solves chunks of 1024 rows as paths in
     ///     parallel (each row seeded with the previous row's pose, a chunk's
-    ///     first row from home); True is one path over all rows, exactly as
-    ///     ``axisym fk`` solves a CSV file.
+    ///     first row from home; ``axisym::batch::fk_path``); True is one path
+    ///     over all rows, exactly as ``axisym fk`` solves a CSV file.
+    /// independent : bool, default False, keyword only
+    ///     True: every row from home's anchors, in parallel
+    ///     (``axisym::batch::fk``). Not with ``path``.
     ///
     /// Returns
     /// -------
@@ -464,23 +532,25 @@ impl PyManipulator {
     /// >>> pose = m.fk(m.home.q)
     /// >>> pose.ok, round(pose.xyz[0], 9)
     /// (True, 1.2)
-    #[pyo3(signature = (q, *, path = false))]
+    #[pyo3(signature = (q, *, path = false, independent = false))]
     fn fk<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         path: bool,
+        independent: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let seeding = seeding(path, independent)?;
         match triples(py, q, "q")? {
             Triples::One(q) => {
                 let cls = py_type(py, &FK_POSE, "FkPose")?.bind(py);
-                match fk::solve(&self.inner, q, FkSeed::Home) {
+                match batch::fk_one(&self.inner, q) {
                     Ok(pose) => cls.call1((triple(py, pose.tcp)?, pose.phi, "ok", "")),
                     Err(e) => cls.call1((py.None(), py.None(), e.status(), e.to_string())),
                 }
             }
             Triples::Many(q) => {
-                let rows = py.detach(|| batch::fk(&self.inner, &q, path));
+                let rows = py.detach(|| batch::fk(&self.inner, &q, seeding));
                 let n = rows.phi.len();
                 let xyz = rows.values.into_pyarray(py).reshape([n, 3])?;
                 let phi = rows.phi.into_pyarray(py);
@@ -555,7 +625,7 @@ impl PyManipulator {
 fn _axisym(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyManipulator>()?;
     m.add("STATUS", PyTuple::new(m.py(), STATUS_NAMES)?)?;
-    m.add("METHODS", PyTuple::new(m.py(), METHOD_NAMES)?)?;
+    m.add("METHODS", PyTuple::new(m.py(), batch::method_names())?)?;
     m.add("CHUNK", batch::CHUNK)?;
     // Keep the codes and the names in step.
     debug_assert_eq!(STATUS_NAMES[Status::Invalid as usize], "invalid");

@@ -30,6 +30,7 @@ from ._types import (
     IkAllSolution,
     IkPose,
     IkResult,
+    JacobianResult,
     Link,
     RobotFileError,
 )
@@ -47,6 +48,7 @@ __all__ = [
     "IkAllSolution",
     "IkPose",
     "IkResult",
+    "JacobianResult",
     "Link",
     "Manipulator",
     "RobotFileError",

@@ -13,6 +13,7 @@ from ._types import IkAllResult as IkAllResult
 from ._types import IkAllSolution as IkAllSolution
 from ._types import IkPose as IkPose
 from ._types import IkResult as IkResult
+from ._types import JacobianResult as JacobianResult
 from ._types import Link as Link
 from ._types import RobotFileError as RobotFileError
 
@@ -29,6 +30,7 @@ __all__ = [
     "IkAllSolution",
     "IkPose",
     "IkResult",
+    "JacobianResult",
     "Link",
     "Manipulator",
     "RobotFileError",

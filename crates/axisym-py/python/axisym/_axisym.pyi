@@ -8,17 +8,17 @@ from typing import List, Literal, Sequence, Tuple, Union, overload
 import numpy as np
 import numpy.typing as npt
 
-from ._types import Arm, FkPose, FkResult, Home, IkAllResult, IkPose, IkResult
+from ._types import Arm, FkPose, FkResult, Home, IkAllResult, IkPose, IkResult, JacobianResult
 
 #: Status names indexed by code.
 STATUS: Tuple[str, ...]
-#: The IK method names: ('auto', 'semi-numerical', 'polynomial').
+#: The IK method names: ('auto', 'semi-numerical', 'tcp-at-joint', 'parallel', 'triangular', 'polynomial', 'numerical').
 METHODS: Tuple[str, ...]
 #: Rows per chunk of a parallel batch.
 CHUNK: int
 
 Triple = Union[Tuple[float, float, float], Sequence[float]]
-Method = Literal["auto", "semi-numerical", "polynomial"]
+Method = Literal["auto", "semi-numerical", "tcp-at-joint", "parallel", "triangular", "polynomial", "numerical"]
 
 class Manipulator:
     """A validated, immutable 3-DOF axis-symmetric parallel manipulator."""
@@ -53,18 +53,22 @@ class Manipulator:
     @property
     def home(self) -> Home: ...
     @overload
-    def ik(self, xyz: Tuple[float, float, float], method: Method = "auto", *, path: bool = False) -> IkPose:
+    def ik(self, xyz: Tuple[float, float, float], method: Method = "auto", *, path: bool = False, independent: bool = False) -> IkPose:
         """One pose: an IkPose (q and phi None when it fails)."""
     @overload
-    def ik(self, xyz: npt.ArrayLike, method: Method = "auto", *, path: bool = False) -> Union[IkResult, IkPose]:
+    def ik(self, xyz: npt.ArrayLike, method: Method = "auto", *, path: bool = False, independent: bool = False) -> Union[IkResult, IkPose]:
         """An (N, 3) batch: an IkResult (a 1-D input of 3 numbers is one pose)."""
+    def jacobian(
+        self, xyz: npt.ArrayLike, method: Method = "auto", *, path: bool = False, independent: bool = False
+    ) -> JacobianResult:
+        """The IK Jacobians d(q, phi)/d(x, y, z) at every pose."""
     def ik_all(self, xyz: npt.ArrayLike) -> IkAllResult:
         """Every solution of every pose (the polynomial method)."""
     @overload
-    def fk(self, q: Tuple[float, float, float], *, path: bool = False) -> FkPose:
+    def fk(self, q: Tuple[float, float, float], *, path: bool = False, independent: bool = False) -> FkPose:
         """One configuration: an FkPose."""
     @overload
-    def fk(self, q: npt.ArrayLike, *, path: bool = False) -> Union[FkResult, FkPose]:
+    def fk(self, q: npt.ArrayLike, *, path: bool = False, independent: bool = False) -> Union[FkResult, FkPose]:
         """An (N, 3) batch: an FkResult."""
     @overload
     def max_closure_error(

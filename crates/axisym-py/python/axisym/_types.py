@@ -294,6 +294,48 @@ class IkAllResult:
         return f"<axisym.IkAllResult: {len(self)} poses, {len(self.phi)} solutions>"
 
 
+class JacobianResult:
+    """Inverse-kinematics Jacobians of N poses (``Manipulator.jacobian``).
+
+    Attributes
+    ----------
+    q : (N, 3) float64 array
+        The IK solutions' arm angles (rad); NaN where the IK failed.
+    phi : (N,) float64 array
+        Their yaw (rad).
+    dq_dx : (N, 3, 3) float64 array
+        ``dq_dx[n, i, k]`` = dq_i/dx_k (rad/m): arm i by rows, x, y, z by columns.
+    dphi_dx : (N, 3) float64 array
+        The yaw's gradient dphi/d(x, y, z) (rad/m).
+    status : (N,) uint8 array
+        As ``IkResult.status``; 'singular' where the Jacobian does not exist.
+    ok : (N,) bool array
+        ``status == 0``; the Jacobian is NaN exactly where it is False.
+    """
+
+    def __init__(self, q: np.ndarray, phi: np.ndarray, jacobian: np.ndarray, status: np.ndarray) -> None:
+        self.q: np.ndarray = q
+        self.phi: np.ndarray = phi
+        self._jacobian = jacobian
+        self.dq_dx: np.ndarray = jacobian[:, :3, :]
+        self.dphi_dx: np.ndarray = jacobian[:, 3, :]
+        self.status: np.ndarray = status
+        self.ok: np.ndarray = status == 0
+
+    def __len__(self) -> int:
+        return int(self.status.shape[0])
+
+    def __reduce__(self):
+        return (type(self), (self.q, self.phi, self._jacobian, self.status))
+
+    def status_names(self) -> np.ndarray:
+        """The status of every row as a name, an (N,) str array."""
+        return np.asarray(STATUS)[self.status]
+
+    def __repr__(self) -> str:
+        return f"<axisym.JacobianResult: {len(self)} rows ({int(self.ok.sum())} ok)>"
+
+
 def _manipulator_from_toml(text: str):
     """Unpickles a Manipulator from its robot file's text."""
     from ._axisym import Manipulator

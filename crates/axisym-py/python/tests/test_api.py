@@ -38,8 +38,12 @@ def test_unknown_preset_and_method_raise_value_error():
     m = axisym.Manipulator.preset("tau-triangular")
     with pytest.raises(ValueError, match="unknown method `newton`; the methods are: auto"):
         m.ik((1.2, 0.0, 0.0), method="newton")
+    assert axisym.METHODS[:2] == ("auto", "semi-numerical") and "polynomial" in axisym.METHODS
     for method in axisym.METHODS:
-        assert m.ik((1.2, 0.0, 0.0), method=method).ok
+        one = m.ik((1.2, 0.0, 0.0), method=method)
+        assert one.ok or (one.status == "invalid" and "does not apply" in one.message), (method, one)
+    with pytest.raises(ValueError, match="exclude each other"):
+        m.ik([[1.2, 0.0, 0.0]], path=True, independent=True)
 
 
 def test_toml_round_trip_text_path_and_pathlike(tmp_path):
@@ -150,8 +154,25 @@ def test_docstrings_are_useful_on_their_own():
     doc = axisym.Manipulator.ik.__doc__
     for word in ("xyz", "method", "path", "IkResult", "status", "NaN", "1024", "GIL"):
         assert word in doc, word
-    assert axisym.Manipulator.ik.__text_signature__ == '($self, xyz, method="auto", *, path=False)'
+    assert axisym.Manipulator.ik.__text_signature__ == (
+        '($self, xyz, method="auto", *, path=False, independent=False)'
+    )
     for name in ("preset", "presets", "from_toml", "to_toml", "fk", "max_closure_error"):
         assert len(getattr(axisym.Manipulator, name).__doc__) > 80, name
     for cls in (axisym.IkResult, axisym.FkResult, axisym.IkPose, axisym.RobotFileError):
         assert cls.__doc__ and len(cls.__doc__) > 80
+
+
+def test_docstring_examples_run():
+    """The >>> examples in the docstrings (the native ones included) are right."""
+    import doctest
+
+    globs = {"axisym": axisym, "np": np}
+    finder = doctest.DocTestFinder(exclude_empty=True)
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+    tests = finder.find(axisym.Manipulator, "Manipulator", globs=globs)
+    tests += finder.find(axisym, "axisym", globs=globs)
+    assert sum(len(t.examples) for t in tests) >= 15
+    for t in tests:
+        runner.run(t)
+    assert runner.summarize(verbose=False).failed == 0

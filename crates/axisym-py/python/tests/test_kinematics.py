@@ -226,3 +226,65 @@ def test_polynomial_method_agrees_with_semi_numerical(preset):
     assert both.sum() >= 0.9 * semi.ok.sum()
     assert config_diff(semi.q[both], semi.phi[both], poly.q[both], poly.phi[both]).max() < 1e-9
     assert preset.ik(tuple(xyz[0]), method="polynomial").status == poly.status_names()[0]
+
+
+def test_every_method_that_applies_agrees_with_semi_numerical(preset):
+    xyz = random_poses(5, 300)
+    semi = preset.ik(xyz, "semi-numerical")
+    assert semi.ok.sum() >= 100
+    applied = []
+    for method in axisym.METHODS:
+        r = preset.ik(xyz, method)
+        if not r.ok.any() and (r.status == axisym.STATUS_CODES["invalid"]).all():
+            assert "does not apply" in preset.ik(tuple(xyz[0]), method).message
+            continue
+        applied.append(method)
+        both = semi.ok & r.ok
+        assert both.sum() >= 0.9 * semi.ok.sum(), (method, r.counts(), semi.counts())
+        d = config_diff(semi.q[both], semi.phi[both], r.q[both], r.phi[both]).max()
+        assert d < 1e-8, (method, d)
+        closure = preset.max_closure_error(r.q, xyz, r.phi)
+        assert closure[r.ok].max() < 1e-9, method
+    assert {"auto", "semi-numerical", "polynomial"} <= set(applied)
+
+
+def test_independent_rows_equal_single_pose_calls():
+    for name in ("tau-triangular", "symmetric-parallel"):
+        m = axisym.Manipulator.preset(name)
+        xyz = random_poses(17, 150)
+        for method in ("semi-numerical", "auto"):
+            r = m.ik(xyz, method, independent=True)
+            for i, tcp in enumerate(xyz):
+                one = m.ik(tuple(tcp), method)
+                assert one.status == axisym.STATUS[r.status[i]]
+                if one.ok:
+                    assert one.q == tuple(r.q[i]) and one.phi == r.phi[i]
+        f = m.fk(r.q, independent=True)
+        for i in range(0, len(xyz), 10):
+            one = m.fk(tuple(r.q[i]))
+            assert one.status == axisym.STATUS[f.status[i]]
+            if one.ok:
+                assert one.xyz == tuple(f.xyz[i]) and one.phi == f.phi[i]
+
+
+def test_jacobian_matches_finite_differences_of_the_ik(preset):
+    xyz = np.vstack([random_poses(31, 40), [[np.nan, 0.0, 0.0], [50.0, 0.0, 0.0]]])
+    j = preset.jacobian(xyz, "semi-numerical")
+    ik = preset.ik(xyz, "semi-numerical")
+    assert np.array_equal(j.q, ik.q, equal_nan=True)
+    assert j.status_names()[-2:].tolist() == ["invalid", "unreachable"]
+    assert np.array_equal(np.isnan(j.dq_dx).any(axis=(1, 2)), ~j.ok)
+    assert np.array_equal(np.isnan(j.dphi_dx).any(axis=1), ~j.ok)
+    h = 1e-6
+    for k in range(3):
+        step = np.zeros(3)
+        step[k] = h
+        plus = preset.ik(xyz + step, "semi-numerical", independent=True)
+        minus = preset.ik(xyz - step, "semi-numerical", independent=True)
+        rows = j.ok & plus.ok & minus.ok
+        assert rows.sum() >= 10
+        dq = (np.remainder(plus.q - minus.q + np.pi, 2 * np.pi) - np.pi) / (2 * h)
+        dphi = (np.remainder(plus.phi - minus.phi + np.pi, 2 * np.pi) - np.pi) / (2 * h)
+        scale = 1.0 + np.abs(j.dq_dx[rows, :, k])
+        assert (np.abs(dq[rows] - j.dq_dx[rows, :, k]) / scale).max() < 1e-4
+        assert (np.abs(dphi[rows] - j.dphi_dx[rows, k]) / (1.0 + np.abs(j.dphi_dx[rows, k]))).max() < 1e-4
