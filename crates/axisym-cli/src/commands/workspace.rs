@@ -5,9 +5,9 @@
 //!
 //! Files in `--out DIR`, named after the robot: `NAME-reachability.{png,svg}`,
 //! `NAME-condition.{png,svg}`, `NAME-parasitic-yaw.{png,svg}`,
-//! `NAME-workspace.csv`. The maps show the part of the grid where the IK
-//! solves; colour scales are fixed (condition number 1…1000 on a log scale,
-//! φ_p ±20°, saturated beyond) so that maps of different robots compare.
+//! `NAME-workspace.csv`. The maps show the part of the grid around the
+//! reachable cells; colour scales are fixed (condition number 1…1000 on a log scale,
+//! φ_p ±30°, saturated beyond) so that maps of different robots compare.
 
 use super::draw::{plot_error, render, Picture};
 use crate::csv_io;
@@ -263,7 +263,7 @@ struct Map<'a> {
 /// Colour levels of the continuous maps.
 const LEVELS: usize = 24;
 /// φ_p colour range (±, degrees).
-const PHI_P_RANGE: f64 = 20.0;
+const PHI_P_RANGE: f64 = 30.0;
 /// log10 of the largest condition number on the colour scale.
 const COND_RANGE: f64 = 3.0;
 
@@ -366,13 +366,15 @@ impl Map<'_> {
         }
     }
 
-    /// The cell range to show: where the IK solves, with a margin.
+    /// The cell range to show: the reachable cells and those excluded by a
+    /// limit or a singularity, with a margin.
     fn crop(&self) -> ([usize; 2], [usize; 2]) {
         let n = self.w.resolution();
         let (mut i0, mut i1, mut j0, mut j1) = (n, 0, n, 0);
         for j in 0..n {
             for i in 0..n {
-                if self.w.cell(i, j).figures.is_some() {
+                let status = self.w.cell(i, j).status;
+                if status != CellStatus::Unreachable && status != CellStatus::Disconnected {
                     i0 = i0.min(i);
                     i1 = i1.max(i);
                     j0 = j0.min(j);
