@@ -185,7 +185,8 @@ fn ik_polynomial_all(c: &mut Criterion) {
 }
 
 fn fk_bench(c: &mut Criterion) {
-    let robots: Vec<(Manipulator, Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<f64>)> = BENCH_PRESETS
+    type Fixture = (Manipulator, Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<f64>);
+    let robots: Vec<Fixture> = BENCH_PRESETS
         .iter()
         .map(|n| {
             let m = presets::get(n).unwrap();
@@ -231,8 +232,81 @@ fn fk_bench(c: &mut Criterion) {
     });
 }
 
+/// Every method on the presets it applies to (cold, reference seed), the
+/// numerical baseline among them.
+fn ik_methods(c: &mut Criterion) {
+    use axisym::ik::Method;
+    let cases = [
+        (Method::TcpAtJoint, "symmetric-quadrilateral"),
+        (Method::Parallel, "symmetric-parallel"),
+        (Method::Parallel, "tau-parallel"),
+        (Method::Triangular, "tau-triangular"),
+        (Method::Triangular, "triangular-411-a"),
+        (Method::SemiNumerical, "tau-triangular"),
+        (Method::Polynomial, "tau-triangular"),
+        (Method::Numerical, "tau-triangular"),
+        (Method::Numerical, "symmetric-parallel"),
+        (Method::Auto, "symmetric-quadrilateral"),
+    ];
+    let mut g = c.benchmark_group("ik/method");
+    g.throughput(Throughput::Elements(1));
+    for (method, name) in cases {
+        let m = presets::get(name).unwrap();
+        let p = poses(&m, N);
+        // only poses the method solves (the numerical baseline may fail some)
+        let tcps: Vec<[f64; 3]> = p
+            .tcp
+            .iter()
+            .copied()
+            .filter(|&t| ik::solve_with(&m, t, method, YawSeed::Reference).is_ok())
+            .collect();
+        let n = tcps.len();
+        let mut i = 0;
+        g.bench_function(BenchmarkId::new(method.name(), name), |b| {
+            b.iter(|| {
+                i += 1;
+                black_box(
+                    ik::solve_with(&m, black_box(tcps[i % n]), method, YawSeed::Reference).ok(),
+                )
+            })
+        });
+    }
+    g.finish();
+}
+
+/// Batch throughput over 100 000 poses, 1 and 2 threads.
+fn batch(c: &mut Criterion) {
+    let m = presets::get("tau-triangular").unwrap();
+    let n = 100_000;
+    let tcps: Vec<[f64; 3]> = (0..n)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::TAU / 2513.0;
+            [1.2 + 0.4 * a.cos(), 0.4 * a.sin(), 0.1 * (3.0 * a).sin()]
+        })
+        .collect();
+    let mut out = vec![Err(axisym::IkError::NoYaw { arm: 1 }); n];
+    let mut g = c.benchmark_group("batch");
+    g.throughput(Throughput::Elements(n as u64));
+    g.sample_size(10);
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        g.bench_function(BenchmarkId::new("ik-path", threads), |b| {
+            b.iter(|| pool.install(|| axisym::batch::ik_path(&m, &tcps, &mut out).unwrap()))
+        });
+        g.bench_function(BenchmarkId::new("ik-independent", threads), |b| {
+            b.iter(|| pool.install(|| axisym::batch::ik(&m, &tcps, &mut out).unwrap()))
+        });
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
+    ik_methods,
+    batch,
     arm_subproblem,
     ik_semi_numerical_cold,
     ik_semi_numerical_warm,

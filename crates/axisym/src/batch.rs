@@ -5,7 +5,7 @@
 //! number of threads, the results are bit-identical whatever the thread
 //! count. Two flavours:
 //!
-//! * independent poses ([`ik`], [`fk`]): every pose from the reference seed
+//! * independent poses ([`ik()`], [`fk()`]): every pose from the reference seed
 //!   (home, or home's tabulated branch), as a cold single-pose call would;
 //! * a path ([`ik_path`], [`fk_path`]): inside each chunk, every pose starts
 //!   from the previous one (continuation); the first pose of each chunk

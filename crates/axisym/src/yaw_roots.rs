@@ -171,15 +171,21 @@ pub(crate) fn find(coupled: &Coupled) -> YawRoots {
     out
 }
 
-/// A few Newton steps on E itself, kept only if they reduce |E|.
+/// Newton on E itself from a root of the polynomial. The polynomial root
+/// is already accurate to ~1e-12, so one step lands at rounding level; a
+/// larger first step (an ill-conditioned polynomial root) is followed by at
+/// most three more, each kept only if it reduces |E|.
 fn polish(coupled: &Coupled, mut phi: f64) -> f64 {
     let (s, c) = phi.sin_cos();
     let mut v = coupled.value(c, s);
-    for _ in 0..4 {
+    for iteration in 0..4 {
         if v.e == 0.0 || v.de == 0.0 {
             break;
         }
         let next = phi - v.e / v.de;
+        if iteration == 0 && (next - phi).abs() <= 1e-7 {
+            return next;
+        }
         let (s, c) = next.sin_cos();
         let w = coupled.value(c, s);
         if !(w.e.abs() < v.e.abs()) {
@@ -270,34 +276,50 @@ fn roots_in(p: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
 }
 
 /// The root of `p` in [u, v] where it is monotone with a sign change.
-fn monotone_root(p: &[f64], mut u: f64, mut v: f64, pu: f64, pv: f64) -> f64 {
-    let u_negative = pu < 0.0;
-    // start at the secant point
-    let secant = u - pu * (v - u) / (pv - pu);
-    let mut t = if secant > u && secant < v {
-        secant
-    } else {
-        0.5 * (u + v)
-    };
+fn monotone_root(p: &[f64], mut u: f64, mut v: f64, mut pu: f64, mut pv: f64) -> f64 {
+    // Newton inside the bracket; where it would leave the bracket, the
+    // Illinois variant of regula falsi (the retained end's value halved).
+    let mut t = u - pu * (v - u) / (pv - pu);
+    if !(t > u && t < v) {
+        t = 0.5 * (u + v);
+    }
+    let mut last_side = 0i8;
     for _ in 0..100 {
-        let (mut value, mut slope) = (0.0, 0.0);
+        let (mut value, mut slope, mut size) = (0.0, 0.0, 0.0);
         for &c in p.iter().rev() {
             slope = slope * t + value;
             value = value * t + c;
+            size = size * t.abs() + c.abs();
         }
-        if value == 0.0 {
+        // at rounding level: the root is as accurate as the polynomial allows
+        if value.abs() <= 16.0 * f64::EPSILON * size {
             return t;
         }
-        if (value < 0.0) == u_negative {
+        if (value < 0.0) == (pu < 0.0) {
             u = t;
+            pu = value;
+            if last_side == -1 {
+                pv *= 0.5;
+            }
+            last_side = -1;
         } else {
             v = t;
+            pv = value;
+            if last_side == 1 {
+                pu *= 0.5;
+            }
+            last_side = 1;
         }
         let newton = t - value / slope;
         let next = if slope != 0.0 && newton > u && newton < v {
             newton
         } else {
-            0.5 * (u + v)
+            let falsi = u - pu * (v - u) / (pv - pu);
+            if falsi > u && falsi < v {
+                falsi
+            } else {
+                0.5 * (u + v)
+            }
         };
         // Quadratic convergence: a step below the tolerance leaves an error
         // far below it. The roots are polished on E afterwards, and the

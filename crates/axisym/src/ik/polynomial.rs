@@ -221,10 +221,8 @@ pub fn solve_all(m: &Manipulator, tcp: [f64; 3]) -> Result<Solutions, IkError> {
                 q[m.constraints[3].arm] = q3;
                 modes[m.constraints[3].arm] = mode3;
                 let declared = (0..3).all(|i| modes[i] == ArmMode::from(m.arms()[i].mode));
-                let home_branch = declared && yaw_branch && {
-                    let (_, jac) = crate::fk::residuals(m, q, tcp, phi);
-                    (jac.determinant() > 0.0) == m.assembly
-                };
+                let home_branch =
+                    declared && yaw_branch && super::complete_at(m, tcp, phi, c, s, cq, sq).is_ok();
                 out.push(Solution {
                     q,
                     phi: wrap(phi),
