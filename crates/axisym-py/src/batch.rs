@@ -331,7 +331,7 @@ fn letter(mode: ArmMode) -> char {
     mode.letter()
 }
 
-/// The inverse-kinematics Jacobian of every pose: the IK of [`ik`] (same
+/// The inverse-kinematics Jacobian of every pose: the IK of [`ik()`] (same
 /// method and seeding), then `analysis::jacobian::ik_jacobian` at each solved
 /// configuration. Returns the IK rows and, per row, `∂(q1, q2, q3, φ)/∂(x, y,
 /// z)` as 12 numbers (4 rows of 3, row-major; NaN where the IK or the
