@@ -227,11 +227,30 @@ pub(crate) fn real_roots(p: &[f64; 9], out: &mut [f64; MAX_ROOTS]) -> usize {
         bound = bound.max(ratio.powf(1.0 / k as f64));
     }
     let bound = 2.0 * bound * (1.0 + 1e-12) + f64::MIN_POSITIVE;
-    roots_in(&p[..=degree], -bound, bound, out)
+    roots_in(&p[..=degree], -bound, bound, 1e-12, out)
 }
 
-fn roots_in(p: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
+fn roots_in(p: &[f64], lo: f64, hi: f64, accuracy: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
     let degree = p.len() - 1;
+    if degree == 2 && p[2] != 0.0 {
+        // closed form, without cancellation
+        let (a, b, c) = (p[2], p[1], p[0]);
+        let disc = b * b - 4.0 * a * c;
+        if disc < 0.0 {
+            return 0;
+        }
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        let (r1, r2) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
+        let (r1, r2) = (r1.min(r2), r1.max(r2));
+        let mut n = 0;
+        for r in [r1, r2] {
+            if r.is_finite() && r >= lo && r <= hi && (n == 0 || r > out[0]) {
+                out[n] = r;
+                n += 1;
+            }
+        }
+        return n;
+    }
     if degree == 1 {
         let t = -p[0] / p[1];
         if t.is_finite() && t >= lo && t <= hi {
@@ -246,7 +265,10 @@ fn roots_in(p: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
         dp[d - 1] = d as f64 * p[d];
     }
     let mut crit = [0.0; MAX_ROOTS];
-    let nc = roots_in(&dp[..degree], lo, hi, &mut crit);
+    // Critical points only bracket, and p is flat there: p(c + δ) − p(c) is
+    // of order δ², far below rounding for δ = 1e-9, so the test for a
+    // touching root below is unaffected.
+    let nc = roots_in(&dp[..degree], lo, hi, 1e-9, &mut crit);
     let mut points = [0.0; MAX_ROOTS + 2];
     points[0] = lo;
     points[1..=nc].copy_from_slice(&crit[..nc]);
@@ -265,7 +287,7 @@ fn roots_in(p: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
             continue;
         }
         if pu.signum() != pv.signum() && pv != 0.0 && n < MAX_ROOTS.min(degree) {
-            out[n] = monotone_root(p, u, v, pu, pv);
+            out[n] = monotone_root(p, u, v, pu, pv, accuracy);
             n += 1;
         } else if pv == 0.0 && w == nc && n < MAX_ROOTS.min(degree) {
             out[n] = v;
@@ -276,15 +298,24 @@ fn roots_in(p: &[f64], lo: f64, hi: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
 }
 
 /// The root of `p` in [u, v] where it is monotone with a sign change.
-fn monotone_root(p: &[f64], mut u: f64, mut v: f64, mut pu: f64, mut pv: f64) -> f64 {
-    // Newton inside the bracket; where it would leave the bracket, the
-    // Illinois variant of regula falsi (the retained end's value halved).
-    let mut t = u - pu * (v - u) / (pv - pu);
-    if !(t > u && t < v) {
-        t = 0.5 * (u + v);
-    }
+fn monotone_root(
+    p: &[f64],
+    mut u: f64,
+    mut v: f64,
+    mut pu: f64,
+    mut pv: f64,
+    accuracy: f64,
+) -> f64 {
+    // The Illinois variant of regula falsi (superlinear from any bracket,
+    // never creeping like Newton far from a root of a high-degree polynomial
+    // or next to a flat critical point) until the bracket is small, then
+    // Newton for the last digits, kept inside the bracket.
     let mut last_side = 0i8;
+    let mut t = u - pu * (v - u) / (pv - pu);
     for _ in 0..100 {
+        if !(t > u && t < v) {
+            t = 0.5 * (u + v);
+        }
         let (mut value, mut slope, mut size) = (0.0, 0.0, 0.0);
         for &c in p.iter().rev() {
             slope = slope * t + value;
@@ -310,22 +341,16 @@ fn monotone_root(p: &[f64], mut u: f64, mut v: f64, mut pu: f64, mut pv: f64) ->
             }
             last_side = 1;
         }
-        let newton = t - value / slope;
-        let next = if slope != 0.0 && newton > u && newton < v {
-            newton
+        let tol = accuracy * (1.0 + t.abs());
+        if v - u <= tol {
+            return 0.5 * (u + v);
+        }
+        let next = if v - u < 1e-3 * (1.0 + t.abs()) && slope != 0.0 {
+            t - value / slope
         } else {
-            let falsi = u - pu * (v - u) / (pv - pu);
-            if falsi > u && falsi < v {
-                falsi
-            } else {
-                0.5 * (u + v)
-            }
+            u - pu * (v - u) / (pv - pu)
         };
-        // Quadratic convergence: a step below the tolerance leaves an error
-        // far below it. The roots are polished on E afterwards, and the
-        // critical points only bracket (p is flat there), so 1e-12 suffices.
-        let tol = 1e-12 * (1.0 + t.abs());
-        if (next - t).abs() <= tol || v - u <= tol {
+        if (next - t).abs() <= tol {
             return next;
         }
         t = next;
