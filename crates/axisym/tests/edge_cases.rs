@@ -377,17 +377,11 @@ fn coordinates_of_1e300() {
             ] {
                 for method in methods(&m) {
                     let e = ik::solve_with(&m, tcp, method, YawSeed::Reference).unwrap_err();
-                    // Known: the triangular method (and auto, where it picks
-                    // triangular) reports a huge TCP as an arm–link
-                    // singularity with |sin q_d| = 0 (its circle
-                    // intersection overflows); never an Ok or a NaN.
-                    let allowed: &[&str] = if method.resolve(&m).is_ok_and(Method::is_analytical) {
-                        &["unreachable", "singular"]
-                    } else {
-                        &["unreachable"]
-                    };
-                    assert!(
-                        allowed.contains(&e.status()),
+                    // every method checks the crude reach first, before any
+                    // formula could overflow
+                    assert_eq!(
+                        e.status(),
+                        "unreachable",
                         "{} {method} at {tcp:?}: {e}",
                         m.name()
                     );

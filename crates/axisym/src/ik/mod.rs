@@ -54,10 +54,32 @@ impl YawSeed {
 }
 
 /// Checks that a TCP is finite.
-pub(crate) fn check_tcp(tcp: [f64; 3]) -> Result<(), IkError> {
+pub(crate) fn check_finite(tcp: [f64; 3]) -> Result<(), IkError> {
     for (v, coordinate) in tcp.iter().zip(["x", "y", "z"]) {
         if !v.is_finite() {
             return Err(IkError::NonFinite { coordinate });
+        }
+    }
+    Ok(())
+}
+
+/// Checks that a TCP is finite and within the crude reach of every
+/// independent link: `|P_xy| ≤ a + l` with `|P_xy − TCP_xy| = |Mp_xy|`,
+/// and `|p_z − h| ≤ l`. Poses far outside (1e300, say) are out of reach at
+/// once, before any formula could overflow.
+pub(crate) fn check_tcp(m: &Manipulator, tcp: [f64; 3]) -> Result<(), IkError> {
+    check_finite(tcp)?;
+    let r = (tcp[0] * tcp[0] + tcp[1] * tcp[1]).sqrt();
+    for c in &m.constraints {
+        let horizontal = r - (c.a + c.l + c.m[0].hypot(c.m[1]));
+        let vertical = (tcp[2] + c.dz).abs() - c.l;
+        let shortfall = horizontal.max(vertical);
+        if shortfall > 0.0 {
+            return Err(IkError::OutOfReach {
+                arm: c.arm + 1,
+                link: c.link + 1,
+                shortfall,
+            });
         }
     }
     Ok(())

@@ -58,7 +58,7 @@ pub const MAX_STEP: f64 = 0.5;
 /// converged point on home's yaw branch is in another assembly;
 /// [`IkError::NoYaw`] when no start converges to a valid solution.
 pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution, IkError> {
-    check_tcp(tcp)?;
+    check_tcp(m, tcp)?;
     let equations = m.constraints.map(|c| c.equation(tcp));
     let phi0 = seed.value(m, tcp);
     let quarter = std::f64::consts::FRAC_PI_4;

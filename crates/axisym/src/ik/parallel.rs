@@ -62,7 +62,7 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
             method: "parallel",
             why,
         })?;
-    check_tcp(tcp)?;
+    check_tcp(m, tcp)?;
     let cj = &m.constraints[0];
     let l = cj.l;
     let vz = tcp[2] + cj.dz;

@@ -169,7 +169,10 @@ impl<'a> IntoIterator for &'a Solutions {
 ///
 /// [`IkError::NonFinite`] for a non-finite TCP.
 pub fn solve_all(m: &Manipulator, tcp: [f64; 3]) -> Result<Solutions, IkError> {
-    check_tcp(tcp)?;
+    super::check_finite(tcp)?;
+    if check_tcp(m, tcp).is_err() {
+        return Ok(Solutions::new());
+    }
     let coupled = Coupled::new(&m.constraints, tcp);
     let roots = yaw_roots::find(&coupled);
     let mut out = Solutions::new();
@@ -253,7 +256,7 @@ pub fn solve_all(m: &Manipulator, tcp: [f64; 3]) -> Result<Solutions, IkError> {
 ///
 /// As [`crate::ik::semi_numerical::solve`].
 pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution, IkError> {
-    check_tcp(tcp)?;
+    check_tcp(m, tcp)?;
     let coupled = Coupled::new(&m.constraints, tcp);
     let phi0 = seed.value(m, tcp);
     super::semi_numerical::nearest_valid_root(m, &coupled, tcp, phi0)

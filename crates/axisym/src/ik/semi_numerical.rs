@@ -50,7 +50,7 @@ pub const MAX_STEP: f64 = 0.5;
 /// manipulator's working modes on home's branch, [`IkError::Singular`] at a
 /// singularity.
 pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution, IkError> {
-    check_tcp(tcp)?;
+    check_tcp(m, tcp)?;
     let coupled = Coupled::new(&m.constraints, tcp);
     let phi0 = seed.value(m, tcp);
     if let Some(phi) = newton(&coupled, phi0) {

@@ -56,7 +56,7 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
             method: "tcp-at-joint",
             why,
         })?;
-    check_tcp(tcp)?;
+    check_tcp(m, tcp)?;
     let (cj, ck) = (&m.constraints[at.joint], &m.constraints[1 - at.joint]);
     // P_ij = (x, y, z + Mp_ij,z) whatever φ: the link's equation
     // A + B sin q + C cos q = 0 has φ-free coefficients (eq. 7/9), and of its

@@ -61,7 +61,7 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
             method: "triangular",
             why,
         })?;
-    check_tcp(tcp)?;
+    check_tcp(m, tcp)?;
     let (cj, ck) = (&m.constraints[0], &m.constraints[1]);
     let rounding = ACOS_ROUNDING * m.scale * m.scale;
     // eq. (10) for both links
