@@ -26,7 +26,7 @@ for name, ns in rows:
         continue
     preset = name.split("/")[-1]
     ratio = ""
-    if preset in baseline and "numerical" not in name.split("/")[-2]:
+    if name.startswith("ik") and preset in baseline and "numerical" not in name.split("/")[-2]:
         ratio = f"{baseline[preset] / ns:.1f}× faster"
     unit = f"{ns:,.0f} ns" if ns < 10_000 else f"{ns / 1000:,.1f} µs"
     print(f"| {name} | {unit} | {ratio} |")
