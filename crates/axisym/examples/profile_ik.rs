@@ -1,7 +1,15 @@
-//! A loop for profilers: warm semi-numerical IK along a circle, 2 M poses.
-//! `cargo build -p axisym --release --example profile_ik && perf record target/release/examples/profile_ik`
+//! A loop for profilers: IK along a circle, 2 M poses, with a method
+//! (default semi-numerical) and a preset (default tau-triangular).
+//! `cargo build -p axisym --release --example profile_ik && perf record target/release/examples/profile_ik [METHOD] [PRESET]`
 fn main() {
-    let m = axisym::presets::get("tau-triangular").expect("preset");
+    let args: Vec<String> = std::env::args().collect();
+    let method: axisym::ik::Method = args
+        .get(1)
+        .map_or("semi-numerical", String::as_str)
+        .parse()
+        .expect("a method");
+    let m = axisym::presets::get(args.get(2).map_or("tau-triangular", String::as_str))
+        .expect("a preset");
     let n = 2513;
     let path: Vec<[f64; 3]> = (0..n)
         .map(|i| {
@@ -9,11 +17,18 @@ fn main() {
             [1.2 + 0.4 * a.cos(), 0.4 * a.sin(), 0.0]
         })
         .collect();
-    let mut ik = axisym::ik::PathIk::new(&m);
     let mut sum = 0.0;
-    for _ in 0..800 {
+    let mut seed = axisym::ik::YawSeed::Reference;
+    let rounds: usize = args.get(3).map_or(800, |r| r.parse().expect("a count"));
+    for _ in 0..rounds {
         for &p in &path {
-            sum += ik.solve(p).map_or(0.0, |s| s.phi);
+            match axisym::ik::solve_with(&m, p, method, seed) {
+                Ok(s) => {
+                    sum += s.phi;
+                    seed = axisym::ik::YawSeed::Near(s.phi);
+                }
+                Err(_) => seed = axisym::ik::YawSeed::Reference,
+            }
         }
     }
     println!("{sum}");

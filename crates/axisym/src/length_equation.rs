@@ -42,6 +42,8 @@ pub(crate) struct LinkConstants {
     pub m_rot: [f64; 2],
     /// `a² − l² + Mp_x² + Mp_y²`.
     pub k0: f64,
+    /// `a + l + |Mp_xy|`: no TCP farther from the axis can close the link.
+    pub reach: f64,
 }
 
 impl LinkConstants {
@@ -64,6 +66,7 @@ impl LinkConstants {
                 -sin_theta * mx + cos_theta * my,
             ],
             k0: link.a * link.a - link.l * link.l + mx * mx + my * my,
+            reach: link.a + link.l + mx.hypot(my),
         }
     }
 

@@ -261,8 +261,7 @@ pub(crate) fn select(
     match (best, singular) {
         (Some(c), _) => {
             let phi = c.sin_phi.atan2(c.cos_phi);
-            let q = c.sin_q.atan2(c.cos_q);
-            super::complete(m, tcp, phi, q)
+            super::complete_at(m, tcp, phi, c.cos_phi, c.sin_phi, c.cos_q, c.sin_q)
         }
         (None, Some(s)) => Err(IkError::Singular(s)),
         (None, None) => Err(IkError::NoYaw {

@@ -71,7 +71,7 @@ pub(crate) fn check_tcp(m: &Manipulator, tcp: [f64; 3]) -> Result<(), IkError> {
     check_finite(tcp)?;
     let r = (tcp[0] * tcp[0] + tcp[1] * tcp[1]).sqrt();
     for c in &m.constraints {
-        let horizontal = r - (c.a + c.l + c.m[0].hypot(c.m[1]));
+        let horizontal = r - c.reach;
         let vertical = (tcp[2] + c.dz).abs() - c.l;
         let shortfall = horizontal.max(vertical);
         if shortfall > 0.0 {
@@ -107,6 +107,11 @@ pub(crate) struct CoupledValue {
     pub ns: f64,
     pub nc: f64,
     pub d: f64,
+    /// The two links' A, B, C and their φ-derivatives.
+    pub j: Abc,
+    pub k: Abc,
+    pub dj: Abc,
+    pub dk: Abc,
 }
 
 impl Coupled {
@@ -135,6 +140,10 @@ impl Coupled {
             ns,
             nc,
             d,
+            j,
+            k,
+            dj,
+            dk,
         }
     }
 
@@ -166,21 +175,30 @@ impl Coupled {
     /// Classifies a root: the modes of both links, df/dφ, and the links'
     /// |sin q_d|.
     pub(crate) fn classify(&self, cos_phi: f64, sin_phi: f64, sin_q: f64, cos_q: f64) -> Root {
-        let j = self.j.at(cos_phi, sin_phi);
-        let k = self.k.at(cos_phi, sin_phi);
-        let dj = self.j.derivative_at(cos_phi, sin_phi);
-        let dk = self.k.derivative_at(cos_phi, sin_phi);
-        let gq_j = j.g_q(sin_q, cos_q);
-        let gq_k = k.g_q(sin_q, cos_q);
-        let gphi_j = dj.g(sin_q, cos_q);
-        let gphi_k = dk.g(sin_q, cos_q);
-        // f = q_j − q_k, dq/dφ = −g_φ/g_q (implicit differentiation)
-        let slope = -gphi_j / gq_j + gphi_k / gq_k;
-        Root {
-            modes: [mode_from_gq(gq_j), mode_from_gq(gq_k)],
-            sin_qd: [sin_qd(&j, gq_j), sin_qd(&k, gq_k)],
-            slope,
-        }
+        classify_abc(
+            self.j.at(cos_phi, sin_phi),
+            self.k.at(cos_phi, sin_phi),
+            self.j.derivative_at(cos_phi, sin_phi),
+            self.k.derivative_at(cos_phi, sin_phi),
+            sin_q,
+            cos_q,
+        )
+    }
+}
+
+/// [`Coupled::classify`] from values already at hand.
+#[inline]
+pub(crate) fn classify_abc(j: Abc, k: Abc, dj: Abc, dk: Abc, sin_q: f64, cos_q: f64) -> Root {
+    let gq_j = j.g_q(sin_q, cos_q);
+    let gq_k = k.g_q(sin_q, cos_q);
+    let gphi_j = dj.g(sin_q, cos_q);
+    let gphi_k = dk.g(sin_q, cos_q);
+    // f = q_j − q_k, dq/dφ = −g_φ/g_q (implicit differentiation)
+    let slope = -gphi_j / gq_j + gphi_k / gq_k;
+    Root {
+        modes: [mode_from_gq(gq_j), mode_from_gq(gq_k)],
+        sin_qd: [sin_qd(&j, gq_j), sin_qd(&k, gq_k)],
+        slope,
     }
 }
 
@@ -270,20 +288,6 @@ pub(crate) fn judge(m: &Manipulator, root: &Root) -> Verdict {
     }
 }
 
-/// With φ and the coupled arm's angle known, solves the two other arms
-/// (geometric sub-problem, eq. 10–12) in their working modes and checks the
-/// assembly (the forward Jacobian's sign, DESIGN §3).
-pub(crate) fn complete(
-    m: &Manipulator,
-    tcp: [f64; 3],
-    phi: f64,
-    q_coupled: f64,
-) -> Result<IkSolution, IkError> {
-    let (s, c) = phi.sin_cos();
-    let (sq, cq) = q_coupled.sin_cos();
-    complete_at(m, tcp, phi, c, s, cq, sq)
-}
-
 /// The arm direction `(cos ψ, sin ψ)`, `ψ = q + θ`, of a link's working mode
 /// for its platform joint `p`: eq. (10)–(12) in vector form, without
 /// trigonometric calls (`q_m` and `q_d` enter only through their cosines
@@ -342,8 +346,10 @@ pub(crate) fn arm_direction(
     })
 }
 
-/// [`complete`] with φ and the coupled arm's angle given by their cosines
-/// and sines.
+/// With φ and the coupled arm's angle known (with their cosines and sines),
+/// solves the two other arms (geometric sub-problem, eq. 10–12, in vector
+/// form: [`arm_direction`]) in their working modes and checks the assembly
+/// (the forward Jacobian's sign, DESIGN §3).
 pub(crate) fn complete_at(
     m: &Manipulator,
     tcp: [f64; 3],

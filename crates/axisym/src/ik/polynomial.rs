@@ -265,7 +265,7 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ik::complete;
+    use crate::ik::complete_at;
 
     #[test]
     fn capacity_covers_every_combination() {
@@ -280,7 +280,9 @@ mod tests {
         let on_branch: Vec<_> = all.iter().filter(|s| s.home_branch).collect();
         assert!(!on_branch.is_empty());
         for s in on_branch {
-            let c = complete(&m, tcp, s.phi, s.q[m.constraints[0].arm]).unwrap();
+            let (sp, cp) = s.phi.sin_cos();
+            let (sq, cq) = s.q[m.constraints[0].arm].sin_cos();
+            let c = complete_at(&m, tcp, s.phi, cp, sp, cq, sq).unwrap();
             for i in 0..3 {
                 assert!(wrap(c.q[i] - s.q[i]).abs() < 1e-12);
             }

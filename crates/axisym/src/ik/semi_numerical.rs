@@ -53,8 +53,8 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
     check_tcp(m, tcp)?;
     let coupled = Coupled::new(&m.constraints, tcp);
     let phi0 = seed.value(m, tcp);
-    if let Some(phi) = newton(&coupled, phi0) {
-        if let Some(c) = candidate(m, &coupled, phi) {
+    if let Some((phi, cos_phi, sin_phi)) = newton_at(&coupled, phi0) {
+        if let Some(c) = candidate_at(m, &coupled, phi, cos_phi, sin_phi) {
             if let Verdict::Valid = c.verdict {
                 return complete_at(m, tcp, phi, c.cos_phi, c.sin_phi, c.cos_q, c.sin_q);
             }
@@ -70,21 +70,24 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
 /// 1e-8 rad the iteration has entered its quadratic regime and the next step
 /// would be below rounding, so it stops.
 pub(crate) fn newton(coupled: &Coupled, phi0: f64) -> Option<f64> {
+    newton_at(coupled, phi0).map(|(phi, _, _)| phi)
+}
+
+/// [`newton`], also returning (cos φ, sin φ) at the root (rotated along
+/// with the steps, so no further `sin_cos` is needed).
+pub(crate) fn newton_at(coupled: &Coupled, phi0: f64) -> Option<(f64, f64, f64)> {
     let mut phi = phi0;
     let (mut s, mut c) = phi.sin_cos();
     for _ in 0..NEWTON_ITERATIONS {
         let v = coupled.value(c, s);
         if v.e == 0.0 {
-            return Some(phi);
+            return Some((phi, c, s));
         }
         if v.de == 0.0 || !v.de.is_finite() {
             return None;
         }
         let step = (-v.e / v.de).clamp(-MAX_STEP, MAX_STEP);
         phi += step;
-        if step.abs() <= 1e-8 {
-            return Some(phi);
-        }
         if step.abs() < 1e-2 {
             // cos δ, sin δ to 1e-17 for |δ| < 0.01
             let d2 = step * step;
@@ -95,6 +98,9 @@ pub(crate) fn newton(coupled: &Coupled, phi0: f64) -> Option<f64> {
             s = s1;
         } else {
             (s, c) = phi.sin_cos();
+        }
+        if step.abs() <= 1e-8 {
+            return Some((phi, c, s));
         }
     }
     None
@@ -113,18 +119,27 @@ pub(crate) struct Candidate {
 /// Tests a root φ of E: its arm angle, closure and verdict.
 pub(crate) fn candidate(m: &Manipulator, coupled: &Coupled, phi: f64) -> Option<Candidate> {
     let (sin_phi, cos_phi) = phi.sin_cos();
+    candidate_at(m, coupled, phi, cos_phi, sin_phi)
+}
+
+/// [`candidate`] with (cos φ, sin φ) known.
+pub(crate) fn candidate_at(
+    m: &Manipulator,
+    coupled: &Coupled,
+    phi: f64,
+    cos_phi: f64,
+    sin_phi: f64,
+) -> Option<Candidate> {
     let v = coupled.value(cos_phi, sin_phi);
     let (sin_q, cos_q) = coupled.arm_angle(&v)?;
     // Both links must close: |g| = |d² − l²| ≈ 2 l |d − l|.
-    let j = coupled.j.at(cos_phi, sin_phi);
-    let k = coupled.k.at(cos_phi, sin_phi);
     let tol = 1e-9 * m.scale;
-    let ej = j.g(sin_q, cos_q).abs() / (2.0 * m.constraints[0].l);
-    let ek = k.g(sin_q, cos_q).abs() / (2.0 * m.constraints[1].l);
+    let ej = v.j.g(sin_q, cos_q).abs() / (2.0 * m.constraints[0].l);
+    let ek = v.k.g(sin_q, cos_q).abs() / (2.0 * m.constraints[1].l);
     if !(ej <= tol && ek <= tol) {
         return None;
     }
-    let root = coupled.classify(cos_phi, sin_phi, sin_q, cos_q);
+    let root = super::classify_abc(v.j, v.k, v.dj, v.dk, sin_q, cos_q);
     Some(Candidate {
         verdict: judge(m, &root),
         phi,
