@@ -32,12 +32,23 @@ pub struct LengthMismatch {
     pub outputs: usize,
 }
 
-fn check(inputs: usize, outputs: usize) -> Result<(), LengthMismatch> {
-    if inputs == outputs {
-        Ok(())
-    } else {
-        Err(LengthMismatch { inputs, outputs })
+/// Runs `chunk` on every fixed-size chunk of the inputs and the matching
+/// outputs, chunks in parallel.
+fn chunked<I: Sync, O: Send>(
+    inputs: &[I],
+    out: &mut [O],
+    chunk: impl Fn(&[I], &mut [O]) + Sync,
+) -> Result<(), LengthMismatch> {
+    if inputs.len() != out.len() {
+        return Err(LengthMismatch {
+            inputs: inputs.len(),
+            outputs: out.len(),
+        });
     }
+    out.par_chunks_mut(CHUNK)
+        .zip(inputs.par_chunks(CHUNK))
+        .for_each(|(o, i)| chunk(i, o));
+    Ok(())
 }
 
 /// IK of independent poses, in parallel.
@@ -58,15 +69,11 @@ pub fn ik(
     tcps: &[[f64; 3]],
     out: &mut [Result<IkSolution, IkError>],
 ) -> Result<(), LengthMismatch> {
-    check(tcps.len(), out.len())?;
-    out.par_chunks_mut(CHUNK)
-        .zip(tcps.par_chunks(CHUNK))
-        .for_each(|(o, t)| {
-            for (slot, &tcp) in o.iter_mut().zip(t) {
-                *slot = semi_numerical::solve(m, tcp, YawSeed::Reference);
-            }
-        });
-    Ok(())
+    chunked(tcps, out, |t, o| {
+        for (slot, &tcp) in o.iter_mut().zip(t) {
+            *slot = semi_numerical::solve(m, tcp, YawSeed::Reference);
+        }
+    })
 }
 
 /// IK along a path, chunks in parallel, continuation inside each chunk.
@@ -90,16 +97,12 @@ pub fn ik_path(
     tcps: &[[f64; 3]],
     out: &mut [Result<IkSolution, IkError>],
 ) -> Result<(), LengthMismatch> {
-    check(tcps.len(), out.len())?;
-    out.par_chunks_mut(CHUNK)
-        .zip(tcps.par_chunks(CHUNK))
-        .for_each(|(o, t)| {
-            let mut path = PathIk::new(m);
-            for (slot, &tcp) in o.iter_mut().zip(t) {
-                *slot = path.solve(tcp);
-            }
-        });
-    Ok(())
+    chunked(tcps, out, |t, o| {
+        let mut path = PathIk::new(m);
+        for (slot, &tcp) in o.iter_mut().zip(t) {
+            *slot = path.solve(tcp);
+        }
+    })
 }
 
 /// FK of independent sets of arm angles, in parallel.
@@ -112,15 +115,11 @@ pub fn fk(
     qs: &[[f64; 3]],
     out: &mut [Result<FkSolution, FkError>],
 ) -> Result<(), LengthMismatch> {
-    check(qs.len(), out.len())?;
-    out.par_chunks_mut(CHUNK)
-        .zip(qs.par_chunks(CHUNK))
-        .for_each(|(o, t)| {
-            for (slot, &q) in o.iter_mut().zip(t) {
-                *slot = fk::solve(m, q, FkSeed::Home);
-            }
-        });
-    Ok(())
+    chunked(qs, out, |t, o| {
+        for (slot, &q) in o.iter_mut().zip(t) {
+            *slot = fk::solve(m, q, FkSeed::Home);
+        }
+    })
 }
 
 /// FK along a path of arm angles, chunks in parallel, continuation inside
@@ -134,16 +133,12 @@ pub fn fk_path(
     qs: &[[f64; 3]],
     out: &mut [Result<FkSolution, FkError>],
 ) -> Result<(), LengthMismatch> {
-    check(qs.len(), out.len())?;
-    out.par_chunks_mut(CHUNK)
-        .zip(qs.par_chunks(CHUNK))
-        .for_each(|(o, t)| {
-            let mut path = PathFk::new(m);
-            for (slot, &q) in o.iter_mut().zip(t) {
-                *slot = path.solve(q);
-            }
-        });
-    Ok(())
+    chunked(qs, out, |t, o| {
+        let mut path = PathFk::new(m);
+        for (slot, &q) in o.iter_mut().zip(t) {
+            *slot = path.solve(q);
+        }
+    })
 }
 
 #[cfg(test)]

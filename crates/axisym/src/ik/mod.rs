@@ -480,3 +480,34 @@ impl<'m> PathIk<'m> {
         self.previous = None;
     }
 }
+
+/// Test support shared by the methods' unit tests.
+#[cfg(test)]
+pub(crate) mod test_support {
+    use super::{semi_numerical, IkError, IkSolution, YawSeed};
+    use crate::arm::wrap;
+    use crate::model::Manipulator;
+
+    /// Asserts that `solve` agrees with the semi-numerical method to 1e-12
+    /// rad on each preset along the line `start + i · step`, i = 0..=n.
+    pub(crate) fn agrees_with_semi_numerical(
+        names: &[&str],
+        start: [f64; 3],
+        step: f64,
+        n: usize,
+        solve: impl Fn(&Manipulator, [f64; 3], YawSeed) -> Result<IkSolution, IkError>,
+    ) {
+        for name in names {
+            let m = crate::presets::get(name).unwrap();
+            for i in 0..=n {
+                let tcp = [start[0] + step * i as f64, start[1], start[2]];
+                let a = solve(&m, tcp, YawSeed::Reference).unwrap();
+                let b = semi_numerical::solve(&m, tcp, YawSeed::Reference).unwrap();
+                assert!(wrap(a.phi - b.phi).abs() < 1e-12, "{name} {tcp:?}");
+                for k in 0..3 {
+                    assert!(wrap(a.q[k] - b.q[k]).abs() < 1e-12, "{name} {tcp:?}");
+                }
+            }
+        }
+    }
+}

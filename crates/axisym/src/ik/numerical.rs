@@ -264,22 +264,17 @@ fn check(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ik::semi_numerical;
 
     #[test]
     fn agrees_with_semi_numerical_on_every_preset() {
-        for name in crate::presets::names() {
-            let m = crate::presets::get(name).unwrap();
-            for i in 0..=15 {
-                let tcp = [0.6 + 0.1 * i as f64, -0.15, 0.1];
-                let a = solve(&m, tcp, YawSeed::Reference).unwrap();
-                let b = semi_numerical::solve(&m, tcp, YawSeed::Reference).unwrap();
-                assert!(wrap(a.phi - b.phi).abs() < 1e-12, "{name} {tcp:?}");
-                for n in 0..3 {
-                    assert!(wrap(a.q[n] - b.q[n]).abs() < 1e-12, "{name} {tcp:?}");
-                }
-            }
-        }
+        let names: Vec<&str> = crate::presets::names().collect();
+        crate::ik::test_support::agrees_with_semi_numerical(
+            &names,
+            [0.6, -0.15, 0.1],
+            0.1,
+            15,
+            solve,
+        );
     }
 
     #[test]

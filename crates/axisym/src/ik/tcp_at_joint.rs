@@ -118,20 +118,16 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ik::semi_numerical;
 
     #[test]
     fn agrees_with_semi_numerical_on_the_preset() {
-        let m = crate::presets::get("symmetric-quadrilateral").unwrap();
-        for i in 0..=30 {
-            let tcp = [0.6 + 0.05 * i as f64, 0.1, 0.05];
-            let a = solve(&m, tcp, YawSeed::Reference).unwrap();
-            let b = semi_numerical::solve(&m, tcp, YawSeed::Reference).unwrap();
-            assert!(arm::wrap(a.phi - b.phi).abs() < 1e-12, "{tcp:?}");
-            for n in 0..3 {
-                assert!(arm::wrap(a.q[n] - b.q[n]).abs() < 1e-12, "{tcp:?}");
-            }
-        }
+        crate::ik::test_support::agrees_with_semi_numerical(
+            &["symmetric-quadrilateral"],
+            [0.6, 0.1, 0.05],
+            0.05,
+            30,
+            solve,
+        );
     }
 
     #[test]

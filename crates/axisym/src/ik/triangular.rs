@@ -201,28 +201,21 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::arm::wrap;
-    use crate::ik::semi_numerical;
 
     #[test]
     fn agrees_with_semi_numerical_on_the_triangular_presets() {
-        for name in [
-            "tau-triangular",
-            "symmetric-triangular",
-            "triangular-411-a",
-            "triangular-411-b",
-        ] {
-            let m = crate::presets::get(name).unwrap();
-            for i in 0..=30 {
-                let tcp = [0.6 + 0.05 * i as f64, 0.2, -0.05];
-                let a = solve(&m, tcp, YawSeed::Reference).unwrap();
-                let b = semi_numerical::solve(&m, tcp, YawSeed::Reference).unwrap();
-                assert!(wrap(a.phi - b.phi).abs() < 1e-12, "{name} {tcp:?}");
-                for n in 0..3 {
-                    assert!(wrap(a.q[n] - b.q[n]).abs() < 1e-12, "{name} {tcp:?}");
-                }
-            }
-        }
+        crate::ik::test_support::agrees_with_semi_numerical(
+            &[
+                "tau-triangular",
+                "symmetric-triangular",
+                "triangular-411-a",
+                "triangular-411-b",
+            ],
+            [0.6, 0.2, -0.05],
+            0.05,
+            30,
+            solve,
+        );
     }
 
     #[test]
