@@ -601,6 +601,99 @@ impl PyManipulator {
         }
     }
 
+    /// The reachable workspace in the radial half-plane (r, z): axis
+    /// symmetry makes it the same in every half-plane. A grid of
+    /// ``resolution`` × ``resolution`` cells over a rectangle that contains
+    /// every reachable TCP, each cell's centre solved by the IK (on all cores,
+    /// without the GIL), limited by the link lengths, home's branch and the
+    /// robot file's ``[limits]`` (``column_radius``, ``joint_cone``, which the
+    /// keyword arguments override).
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     ``r`` (n,) and ``z`` (n,): the cells' centres (m); ``status``
+    ///     (n, n) int8, rows z and columns r, a code of ``cell_status``
+    ///     (``reachable``, ``unreachable``, ``singular``, ``collision``,
+    ///     ``joint-limit``, ``disconnected``); ``reachable`` (n, n) bool;
+    ///     ``phi``, ``phi_p`` (rad, eq. 13), ``condition`` (the IK Jacobian's,
+    ///     dimensionless) and ``singularity`` (scaled distance) as (n, n)
+    ///     float64, NaN exactly where the IK does not solve the cell (status
+    ///     ``unreachable`` or ``singular``); ``phi_m`` (rad, or None) and
+    ///     ``area`` (m², of the reachable cells).
+    ///
+    /// >>> m = axisym.Manipulator.preset("tau-triangular")
+    /// >>> w = m.workspace(40)
+    /// >>> w["status"].shape, bool(w["reachable"].any()), w["area"] > 0
+    /// ((40, 40), True, True)
+    #[pyo3(signature = (resolution = 200, *, column_radius = None, joint_cone = None))]
+    fn workspace<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: usize,
+        column_radius: Option<f64>,
+        joint_cone: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use axisym::analysis::workspace::{CellStatus, Workspace, WorkspaceOptions};
+        let own = self.inner.spec().limits;
+        let limits = axisym::Limits {
+            column_radius: column_radius.or(own.column_radius),
+            joint_cone: joint_cone.or(own.joint_cone),
+        };
+        let options = WorkspaceOptions {
+            resolution,
+            bounds: None,
+            limits: Some(limits),
+        };
+        let w = py.detach(|| Workspace::scan(&self.inner, &options));
+        let n = w.resolution();
+        let statuses = [
+            CellStatus::Reachable,
+            CellStatus::Unreachable,
+            CellStatus::Singular,
+            CellStatus::Collision,
+            CellStatus::JointLimit,
+            CellStatus::Disconnected,
+        ];
+        let code = |s: CellStatus| statuses.iter().position(|&t| t == s).unwrap_or(0) as i8;
+        let cells = w.cells();
+        let figure = |f: fn(&axisym::analysis::workspace::CellFigures) -> f64| -> Vec<f64> {
+            cells
+                .iter()
+                .map(|c| c.figures.as_ref().map_or(f64::NAN, f))
+                .collect()
+        };
+        let grid = |v: Vec<f64>| v.into_pyarray(py).reshape([n, n]);
+        let out = PyDict::new(py);
+        out.set_item(
+            "r",
+            (0..n).map(|i| w.r(i)).collect::<Vec<_>>().into_pyarray(py),
+        )?;
+        out.set_item(
+            "z",
+            (0..n).map(|j| w.z(j)).collect::<Vec<_>>().into_pyarray(py),
+        )?;
+        let status: Vec<i8> = cells.iter().map(|c| code(c.status)).collect();
+        out.set_item("status", status.into_pyarray(py).reshape([n, n])?)?;
+        let reachable: Vec<bool> = cells
+            .iter()
+            .map(|c| c.status == CellStatus::Reachable)
+            .collect();
+        out.set_item("reachable", reachable.into_pyarray(py).reshape([n, n])?)?;
+        out.set_item(
+            "cell_status",
+            PyList::new(py, statuses.iter().map(|s| s.name()))?,
+        )?;
+        out.set_item("phi", grid(figure(|f| f.phi))?)?;
+        out.set_item("phi_p", grid(figure(|f| f.phi_p))?)?;
+        out.set_item("condition", grid(figure(|f| f.condition))?)?;
+        out.set_item("singularity", grid(figure(|f| f.singularity))?)?;
+        let summary = w.summary();
+        out.set_item("phi_m", summary.phi_m)?;
+        out.set_item("area", summary.area)?;
+        Ok(out)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "<axisym.Manipulator '{}': {}, coupled arm {}>",

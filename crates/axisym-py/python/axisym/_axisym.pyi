@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from typing import List, Literal, Sequence, Tuple, Union, overload
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -64,6 +64,10 @@ class Manipulator:
         """The IK Jacobians d(q, phi)/d(x, y, z) at every pose."""
     def ik_all(self, xyz: npt.ArrayLike) -> IkAllResult:
         """Every solution of every pose (the polynomial method)."""
+    def workspace(
+        self, resolution: int = 200, *, column_radius: Optional[float] = None, joint_cone: Optional[float] = None
+    ) -> Dict[str, Any]:
+        """The reachable workspace over the radial half-plane (r, z): status, phi_p, condition grids."""
     @overload
     def fk(self, q: Tuple[float, float, float], *, path: bool = False, independent: bool = False) -> FkPose:
         """One configuration: an FkPose."""

@@ -288,3 +288,24 @@ def test_jacobian_matches_finite_differences_of_the_ik(preset):
         scale = 1.0 + np.abs(j.dq_dx[rows, :, k])
         assert (np.abs(dq[rows] - j.dq_dx[rows, :, k]) / scale).max() < 1e-4
         assert (np.abs(dphi[rows] - j.dphi_dx[rows, k]) / (1.0 + np.abs(j.dphi_dx[rows, k]))).max() < 1e-4
+
+
+def test_workspace_grid_agrees_with_ik():
+    """The workspace scan's reachable cells are solvable by the IK, with the
+    yaw the scan reports, and NaN appears only where the IK does not solve."""
+    m = axisym.Manipulator.preset("tau-triangular")
+    w = m.workspace(30)
+    n = len(w["r"])
+    assert w["status"].shape == (n, n) and w["phi_p"].shape == (n, n)
+    names = w["cell_status"]
+    assert w["area"] > 0 and w["reachable"].sum() > 0
+    solved = np.isin(w["status"], [names.index(s) for s in ("unreachable", "singular")], invert=True)
+    assert np.isfinite(w["phi"][solved]).all()
+    assert np.isnan(w["phi"][~solved]).all()
+    zz, rr = np.meshgrid(w["z"], w["r"], indexing="ij")
+    xyz = np.column_stack([rr[w["reachable"]], np.zeros(w["reachable"].sum()), zz[w["reachable"]]])
+    r = m.ik(xyz, "semi-numerical", independent=True)
+    assert r.ok.all()
+    assert angle_diff(r.phi, w["phi"][w["reachable"]]).max() < 1e-9
+    # a column as wide as the reach leaves nothing reachable
+    assert not m.workspace(10, column_radius=10.0)["reachable"].any()
