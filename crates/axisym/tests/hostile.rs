@@ -197,7 +197,7 @@ fn exercise(m: &Manipulator, tcp: [f64; 3], seed_phi: f64) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     /// Arbitrary bytes as a robot file: an error names a line and column
     /// inside the text.

@@ -377,3 +377,48 @@ fn bad_input_is_an_error_for_every_method() {
         }
     }
 }
+
+/// Near a tangency of the closed forms (the edge of the workspace, where a
+/// circle intersection or a triangle degenerates) rounding in their square
+/// roots grows to ~√ε; the methods polish such candidates, so every ok
+/// result still closes to 1e-10 m. Bisect each analytical method's reach
+/// along radial lines and check the poses right at the edge.
+#[test]
+fn analytical_methods_close_at_the_edge_of_their_reach() {
+    use axisym::ik::{solve_with, Method, YawSeed};
+    let mut edges = 0;
+    for name in axisym::presets::names() {
+        let m = axisym::presets::get(name).unwrap();
+        for method in [Method::TcpAtJoint, Method::Parallel, Method::Triangular] {
+            if m.applicability().applies(method).is_err() {
+                continue;
+            }
+            for (azimuth, z) in [(0.0f64, 0.0), (0.7, 0.1), (-1.9, -0.15)] {
+                let at = |r: f64| [r * azimuth.cos(), r * azimuth.sin(), z];
+                let ok = |r: f64| solve_with(&m, at(r), method, YawSeed::Reference).is_ok();
+                for (mut inside, mut outside) in [(1.2, 3.0), (1.2, 0.05)] {
+                    if !ok(inside) || ok(outside) {
+                        continue;
+                    }
+                    for _ in 0..60 {
+                        let mid = 0.5 * (inside + outside);
+                        if ok(mid) {
+                            inside = mid;
+                        } else {
+                            outside = mid;
+                        }
+                    }
+                    edges += 1;
+                    for k in 0..20 {
+                        let r = inside + (inside - outside) * k as f64 * 1e-3;
+                        if let Ok(s) = solve_with(&m, at(r), method, YawSeed::Reference) {
+                            let e = m.max_closure_error(s.q, at(r), s.phi);
+                            assert!(e <= 1e-10, "{name} {method} at r = {r}: closure {e:e}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(edges >= 10, "only {edges} edges found");
+}

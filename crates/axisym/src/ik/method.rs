@@ -229,7 +229,14 @@ pub(crate) struct Candidate {
 
 /// The end of every analytical method: of the candidates, the ones in the
 /// arm's working mode on home's branch (`ik::judge`), the nearest to the
-/// seed; then the other arms ([`super::complete`]).
+/// seed; then the other arms ([`super::complete_at`]).
+///
+/// A closed form is exact in exact arithmetic, but near a tangency (a circle
+/// intersection or a triangle at its limit) rounding in the square root
+/// grows to ~√ε. So every candidate's closure of the coupled arm's two links
+/// is checked; one that misses by more than 1e-12 of the scale is polished
+/// by Newton on the eliminated equation (as the semi-numerical method
+/// iterates) and kept only if it then closes.
 pub(crate) fn select(
     m: &Manipulator,
     tcp: [f64; 3],
@@ -242,6 +249,27 @@ pub(crate) fn select(
     let mut best: Option<Candidate> = None;
     let mut singular = None;
     for &cand in candidates {
+        let j = coupled.j.at(cand.cos_phi, cand.sin_phi);
+        let k = coupled.k.at(cand.cos_phi, cand.sin_phi);
+        let miss = (j.g(cand.sin_q, cand.cos_q) / m.constraints[0].l)
+            .abs()
+            .max((k.g(cand.sin_q, cand.cos_q) / m.constraints[1].l).abs());
+        let cand = if miss <= 2e-12 * m.scale {
+            cand
+        } else {
+            let phi = cand.sin_phi.atan2(cand.cos_phi);
+            let polished = super::semi_numerical::newton_at(&coupled, phi)
+                .and_then(|(p, c, s)| super::semi_numerical::candidate_at(m, &coupled, p, c, s));
+            match polished {
+                Some(p) => Candidate {
+                    cos_phi: p.cos_phi,
+                    sin_phi: p.sin_phi,
+                    cos_q: p.cos_q,
+                    sin_q: p.sin_q,
+                },
+                None => continue,
+            }
+        };
         let root = coupled.classify(cand.cos_phi, cand.sin_phi, cand.sin_q, cand.cos_q);
         match super::judge(m, &root) {
             super::Verdict::Valid => match best {
