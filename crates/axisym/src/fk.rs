@@ -290,19 +290,22 @@ fn newton(
         if !residual.is_finite() {
             return Err(f64::INFINITY);
         }
-        let solution = FkSolution {
-            tcp: [v[0], v[1], v[2]],
-            phi: v[3],
+        let Some(delta) = jac.lu().solve(&(-r)) else {
+            return Err(residual);
         };
         if residual <= 1e-14 * scale {
+            // Converged: the residual is at rounding level. Apply the last
+            // correction, which an ill-conditioned Jacobian makes larger
+            // than the residual, without another evaluation.
+            let solution = FkSolution {
+                tcp: [v[0] + delta[0], v[1] + delta[1], v[2] + delta[2]],
+                phi: v[3] + delta[3],
+            };
             return Ok((solution, rows));
         }
         if iteration == NEWTON_ITERATIONS {
             break;
         }
-        let Some(delta) = jac.lu().solve(&(-r)) else {
-            return Err(residual);
-        };
         // Limit the step: a tenth of the scale in position, 0.3 rad in yaw.
         let norm = delta.fixed_rows::<3>(0).norm() / (0.1 * scale) + delta[3].abs() / 0.3;
         let delta = if norm > 1.0 { delta / norm } else { delta };

@@ -138,33 +138,45 @@ fn check_jacobians(m: &Manipulator, tcp: [f64; 3]) -> bool {
     let c = a.configuration;
     // The derivatives vary on the scale of the distance to the nearest
     // singularity: take steps well inside it (five-point stencil, O(h⁴)).
+    // That scale is only an estimate, so a second, four times smaller step
+    // is tried too, and the better of the two differences is compared: a
+    // correct Jacobian is approached by one of them.
     let step = 1e-3 * a.singularity.nearest();
-    let (Some((dq, dphi)), Some((dx, dphi_q))) = (
+    let differences = |step: f64| match (
         ik_differences(m, &c, step * m.scale()),
         fk_differences(m, &c, step),
-    ) else {
+    ) {
+        (Some(ik), Some(fk)) => Some((ik, fk)),
+        _ => None,
+    };
+    let (Some(((dq, dphi), (dx, dphi_q))), Some(((dq4, dphi4), (dx4, dphi_q4)))) =
+        (differences(step), differences(0.25 * step))
+    else {
         return false;
     };
-    let e = relative(a.ik.dq_dx.as_slice(), dq.as_slice());
+    let relative = |analytic: &[f64], coarse: &[f64], fine: &[f64]| {
+        relative(analytic, coarse).min(relative(analytic, fine))
+    };
+    let fk = a.fk.expect("regular pose");
+    let e = relative(a.ik.dq_dx.as_slice(), dq.as_slice(), dq4.as_slice());
     assert!(
         e <= 1e-6,
         "{}: ∂q/∂x at {tcp:?}: relative error {e:.2e}",
         m.name()
     );
-    let e = relative(a.ik.dphi_dx.as_slice(), dphi.as_slice());
+    let e = relative(a.ik.dphi_dx.as_slice(), dphi.as_slice(), dphi4.as_slice());
     assert!(
         e <= 1e-6,
         "{}: ∂φ/∂x at {tcp:?}: relative error {e:.2e}",
         m.name()
     );
-    let fk = a.fk.expect("regular pose");
-    let e = relative(fk.dx_dq.as_slice(), dx.as_slice());
+    let e = relative(fk.dx_dq.as_slice(), dx.as_slice(), dx4.as_slice());
     assert!(
         e <= 1e-6,
         "{}: ∂x/∂q at {tcp:?}: relative error {e:.2e}",
         m.name()
     );
-    let e = relative(fk.dphi_dq.as_slice(), dphi_q.as_slice());
+    let e = relative(fk.dphi_dq.as_slice(), dphi_q.as_slice(), dphi_q4.as_slice());
     assert!(
         e <= 1e-6,
         "{}: ∂φ/∂q at {tcp:?}: relative error {e:.2e}",

@@ -66,9 +66,9 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
 /// Newton on E from `phi0`; `None` if it does not settle.
 ///
 /// (cos φ, sin φ) are carried along and rotated by each small step with a
-/// Taylor series instead of calling `sin_cos` again; once a step is below
-/// 1e-8 rad the iteration has entered its quadratic regime and the next step
-/// would be below rounding, so it stops.
+/// Taylor series instead of calling `sin_cos` again. It stops when a step is
+/// at rounding level, or below 1e-8 rad and a thousandth of the step before
+/// (the quadratic regime: the next step would be below rounding).
 pub(crate) fn newton(coupled: &Coupled, phi0: f64) -> Option<f64> {
     newton_at(coupled, phi0).map(|(phi, _, _)| phi)
 }
@@ -77,6 +77,7 @@ pub(crate) fn newton(coupled: &Coupled, phi0: f64) -> Option<f64> {
 /// with the steps, so no further `sin_cos` is needed).
 pub(crate) fn newton_at(coupled: &Coupled, phi0: f64) -> Option<(f64, f64, f64)> {
     let mut phi = phi0;
+    let mut previous = f64::INFINITY;
     let (mut s, mut c) = phi.sin_cos();
     for _ in 0..NEWTON_ITERATIONS {
         let v = coupled.value(c, s);
@@ -99,11 +100,20 @@ pub(crate) fn newton_at(coupled: &Coupled, phi0: f64) -> Option<(f64, f64, f64)>
         } else {
             (s, c) = phi.sin_cos();
         }
-        if step.abs() <= 1e-8 {
+        // Stop once the step is at rounding level, or below 1e-8 rad while
+        // converging quadratically (a thousandfold drop from the previous
+        // step): the next step would be below rounding. Near a double root
+        // convergence is only linear, and the iteration goes on.
+        if step.abs() <= 1e-14 * (1.0 + phi.abs())
+            || (step.abs() <= 1e-8 && step.abs() <= 1e-3 * previous)
+        {
             return Some((phi, c, s));
         }
+        previous = step.abs();
     }
-    None
+    // The budget is spent: still a root if the steps had become small (a
+    // near-double root, where convergence is linear); the verdict checks it.
+    (previous <= 1e-8).then_some((phi, c, s))
 }
 
 /// A root φ of E with the coupled arm's angle and its verdict.
