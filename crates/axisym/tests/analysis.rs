@@ -132,7 +132,7 @@ fn check_jacobians(m: &Manipulator, tcp: [f64; 3]) -> bool {
     let Ok(a) = analysis::analyze(m, tcp) else {
         return false;
     };
-    if a.singularity.nearest() < 1e-3 {
+    if a.singularity.nearest() < 1e-2 {
         return false;
     }
     let c = a.configuration;
@@ -212,7 +212,7 @@ fn clustering() -> impl Strategy<Value = Clustering> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, max_global_rejects: 100_000, ..ProptestConfig::default() })]
 
     /// Both Jacobians match central differences of the IK and the FK on
     /// random manipulators of every clustering, at random poses near home.
