@@ -161,6 +161,17 @@ proptest! {
         if !connected(m, [g.tcp[0] + dt[0], g.tcp[1] + dt[1], g.tcp[2] + dt[2]]) {
             return Ok(());
         }
+        // Near a direct singularity two assemblies nearly coincide and the
+        // forward problem is ill-posed: the round trip is checked on paths
+        // that stay away from singularities.
+        let near_singular = (0..=32).any(|k| {
+            let t = k as f64 / 32.0;
+            let tcp = [g.tcp[0] + t * dt[0], g.tcp[1] + t * dt[1], g.tcp[2] + t * dt[2]];
+            axisym::analysis::analyze(m, tcp).map_or(true, |a| a.singularity.nearest() < 1e-3)
+        });
+        if near_singular {
+            return Ok(());
+        }
         let mut ik_path = ik::PathIk::new(m);
         let mut fk_path = fk::PathFk::new(m);
         for k in 0..=32 {
