@@ -11,7 +11,7 @@ use axisym::analysis::{self, AnalysisError, Configuration};
 use axisym::fk::{self, FkSeed, FkSolution};
 use axisym::ik::{self, semi_numerical, YawSeed};
 use axisym::{arm, presets, IkError, Limits, Manipulator, Singularity, SingularityKind};
-use common::{random_manipulator, Clustering, Rng, CLUSTERINGS};
+use common::{paper_f, platform_joint, random_manipulator, Clustering, Rng, CLUSTERINGS};
 use nalgebra::{Matrix3, RowVector3};
 use proptest::prelude::*;
 
@@ -349,33 +349,10 @@ fn configuration_at(m: &Manipulator, tcp: [f64; 3], phi: f64) -> Option<Configur
     for (arm_index, link_index) in [(s.coupled_arm(), j), (a1, l1), (a2, l2)] {
         let arm = &m.arms()[arm_index];
         let link = &arm.links[link_index];
-        let (sp, cp) = phi.sin_cos();
-        let p = [
-            tcp[0] + cp * link.p[0] - sp * link.p[1],
-            tcp[1] + sp * link.p[0] + cp * link.p[1],
-            tcp[2] + link.p[2],
-        ];
+        let p = platform_joint(link, tcp, phi);
         q[arm_index] = arm::geometric(link, p).angle(arm.mode)?;
     }
     Some(Configuration { tcp, phi, q })
-}
-
-/// The paper's f(φ) = q_j(φ) − q_k(φ) of eq. (14)/(15), from the geometric
-/// sub-problem: an independent check that two roots merge.
-fn paper_f(m: &Manipulator, tcp: [f64; 3], phi: f64) -> Option<f64> {
-    let s = m.structure();
-    let arm = &m.arms()[s.coupled_arm()];
-    let [j, k] = s.coupled_links();
-    let q_of = |link: &axisym::Link| {
-        let (sp, cp) = phi.sin_cos();
-        let p = [
-            tcp[0] + cp * link.p[0] - sp * link.p[1],
-            tcp[1] + sp * link.p[0] + cp * link.p[1],
-            tcp[2] + link.p[2],
-        ];
-        arm::geometric(link, p).angle(arm.mode)
-    };
-    Some(arm::wrap(q_of(&arm.links[j])? - q_of(&arm.links[k])?))
 }
 
 /// Where the coupled arm's yaw roots merge, the analysis finds an inverse

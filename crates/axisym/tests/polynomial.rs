@@ -8,27 +8,8 @@ mod common;
 use axisym::arm::{self, wrap};
 use axisym::ik::{self, polynomial};
 use axisym::{Manipulator, WorkingMode};
-use common::{random_manipulator, Clustering, Rng, CLUSTERINGS};
+use common::{paper_f_in, platform_joint, random_manipulator, Clustering, Rng, CLUSTERINGS};
 use proptest::prelude::*;
-
-/// `q_j(φ) − q_k(φ)` for given working modes of the coupled arm's two links,
-/// from the geometric sub-problem (eq. 11–12).
-fn f(m: &Manipulator, tcp: [f64; 3], phi: f64, modes: [WorkingMode; 2]) -> Option<f64> {
-    let s = m.structure();
-    let arm = &m.arms()[s.coupled_arm()];
-    let (sp, cp) = phi.sin_cos();
-    let mut q = [0.0; 2];
-    for (n, &index) in s.coupled_links().iter().enumerate() {
-        let link = &arm.links[index];
-        let p = [
-            tcp[0] + cp * link.p[0] - sp * link.p[1],
-            tcp[1] + sp * link.p[0] + cp * link.p[1],
-            tcp[2] + link.p[2],
-        ];
-        q[n] = arm::geometric(link, p).angle(modes[n])?;
-    }
-    Some(wrap(q[0] - q[1]))
-}
 
 /// Every yaw at which the coupled arm closes, in any mode combination, from
 /// a scan of `n` points over [−π, π] with bisection on each sign change.
@@ -39,7 +20,8 @@ fn scanned_yaws(m: &Manipulator, tcp: [f64; 3], n: usize) -> Vec<f64> {
         let at = |i: usize| -std::f64::consts::PI + std::f64::consts::TAU * i as f64 / n as f64;
         for i in 0..n {
             let (a, b) = (at(i), at(i + 1));
-            let (Some(fa), Some(fb)) = (f(m, tcp, a, modes), f(m, tcp, b, modes)) else {
+            let (Some(fa), Some(fb)) = (paper_f_in(m, tcp, a, modes), paper_f_in(m, tcp, b, modes))
+            else {
                 continue;
             };
             // a sign change that is not the ±π wrap of the angle difference
@@ -49,7 +31,7 @@ fn scanned_yaws(m: &Manipulator, tcp: [f64; 3], n: usize) -> Vec<f64> {
             let (mut lo, mut hi, mut flo) = (a, b, fa);
             for _ in 0..80 {
                 let mid = 0.5 * (lo + hi);
-                let Some(fm) = f(m, tcp, mid, modes) else {
+                let Some(fm) = paper_f_in(m, tcp, mid, modes) else {
                     break;
                 };
                 if fm.signum() == flo.signum() {
@@ -68,15 +50,9 @@ fn scanned_yaws(m: &Manipulator, tcp: [f64; 3], n: usize) -> Vec<f64> {
 /// Whether the arms other than the coupled one reach their platform joints
 /// at this yaw (else the yaw gives no IK solution).
 fn others_reach(m: &Manipulator, tcp: [f64; 3], phi: f64) -> bool {
-    let s = m.structure();
-    let (sp, cp) = phi.sin_cos();
-    s.single_arms().iter().all(|&(arm, link)| {
+    m.structure().single_arms().iter().all(|&(arm, link)| {
         let link = &m.arms()[arm].links[link];
-        let p = [
-            tcp[0] + cp * link.p[0] - sp * link.p[1],
-            tcp[1] + sp * link.p[0] + cp * link.p[1],
-            tcp[2] + link.p[2],
-        ];
+        let p = platform_joint(link, tcp, phi);
         matches!(arm::geometric(link, p), arm::ArmRoots::Two { .. })
     })
 }

@@ -4,31 +4,12 @@ mod common;
 
 use axisym::fk::{self, FkSeed};
 use axisym::ik::{self, semi_numerical, YawSeed};
-use axisym::{arm, Manipulator};
-use common::{config_diff, connected, random_manipulator, Clustering, CLUSTERINGS};
+use axisym::Manipulator;
+use common::{config_diff, connected, paper_f, random_manipulator, Clustering, CLUSTERINGS};
 use proptest::prelude::*;
 
 fn clustering() -> impl Strategy<Value = Clustering> {
     prop::sample::select(CLUSTERINGS.to_vec())
-}
-
-/// The coupled arm's `f(φ) = q_j(φ) − q_k(φ)` of eq. (14)/(15), straight from
-/// the geometric sub-problem: an independent reference for the solver.
-fn paper_f(m: &Manipulator, tcp: [f64; 3], phi: f64) -> Option<f64> {
-    let s = m.structure();
-    let arm_index = s.coupled_arm();
-    let arm = &m.arms()[arm_index];
-    let [j, k] = s.coupled_links();
-    let q_of = |link: &axisym::Link| {
-        let (sp, cp) = phi.sin_cos();
-        let p = [
-            tcp[0] + cp * link.p[0] - sp * link.p[1],
-            tcp[1] + sp * link.p[0] + cp * link.p[1],
-            tcp[2] + link.p[2],
-        ];
-        arm::geometric(link, p).angle(arm.mode)
-    };
-    Some(arm::wrap(q_of(&arm.links[j])? - q_of(&arm.links[k])?))
 }
 
 proptest! {

@@ -254,23 +254,33 @@ pub(crate) fn select(
         let miss = (j.g(cand.sin_q, cand.cos_q) / m.constraints[0].l)
             .abs()
             .max((k.g(cand.sin_q, cand.cos_q) / m.constraints[1].l).abs());
-        let cand = if miss <= 2e-12 * m.scale {
-            cand
+        let (cand, root) = if miss <= 2e-12 * m.scale {
+            // the link equations are at hand: classify from them
+            let root = super::classify_abc(
+                j,
+                k,
+                coupled.j.derivative_at(cand.cos_phi, cand.sin_phi),
+                coupled.k.derivative_at(cand.cos_phi, cand.sin_phi),
+                cand.sin_q,
+                cand.cos_q,
+            );
+            (cand, root)
         } else {
             let phi = cand.sin_phi.atan2(cand.cos_phi);
             let polished = super::semi_numerical::newton_at(&coupled, phi)
                 .and_then(|(p, c, s)| super::semi_numerical::candidate_at(m, &coupled, p, c, s));
-            match polished {
-                Some(p) => Candidate {
-                    cos_phi: p.cos_phi,
-                    sin_phi: p.sin_phi,
-                    cos_q: p.cos_q,
-                    sin_q: p.sin_q,
-                },
-                None => continue,
-            }
+            let Some(p) = polished else { continue };
+            let cand = Candidate {
+                cos_phi: p.cos_phi,
+                sin_phi: p.sin_phi,
+                cos_q: p.cos_q,
+                sin_q: p.sin_q,
+            };
+            (
+                cand,
+                coupled.classify(cand.cos_phi, cand.sin_phi, cand.sin_q, cand.cos_q),
+            )
         };
-        let root = coupled.classify(cand.cos_phi, cand.sin_phi, cand.sin_q, cand.cos_q);
         match super::judge(m, &root) {
             super::Verdict::Valid => match best {
                 None => best = Some(cand),

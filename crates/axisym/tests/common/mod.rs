@@ -341,3 +341,40 @@ pub fn random_special(
     let manipulator = Manipulator::new(spec).ok()?;
     Some(Generated { manipulator, ..g })
 }
+
+/// The platform joint of `link` in F at a TCP and yaw, eq. (3).
+pub fn platform_joint(link: &Link, tcp: [f64; 3], phi: f64) -> [f64; 3] {
+    let (sp, cp) = phi.sin_cos();
+    [
+        tcp[0] + cp * link.p[0] - sp * link.p[1],
+        tcp[1] + sp * link.p[0] + cp * link.p[1],
+        tcp[2] + link.p[2],
+    ]
+}
+
+/// The paper's `f(φ) = q_j(φ) − q_k(φ)` of eq. (14)/(15) for the coupled
+/// arm's two independent links in the given working modes, from the
+/// geometric sub-problem (eq. 11–12): an independent reference for the
+/// solvers. `None` where a link cannot reach.
+pub fn paper_f_in(
+    m: &Manipulator,
+    tcp: [f64; 3],
+    phi: f64,
+    modes: [WorkingMode; 2],
+) -> Option<f64> {
+    let s = m.structure();
+    let arm = &m.arms()[s.coupled_arm()];
+    let [j, k] = s.coupled_links();
+    let q_of = |link: &Link, mode| {
+        axisym::arm::geometric(link, platform_joint(link, tcp, phi)).angle(mode)
+    };
+    Some(axisym::arm::wrap(
+        q_of(&arm.links[j], modes[0])? - q_of(&arm.links[k], modes[1])?,
+    ))
+}
+
+/// [`paper_f_in`] in the coupled arm's declared working mode.
+pub fn paper_f(m: &Manipulator, tcp: [f64; 3], phi: f64) -> Option<f64> {
+    let mode = m.arms()[m.structure().coupled_arm()].mode;
+    paper_f_in(m, tcp, phi, [mode, mode])
+}
