@@ -13,10 +13,11 @@
 //!
 //! The caller provides the output slice: nothing is allocated.
 
-use crate::error::{FkError, IkError};
-use crate::fk::{self, FkSeed, FkSolution, PathFk};
-use crate::ik::{semi_numerical, IkSolution, PathIk, YawSeed};
-use crate::model::Manipulator;
+use crate::manipulator::Manipulator;
+use crate::model::error::{FkError, IkError};
+use crate::model::solution::{FkSeed, FkSolution, IkSolution, YawSeed};
+use crate::solvers::fk::{self, PathFk};
+use crate::solvers::ik::{semi_numerical, PathIk};
 use rayon::prelude::*;
 
 /// Poses per chunk.
@@ -200,7 +201,7 @@ mod tests {
         for (tcp, r) in tcps.iter().zip(&out) {
             let s = path.solve(*tcp).unwrap();
             let b = r.as_ref().unwrap();
-            assert!(crate::arm::wrap(s.phi - b.phi).abs() < 1e-12);
+            assert!(crate::formulas::arm::wrap(s.phi - b.phi).abs() < 1e-12);
         }
         let qs: Vec<[f64; 3]> = out.iter().map(|r| r.as_ref().unwrap().q).collect();
         let mut back = vec![Err(FkError::NonFinite { arm: 0 }); qs.len()];

@@ -1,30 +1,63 @@
 #![doc = include_str!("../../../README.md")]
+//!
+//! # The crate's layers
+//!
+//! Each file imports only from its own layer and the layers below it, and no
+//! two files import each other, directly or through others
+//! (`scripts/check-layers` checks both; tests may import anything). A
+//! folder is a layer:
+//!
+//! | layer | folder | what | may import |
+//! |---|---|---|---|
+//! | 0 | `math.rs` | the `f64` functions `core` lacks (`libm`, for `no_std`) | — |
+//! | 1 | `model/` | plain data: [`Link`], [`WorkingMode`], [`ManipulatorSpec`], [`Singularity`], [`ik::Method`], solutions and seeds, the errors | 0 |
+//! | 2 | `formulas/` | the [arm sub-problem](arm), the length equation, the coupled arm's eliminated yaw equation and its roots, closure, structure detection, [`Applicability`] | 0–1 |
+//! | 3 | `manipulator/` | the validated, immutable [`Manipulator`] type and its seed table | 0–2 |
+//! | 4 | `solvers/` | every [IK method](ik) and the [forward kinematics](fk), with the helpers they share below them | 0–3 |
+//! | 5 | `construction/` | [`Manipulator::new`] (validation, home, branch, applicability, seed table), [`presets`], [`robot_file`] | 0–4 |
+//! | 6 | `analysis/`, `batch.rs` | [`analysis`] (Jacobians, singularities, figures of merit, workspace), [`batch`] | 0–5 |
+//!
+//! # Features
+//!
+//! * `std` (default): the robot file (TOML), the rayon batches and the
+//!   workspace scan, and the platform's libm. Without it the crate is
+//!   `#![no_std]` with `alloc`: every solver, the presets, the analysis of
+//!   one pose, with its math from the [`libm`] crate.
+#![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 
-pub mod analysis;
-mod applicability;
-pub mod arm;
-pub mod batch;
-mod error;
-pub mod fk;
-mod home;
-pub mod ik;
-mod length_equation;
-mod model;
-pub mod presets;
-pub mod robot_file;
-mod seed_table;
-mod singularity;
-mod structure;
-mod yaw_roots;
+extern crate alloc;
 
-pub use applicability::{Applicability, ParallelMismatch, WhyNot, EXACT_GEOMETRY};
-pub use error::{FkError, IkError, LinkField, ModelError};
-pub use fk::FkSolution;
-pub use ik::{IkSolution, YawSeed};
-pub use model::{
-    Arm, Home, HomeConfiguration, Limits, Link, Manipulator, ManipulatorSpec, WorkingMode,
-    HOME_TOLERANCE, STRUCTURE_TOLERANCE,
+mod math;
+
+mod model;
+
+mod formulas;
+
+mod manipulator;
+
+mod solvers;
+
+mod construction;
+
+pub mod analysis;
+#[cfg(feature = "std")]
+pub mod batch;
+
+pub use construction::presets;
+#[cfg(feature = "std")]
+pub use construction::robot_file;
+pub use formulas::arm;
+pub use solvers::{fk, ik};
+
+pub use formulas::applicability::{Applicability, EXACT_GEOMETRY};
+pub use formulas::structure::Structure;
+pub use manipulator::Manipulator;
+pub use model::error::{FkError, IkError, LinkField, ModelError};
+pub use model::link::{Link, WorkingMode};
+pub use model::method::{ParallelMismatch, WhyNot};
+pub use model::singularity::{Singularity, SingularityKind, ARM_LINK_SINGULAR, YAW_MERGE_SINGULAR};
+pub use model::solution::{FkSolution, IkSolution, YawSeed};
+pub use model::spec::{
+    Arm, Home, HomeConfiguration, Limits, ManipulatorSpec, HOME_TOLERANCE, STRUCTURE_TOLERANCE,
 };
-pub use singularity::{Singularity, SingularityKind, ARM_LINK_SINGULAR, YAW_MERGE_SINGULAR};
-pub use structure::Structure;

@@ -15,9 +15,9 @@
 //! [workspace scan](super::workspace::Workspace); `φ_p` is what is left.
 
 use super::jacobian::IkJacobian;
-use super::workspace::{Workspace, WorkspaceOptions};
-use crate::arm::wrap;
-use crate::model::Manipulator;
+use crate::formulas::arm::wrap;
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
 use nalgebra::Matrix3;
 
 /// The singular values and the condition number of the IK Jacobian.
@@ -82,7 +82,7 @@ impl Conditioning {
 ///
 /// ```
 /// let off = axisym::analysis::merit::yaw_offset([0.0, 2.0, 0.0], 1.8);
-/// assert!((off - (1.8 - std::f64::consts::FRAC_PI_2)).abs() < 1e-15);
+/// assert!((off - (1.8 - core::f64::consts::FRAC_PI_2)).abs() < 1e-15);
 /// ```
 pub fn yaw_offset(tcp: [f64; 3], phi: f64) -> f64 {
     wrap(phi - tcp[1].atan2(tcp[0]))
@@ -115,22 +115,6 @@ impl ParasiticYaw {
     /// ```
     pub fn new(phi_m: f64) -> Self {
         ParasiticYaw { phi_m: wrap(phi_m) }
-    }
-
-    /// `φ_m` from a workspace scan at `resolution` × `resolution` cells of
-    /// the half-plane (r, z) with the manipulator's limits; `None` if no
-    /// cell is reachable. Cost: one IK per cell, in parallel.
-    pub fn of(m: &Manipulator, resolution: usize) -> Option<Self> {
-        let options = WorkspaceOptions {
-            resolution,
-            ..WorkspaceOptions::default()
-        };
-        Self::from_workspace(&Workspace::scan(m, &options))
-    }
-
-    /// `φ_m` of a scanned workspace; `None` if no cell is reachable.
-    pub fn from_workspace(w: &Workspace) -> Option<Self> {
-        w.phi_m().map(ParasiticYaw::new)
     }
 
     /// `φ_m` (rad).

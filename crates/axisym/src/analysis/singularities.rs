@@ -29,12 +29,16 @@
 //! it must check, is undefined there), so the solver's workspace ends there
 //! while the Jacobians stay bounded.
 
-use super::jacobian::{differentials, relative_distance, Differentials};
-use super::{AnalysisError, Configuration};
-use crate::fk::DIRECT_SINGULAR;
-use crate::ik::Coupled;
-use crate::model::Manipulator;
-use crate::singularity::{Singularity, SingularityKind, ARM_LINK_SINGULAR, YAW_MERGE_SINGULAR};
+use super::configuration::{AnalysisError, Configuration};
+use super::differentials::{differentials, relative_distance, Differentials};
+use crate::formulas::arm;
+use crate::formulas::coupled::Coupled;
+use crate::manipulator::Manipulator;
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
+use crate::model::singularity::{
+    Singularity, SingularityKind, ARM_LINK_SINGULAR, DIRECT_SINGULAR, YAW_MERGE_SINGULAR,
+};
 
 /// The link nearest to being collinear with its upper arm.
 ///
@@ -213,7 +217,7 @@ pub(crate) fn detail(m: &Manipulator, c: &Configuration) -> (ArmLinkMargin, f64)
     for k in &m.constraints[2..] {
         let link = &m.arms()[k.arm].links[k.link];
         let p = k.platform_joint(c.tcp, cos_phi, sin_phi);
-        let (_, sin_qd) = crate::arm::mode_of(link, c.q[k.arm], p);
+        let (_, sin_qd) = arm::mode_of(link, c.q[k.arm], p);
         let sin_qd = if sin_qd.is_finite() { sin_qd } else { 0.0 };
         if sin_qd < worst.sin_qd {
             worst = ArmLinkMargin {

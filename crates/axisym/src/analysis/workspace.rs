@@ -20,10 +20,13 @@
 //!
 //! The rows of the grid are evaluated in parallel (rayon).
 
-use super::merit::yaw_offset;
-use super::Configuration;
-use crate::arm::wrap;
-use crate::model::{Limits, Manipulator};
+use super::configuration::Configuration;
+use super::merit::{yaw_offset, ParasiticYaw};
+use super::pose::analyze_configuration;
+use crate::formulas::arm::wrap;
+use crate::manipulator::Manipulator;
+use crate::model::spec::Limits;
+use crate::solvers::ik;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -524,13 +527,13 @@ fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> Cell {
         status,
         figures: None,
     };
-    let sol = match crate::ik::solve(m, tcp) {
+    let sol = match ik::solve(m, tcp) {
         Ok(sol) => sol,
         Err(e) if e.status() == "singular" => return unreachable(CellStatus::Singular),
         Err(_) => return unreachable(CellStatus::Unreachable),
     };
     let c = Configuration::new(tcp, sol);
-    let Ok(a) = super::analyze_configuration(m, &c) else {
+    let Ok(a) = analyze_configuration(m, &c) else {
         return unreachable(CellStatus::Singular);
     };
     let status = match check_limits(m, &c, limits).violated() {
@@ -548,6 +551,26 @@ fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> Cell {
             singular_values: a.conditioning.singular_values,
             singularity: a.singularity.nearest(),
         }),
+    }
+}
+
+/// `φ_m` from a workspace scan (needs the `std` feature: the scan runs on
+/// rayon).
+impl ParasiticYaw {
+    /// `φ_m` from a workspace scan at `resolution` × `resolution` cells of
+    /// the half-plane (r, z) with the manipulator's limits; `None` if no
+    /// cell is reachable. Cost: one IK per cell, in parallel.
+    pub fn of(m: &Manipulator, resolution: usize) -> Option<Self> {
+        let options = WorkspaceOptions {
+            resolution,
+            ..WorkspaceOptions::default()
+        };
+        Self::from_workspace(&Workspace::scan(m, &options))
+    }
+
+    /// `φ_m` of a scanned workspace; `None` if no cell is reachable.
+    pub fn from_workspace(w: &Workspace) -> Option<Self> {
+        w.phi_m().map(ParasiticYaw::new)
     }
 }
 
@@ -596,7 +619,7 @@ mod tests {
         let c = Configuration::from(m.home());
         let limits = Limits {
             column_radius: None,
-            joint_cone: Some(std::f64::consts::FRAC_PI_2),
+            joint_cone: Some(core::f64::consts::FRAC_PI_2),
         };
         // at home every platform joint is 0.6 m below its upper joint
         let ok = check_limits(&m, &c, &limits).joint_cone.unwrap();

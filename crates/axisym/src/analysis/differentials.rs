@@ -1,0 +1,104 @@
+//! The length equations and their partial derivatives at a configuration:
+//! the raw material of the Jacobians and the singularity distances.
+
+use super::configuration::Configuration;
+use crate::manipulator::Manipulator;
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
+use crate::solvers::residuals::residuals;
+use nalgebra::{Matrix4, Matrix4x3, Vector4};
+
+/// The length equations and their partial derivatives at one configuration.
+///
+/// ```
+/// use axisym::analysis::{jacobian, Configuration};
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let d = jacobian::differentials(&m, &Configuration::from(m.home()));
+/// assert!(d.residual.amax() < 1e-12); // home closes
+/// // the position columns are unit link directions
+/// assert!((d.pose.fixed_view::<1, 3>(0, 0).norm() - 1.0).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Differentials {
+    /// `r_k = (|P_k − U_k|² − l_k²)/(2 l_k)` (m) of the four independent
+    /// links: the coupled arm's two, then one of each other arm.
+    pub residual: Vector4<f64>,
+    /// `A = ∂r/∂(x, y, z, φ)`: columns x, y, z dimensionless, φ in m/rad.
+    pub pose: Matrix4<f64>,
+    /// `B = ∂r/∂(q1, q2, q3)` (m/rad), columns in the robot file's arm order.
+    pub joints: Matrix4x3<f64>,
+}
+
+/// Computes the [`Differentials`] at a configuration (no check that it closes).
+///
+/// ```
+/// use axisym::analysis::{jacobian, Configuration};
+/// let m = axisym::presets::get("symmetric-parallel").unwrap();
+/// let d = jacobian::differentials(&m, &Configuration::from(m.home()));
+/// // every row of B has exactly one non-zero entry: the link's own arm
+/// for row in 0..4 {
+///     assert_eq!(d.joints.row(row).iter().filter(|v| **v != 0.0).count(), 1);
+/// }
+/// ```
+pub fn differentials(m: &Manipulator, c: &Configuration) -> Differentials {
+    let (residual, mut pose) = residuals(m, c.q, c.tcp, c.phi);
+    for row in 0..4 {
+        pose[(row, 3)] *= m.scale;
+    }
+    let (sin_phi, cos_phi) = c.phi.sin_cos();
+    let mut joints = Matrix4x3::zeros();
+    for (row, k) in m.constraints.iter().enumerate() {
+        let p = k.platform_joint(c.tcp, cos_phi, sin_phi);
+        let (sp, cp) = (c.q[k.arm] + k.theta).sin_cos();
+        // d = P − U and ∂d/∂q = (a sin ψ, −a cos ψ, 0)
+        let dx = p[0] - k.a * cp;
+        let dy = p[1] - k.a * sp;
+        joints[(row, k.arm)] = k.a * (dx * sp - dy * cp) / k.l;
+    }
+    Differentials {
+        residual,
+        pose,
+        joints,
+    }
+}
+
+impl Differentials {
+    /// `C = [B | A_φ] = ∂r/∂(q1, q2, q3, φ)` (m/rad), the matrix of the
+    /// inverse problem.
+    pub fn inverse_matrix(&self) -> Matrix4<f64> {
+        let mut c = Matrix4::zeros();
+        c.fixed_view_mut::<4, 3>(0, 0).copy_from(&self.joints);
+        c.set_column(3, &self.pose.column(3));
+        c
+    }
+
+    /// `A` with its yaw column divided by the manipulator's `scale`: every
+    /// entry dimensionless. Its `|det|` is what the solvers compare with
+    /// [`crate::fk::DIRECT_SINGULAR`].
+    pub fn scaled_pose(&self, scale: f64) -> Matrix4<f64> {
+        let mut a = self.pose;
+        for row in 0..4 {
+            a[(row, 3)] /= scale;
+        }
+        a
+    }
+}
+
+/// `σ_min/σ_max` of a 4×4 matrix (0 for a non-finite one): its relative
+/// 2-norm distance to the nearest singular matrix.
+pub(crate) fn relative_distance(m: &Matrix4<f64>) -> f64 {
+    if !m.iter().all(|v| v.is_finite()) {
+        return 0.0;
+    }
+    let Some(svd) = m.try_svd(false, false, f64::EPSILON, 200) else {
+        return 0.0;
+    };
+    let s = svd.singular_values;
+    let max = s.max();
+    let min = s.min();
+    if max > 0.0 {
+        (min / max).max(0.0)
+    } else {
+        0.0
+    }
+}

@@ -1,0 +1,145 @@
+//! Building the validated [`Manipulator`]: value checks, structure
+//! detection (DESIGN §1), home, home's branch and assembly, applicability of
+//! the IK methods, and the seed table. Everything that depends only on the
+//! geometry is computed here, once.
+
+use super::home;
+use crate::formulas::applicability::Applicability;
+use crate::formulas::coupled::branch_sign;
+use crate::formulas::structure;
+use crate::manipulator::seed_table::SeedTable;
+use crate::manipulator::Manipulator;
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
+use crate::model::error::{LinkField, ModelError};
+use crate::model::singularity::DIRECT_SINGULAR;
+use crate::model::spec::{Limits, ManipulatorSpec, STRUCTURE_TOLERANCE};
+use crate::solvers::residuals::residuals;
+use alloc::format;
+
+impl Manipulator {
+    /// Validates a description and builds the model.
+    ///
+    /// ```
+    /// let spec = axisym::presets::spec("symmetric-parallel").unwrap();
+    /// let m = axisym::Manipulator::new(spec).unwrap();
+    /// assert_eq!(m.structure().clustering(), "2/2/2");
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// A [`ModelError`] naming the arm, link and rule that fails.
+    pub fn new(spec: ManipulatorSpec) -> Result<Self, ModelError> {
+        check_values(&spec)?;
+        let scale = spec
+            .arms
+            .iter()
+            .flat_map(|arm| arm.links.iter())
+            .map(|link| link.l.max(link.a))
+            .fold(0.0_f64, f64::max);
+        let structure = structure::detect(&spec.arms, STRUCTURE_TOLERANCE * scale)?;
+        let constraints = structure.constraints(&spec.arms);
+        let home = home::solve(&spec, &constraints, scale)?;
+        structure::check_parallelogram_planes(&structure, &spec.arms, &home)?;
+        let branch = branch_sign(&constraints, home.tcp, home.phi, home.q)?;
+        let yaw_offset = home.phi - home.tcp[1].atan2(home.tcp[0]);
+        let applicability = Applicability::new(&constraints, &home, scale);
+        let mut m = Manipulator {
+            spec,
+            structure,
+            constraints,
+            scale,
+            home,
+            yaw_offset,
+            branch,
+            assembly: true,
+            table: Default::default(),
+            applicability,
+        };
+        let (_, jac) = residuals(&m, home.q, home.tcp, home.phi);
+        let det = jac.determinant();
+        if !(det.abs() >= DIRECT_SINGULAR) {
+            return Err(ModelError::HomeSingular {
+                what: format!(
+                    "the forward Jacobian loses rank at home (|det| = {:.2e})",
+                    det.abs()
+                ),
+            });
+        }
+        m.assembly = det > 0.0;
+        m.table = SeedTable::build(&m);
+        Ok(m)
+    }
+}
+
+fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
+    if spec.arms.len() != 3 {
+        return Err(ModelError::ArmCount {
+            found: spec.arms.len(),
+        });
+    }
+    for (i, arm) in spec.arms.iter().enumerate() {
+        if arm.links.is_empty() {
+            return Err(ModelError::EmptyArm { arm: i + 1 });
+        }
+        for (j, link) in arm.links.iter().enumerate() {
+            let fields = [
+                (LinkField::A, link.a),
+                (LinkField::H, link.h),
+                (LinkField::L, link.l),
+                (LinkField::P, link.p[0]),
+                (LinkField::P, link.p[1]),
+                (LinkField::P, link.p[2]),
+                (LinkField::Theta, link.theta),
+            ];
+            for (field, value) in fields {
+                if !value.is_finite() {
+                    return Err(ModelError::NonFinite {
+                        arm: i + 1,
+                        link: j + 1,
+                        field,
+                    });
+                }
+            }
+            for (field, value) in [(LinkField::A, link.a), (LinkField::L, link.l)] {
+                if value <= 0.0 {
+                    return Err(ModelError::NonPositive {
+                        arm: i + 1,
+                        link: j + 1,
+                        field,
+                        value,
+                    });
+                }
+            }
+        }
+    }
+    if !spec.home.tcp.iter().all(|v| v.is_finite()) {
+        return Err(ModelError::NonFiniteHome { field: "tcp" });
+    }
+    if !spec.home.yaw.is_finite() {
+        return Err(ModelError::NonFiniteHome { field: "yaw" });
+    }
+    check_limits(&spec.limits)
+}
+
+fn check_limits(limits: &Limits) -> Result<(), ModelError> {
+    if let Some(value) = limits.column_radius {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(ModelError::InvalidLimit {
+                field: "column_radius",
+                value,
+                rule: "a finite radius ≥ 0 m",
+            });
+        }
+    }
+    if let Some(value) = limits.joint_cone {
+        if !(value > 0.0 && value <= core::f64::consts::PI) {
+            return Err(ModelError::InvalidLimit {
+                field: "joint_cone",
+                value,
+                rule: "a half-angle in (0, π] rad",
+            });
+        }
+    }
+    Ok(())
+}

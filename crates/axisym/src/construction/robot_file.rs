@@ -1,0 +1,449 @@
+//! Robot files: the TOML format of DESIGN §4, read with serde.
+//!
+//! Parsing text is not I/O: the caller reads the file (the command line
+//! does) and passes its text; errors carry the line, column and field, and
+//! the caller adds the file name.
+//!
+//! ```
+//! let text = axisym::robot_file::to_toml(&axisym::presets::spec("tau-triangular").unwrap());
+//! let m = axisym::robot_file::parse(&text).unwrap();
+//! assert_eq!(m.name(), "tau-triangular");
+//! ```
+
+use crate::manipulator::Manipulator;
+use crate::model::error::{LinkField, ModelError};
+use crate::model::link::{Link, WorkingMode};
+use crate::model::spec::{Arm, Home, Limits, ManipulatorSpec};
+use serde::Deserialize;
+use std::ops::Range;
+use toml::Spanned;
+
+/// Why a robot file was rejected, with where.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("line {line}, column {column}: {field}{sep}{message}", sep = if field.is_empty() { "" } else { ": " })]
+#[non_exhaustive]
+pub struct RobotFileError {
+    /// Line (from 1).
+    pub line: usize,
+    /// Column (from 1).
+    pub column: usize,
+    /// The field, as a TOML path (`arm[1].link[2].l`), or empty when the
+    /// error is not about one field.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+    /// The model error behind it, when the file parsed but the manipulator is
+    /// not valid.
+    pub model: Option<ModelError>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileDoc {
+    name: Spanned<String>,
+    #[serde(default)]
+    description: Option<String>,
+    home: Spanned<HomeDoc>,
+    #[serde(default)]
+    arm: Vec<Spanned<ArmDoc>>,
+    #[serde(default)]
+    limits: Option<Spanned<LimitsDoc>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LimitsDoc {
+    #[serde(default)]
+    column_radius: Option<Spanned<f64>>,
+    #[serde(default)]
+    joint_cone: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HomeDoc {
+    tcp: Spanned<[f64; 3]>,
+    yaw: Spanned<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ArmDoc {
+    mode: Spanned<WorkingMode>,
+    #[serde(default)]
+    link: Vec<Spanned<LinkDoc>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LinkDoc {
+    a: Spanned<f64>,
+    h: Spanned<f64>,
+    l: Spanned<f64>,
+    p: Spanned<[f64; 3]>,
+    #[serde(default)]
+    theta: Option<Spanned<f64>>,
+}
+
+fn position(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before
+        .rfind('\n')
+        .map_or(before.len(), |n| before.len() - n - 1)
+        + 1;
+    (line, column)
+}
+
+fn error_at(text: &str, span: Range<usize>, field: String, message: String) -> RobotFileError {
+    let (line, column) = position(text, span.start);
+    RobotFileError {
+        line,
+        column,
+        field,
+        message,
+        model: None,
+    }
+}
+
+/// Parses a robot file's text into a plain description (not yet validated).
+///
+/// # Errors
+///
+/// A [`RobotFileError`] for TOML syntax, a missing or unknown field, or a
+/// value of the wrong type.
+pub fn parse_spec(text: &str) -> Result<ManipulatorSpec, RobotFileError> {
+    parse_doc(text).map(|doc| to_spec(&doc))
+}
+
+fn parse_doc(text: &str) -> Result<FileDoc, RobotFileError> {
+    toml::from_str::<FileDoc>(text).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        error_at(text, span, String::new(), e.message().trim().to_string())
+    })
+}
+
+fn to_spec(doc: &FileDoc) -> ManipulatorSpec {
+    ManipulatorSpec {
+        name: doc.name.get_ref().clone(),
+        description: doc.description.clone().unwrap_or_default(),
+        home: Home {
+            tcp: *doc.home.get_ref().tcp.get_ref(),
+            yaw: *doc.home.get_ref().yaw.get_ref(),
+        },
+        arms: doc
+            .arm
+            .iter()
+            .map(|arm| Arm {
+                mode: *arm.get_ref().mode.get_ref(),
+                links: arm
+                    .get_ref()
+                    .link
+                    .iter()
+                    .map(|link| {
+                        let l = link.get_ref();
+                        Link {
+                            a: *l.a.get_ref(),
+                            h: *l.h.get_ref(),
+                            l: *l.l.get_ref(),
+                            p: *l.p.get_ref(),
+                            theta: l.theta.as_ref().map_or(0.0, |t| *t.get_ref()),
+                        }
+                    })
+                    .collect(),
+            })
+            .collect(),
+        limits: doc.limits.as_ref().map_or(Limits::default(), |l| {
+            let l = l.get_ref();
+            Limits {
+                column_radius: l.column_radius.as_ref().map(|v| *v.get_ref()),
+                joint_cone: l.joint_cone.as_ref().map(|v| *v.get_ref()),
+            }
+        }),
+    }
+}
+
+/// Parses and validates a robot file.
+///
+/// ```
+/// let bad = axisym::robot_file::to_toml(&axisym::presets::spec("tau-triangular").unwrap())
+///     .replacen("l = ", "l = -", 1);
+/// let err = axisym::robot_file::parse(&bad).unwrap_err();
+/// assert_eq!(err.field, "arm[1].link[1].l");
+/// assert!(err.message.contains("must be positive"));
+/// ```
+///
+/// # Errors
+///
+/// A [`RobotFileError`] naming the line, column and field, with the
+/// [`ModelError`] when the file is well-formed but the manipulator invalid.
+pub fn parse(text: &str) -> Result<Manipulator, RobotFileError> {
+    let doc = parse_doc(text)?;
+    let spec = to_spec(&doc);
+    Manipulator::new(spec).map_err(|model| {
+        let (span, field) = locate(&doc, &model);
+        let mut err = error_at(text, span, field, model.to_string());
+        err.model = Some(model);
+        err
+    })
+}
+
+/// Where in the file a model error points, and the field's path.
+fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String) {
+    let link_span = |arm: usize, link: usize, field: Option<LinkField>| {
+        let Some(a) = doc.arm.get(arm.wrapping_sub(1)) else {
+            return (0..0, String::new());
+        };
+        let Some(l) = a.get_ref().link.get(link.wrapping_sub(1)) else {
+            return (a.span(), format!("arm[{arm}]"));
+        };
+        let path = format!("arm[{arm}].link[{link}]");
+        let d = l.get_ref();
+        match field {
+            Some(LinkField::A) => (d.a.span(), format!("{path}.a")),
+            Some(LinkField::H) => (d.h.span(), format!("{path}.h")),
+            Some(LinkField::L) => (d.l.span(), format!("{path}.l")),
+            Some(LinkField::P) => (d.p.span(), format!("{path}.p")),
+            Some(LinkField::Theta) => (
+                d.theta.as_ref().map_or(l.span(), |t| t.span()),
+                format!("{path}.theta"),
+            ),
+            None => (l.span(), path),
+        }
+    };
+    let arm_span = |arm: usize| match doc.arm.get(arm.wrapping_sub(1)) {
+        Some(a) => (a.span(), format!("arm[{arm}]")),
+        None => (0..0, String::new()),
+    };
+    let home = doc.home.get_ref();
+    match error {
+        ModelError::NonFinite { arm, link, field }
+        | ModelError::NonPositive {
+            arm, link, field, ..
+        } => link_span(*arm, *link, Some(*field)),
+        ModelError::DuplicateLink { arm, second, .. }
+        | ModelError::NotAParallelogram { arm, second, .. } => link_span(*arm, *second, None),
+        ModelError::HomeDoesNotClose { arm, link, .. }
+        | ModelError::HomeModeMismatch { arm, link, .. } => link_span(*arm, *link, None),
+        ModelError::EmptyArm { arm } => arm_span(*arm),
+        ModelError::ParallelParallelograms { second_arm, .. } => arm_span(*second_arm),
+        ModelError::NonFiniteHome { field } if *field == "yaw" => {
+            (home.yaw.span(), "home.yaw".into())
+        }
+        ModelError::NonFiniteHome { .. } => (home.tcp.span(), "home.tcp".into()),
+        ModelError::HomeSingular { .. } => (doc.home.span(), "home".into()),
+        ModelError::InvalidLimit { field, .. } => {
+            let table = doc.limits.as_ref();
+            let value = table.and_then(|t| match *field {
+                "column_radius" => t.get_ref().column_radius.as_ref(),
+                _ => t.get_ref().joint_cone.as_ref(),
+            });
+            let span = value
+                .map(Spanned::span)
+                .or_else(|| table.map(Spanned::span))
+                .unwrap_or(0..0);
+            (span, format!("limits.{field}"))
+        }
+        ModelError::ArmCount { .. }
+        | ModelError::ConstraintCount { .. }
+        | ModelError::TooFewParallelograms { .. } => match doc.arm.first() {
+            Some(a) => (a.span(), "arm".into()),
+            None => (doc.name.span(), "arm".into()),
+        },
+    }
+}
+
+/// Writes a description as a robot file (shortest round-trip floats).
+///
+/// ```
+/// let spec = axisym::presets::spec("symmetric-parallel").unwrap();
+/// let back = axisym::robot_file::parse_spec(&axisym::robot_file::to_toml(&spec)).unwrap();
+/// assert_eq!(back, spec);
+/// ```
+pub fn to_toml(spec: &ManipulatorSpec) -> String {
+    use core::fmt::Write;
+    let mut out = String::new();
+    let f = |v: f64| {
+        let mut s = format!("{v:?}");
+        if !s.contains('.') && !s.contains('e') && !s.contains("inf") && !s.contains("NaN") {
+            s.push_str(".0");
+        }
+        s
+    };
+    let v3 = |v: [f64; 3]| format!("[{}, {}, {}]", f(v[0]), f(v[1]), f(v[2]));
+    let _ = writeln!(out, "name = {}", toml_string(&spec.name));
+    if !spec.description.is_empty() {
+        let _ = writeln!(out, "description = {}", toml_string(&spec.description));
+    }
+    let _ = writeln!(
+        out,
+        "\n[home]\ntcp = {}\nyaw = {}",
+        v3(spec.home.tcp),
+        f(spec.home.yaw)
+    );
+    if !spec.limits.is_unlimited() {
+        let _ = writeln!(out, "\n[limits]");
+        if let Some(r) = spec.limits.column_radius {
+            let _ = writeln!(out, "column_radius = {}", f(r));
+        }
+        if let Some(c) = spec.limits.joint_cone {
+            let _ = writeln!(out, "joint_cone = {}", f(c));
+        }
+    }
+    for arm in &spec.arms {
+        let _ = writeln!(out, "\n[[arm]]\nmode = \"{}\"", arm.mode);
+        for link in &arm.links {
+            let _ = writeln!(
+                out,
+                "[[arm.link]]\na = {}\nh = {}\nl = {}\np = {}",
+                f(link.a),
+                f(link.h),
+                f(link.l),
+                v3(link.p)
+            );
+            if link.theta != 0.0 {
+                let _ = writeln!(out, "theta = {}", f(link.theta));
+            }
+        }
+    }
+    out
+}
+
+fn toml_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn preset_text() -> String {
+        to_toml(&crate::presets::spec("tau-triangular").unwrap())
+    }
+
+    #[test]
+    fn missing_field_names_line_and_field() {
+        let text = preset_text().replacen("h = 0.0\n", "", 1);
+        let err = parse(&text).unwrap_err();
+        assert!(err.message.contains("missing field `h`"), "{err}");
+        assert!(err.line > 1);
+    }
+
+    #[test]
+    fn negative_length_points_at_the_field() {
+        let text = preset_text();
+        let bad = text.replacen("l = ", "l = -", 1);
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "arm[1].link[1].l");
+        let line_of_l = text.lines().position(|l| l.starts_with("l = ")).unwrap() + 1;
+        assert_eq!(err.line, line_of_l);
+        assert!(matches!(
+            err.model,
+            Some(ModelError::NonPositive {
+                arm: 1,
+                link: 1,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn four_arms_rejected() {
+        let mut spec = crate::presets::spec("tau-triangular").unwrap();
+        spec.arms.push(spec.arms[2].clone());
+        let err = parse(&to_toml(&spec)).unwrap_err();
+        assert!(
+            matches!(err.model, Some(ModelError::ArmCount { found: 4 })),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn no_parallelogram_rejected() {
+        let mut spec = crate::presets::spec("symmetric-parallel").unwrap();
+        // break both parallelograms: shift one platform joint of each sideways
+        spec.arms[0].links[1].p[0] += 0.05;
+        spec.arms[1].links[1].p[0] += 0.05;
+        let err = parse(&to_toml(&spec)).unwrap_err();
+        assert!(
+            matches!(err.model, Some(ModelError::ConstraintCount { .. })),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn home_that_does_not_close_says_by_how_much() {
+        // The arms adapt their angles to (tcp, yaw); only the coupled arm's
+        // second link can fail to close.
+        let mut spec = crate::presets::spec("tau-triangular").unwrap();
+        spec.arms[0].links[2].l += 0.01;
+        let err = parse(&to_toml(&spec)).unwrap_err();
+        match &err.model {
+            Some(ModelError::HomeDoesNotClose {
+                arm: 1,
+                link: 3,
+                by,
+            }) => {
+                assert!((by - 0.01).abs() < 1e-9, "{by}")
+            }
+            other => panic!("{other:?} {err}"),
+        }
+        assert_eq!(err.field, "arm[1].link[3]");
+    }
+
+    #[test]
+    fn unknown_field_rejected() {
+        let text = preset_text().replacen("h = 0.0\n", "h = 0.0\nheight = 1.0\n", 1);
+        let err = parse(&text).unwrap_err();
+        assert!(err.message.contains("unknown field `height`"), "{err}");
+    }
+
+    #[test]
+    fn limits_round_trip_and_bad_limits_point_at_the_field() {
+        let mut spec = crate::presets::spec("tau-triangular").unwrap();
+        spec.limits = Limits {
+            column_radius: Some(0.25),
+            joint_cone: Some(1.5),
+        };
+        let text = to_toml(&spec);
+        assert!(text.contains("[limits]\ncolumn_radius = 0.25\njoint_cone = 1.5\n"));
+        assert_eq!(parse_spec(&text).unwrap(), spec);
+        assert_eq!(parse(&text).unwrap().spec().limits, spec.limits);
+
+        let bad = text.replace("joint_cone = 1.5", "joint_cone = -1.5");
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "limits.joint_cone");
+        let line = bad
+            .lines()
+            .position(|l| l.starts_with("joint_cone"))
+            .unwrap()
+            + 1;
+        assert_eq!(err.line, line);
+        assert!(err.message.contains("(0, π]"), "{err}");
+
+        let bad = text.replace("column_radius = 0.25", "column_radius = -0.1");
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "limits.column_radius");
+
+        let unknown = text.replace("joint_cone = 1.5", "cone = 1.5");
+        let err = parse(&unknown).unwrap_err();
+        assert!(err.message.contains("unknown field `cone`"), "{err}");
+    }
+
+    #[test]
+    fn integers_are_accepted_as_numbers() {
+        let text = preset_text().replacen("h = 0.0\n", "h = 0\n", 1);
+        parse(&text).unwrap();
+    }
+}

@@ -1,0 +1,414 @@
+//! Every real root of the coupled arm's eliminated yaw equation, without an
+//! initial guess (DESIGN §2, "polynomial").
+//!
+//! `E(φ) = N_s² + N_c² − D²` (see [`crate::ik`]) is a trigonometric
+//! polynomial of degree 4. Its nine Fourier coefficients are read off nine
+//! equally spaced samples (exact for degree 4). The half-angle substitution
+//! `t = tan((φ − φ_0)/2)` turns it into a polynomial of degree 8 in `t`;
+//! `φ_0` is chosen so that `φ_0 + π` (where `t → ∞`) is the sample with the
+//! largest |E|, so no root hides at infinity and the leading coefficient is
+//! as large as it can be. The real roots of the polynomial are isolated by
+//! the roots of its derivatives (between two consecutive critical points the
+//! polynomial is monotone), refined by safeguarded Newton, and each is
+//! polished on `E(φ)` itself. Touching (double) roots are kept.
+//!
+//! Fixed-size arrays throughout: no heap allocation.
+
+use crate::formulas::coupled::Coupled;
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
+
+/// Largest number of real roots of E.
+pub const MAX_ROOTS: usize = 8;
+
+/// `(cos, sin)` of `2πn/9`.
+const NINTHS: [(f64, f64); 9] = [
+    (1.0, 0.0),
+    (0.766044443118978, 0.6427876096865393),
+    (0.17364817766693041, 0.984807753012208),
+    (-0.4999999999999998, 0.8660254037844387),
+    (-0.9396926207859083, 0.3420201433256689),
+    (-0.9396926207859084, -0.34202014332566866),
+    (-0.5000000000000004, -0.8660254037844384),
+    (0.17364817766692997, -0.9848077530122081),
+    (0.7660444431189778, -0.6427876096865396),
+];
+
+/// Polynomial coefficients (lowest degree first) of `(1 + t²)^(4−k)·Re((1 + i t)^(2k))`
+/// (row `2k`) and of `…·Im(…)` (row `2k + 1`), k = 0..4: the half-angle images
+/// of `cos kθ` and `sin kθ` multiplied by `(1 + t²)⁴`.
+const BASIS: [[f64; 9]; 10] = basis();
+
+const fn basis() -> [[f64; 9]; 10] {
+    let mut out = [[0.0; 9]; 10];
+    let mut k = 0;
+    while k <= 4 {
+        // (1 + i t)^(2k): real and imaginary coefficient arrays
+        let mut re = [0i64; 9];
+        let mut im = [0i64; 9];
+        re[0] = 1;
+        let mut n = 0;
+        while n < 2 * k {
+            // multiply by (1 + i t): (re + i im)(1 + i t) = (re − t im) + i (im + t re)
+            let mut nre = [0i64; 9];
+            let mut nim = [0i64; 9];
+            let mut d = 0;
+            while d < 9 {
+                nre[d] += re[d];
+                nim[d] += im[d];
+                if d + 1 < 9 {
+                    nre[d + 1] -= im[d];
+                    nim[d + 1] += re[d];
+                }
+                d += 1;
+            }
+            re = nre;
+            im = nim;
+            n += 1;
+        }
+        // multiply both by (1 + t²)^(4 − k)
+        let mut m = 0;
+        while m < 4 - k {
+            let mut nre = [0i64; 9];
+            let mut nim = [0i64; 9];
+            let mut d = 0;
+            while d < 9 {
+                nre[d] += re[d];
+                nim[d] += im[d];
+                if d + 2 < 9 {
+                    nre[d + 2] += re[d];
+                    nim[d + 2] += im[d];
+                }
+                d += 1;
+            }
+            re = nre;
+            im = nim;
+            m += 1;
+        }
+        let mut d = 0;
+        while d < 9 {
+            out[2 * k][d] = re[d] as f64;
+            out[2 * k + 1][d] = im[d] as f64;
+            d += 1;
+        }
+        k += 1;
+    }
+    out
+}
+
+/// The real roots φ of E, each polished, sorted by φ in (φ_0 − π, φ_0 + π).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct YawRoots {
+    pub len: usize,
+    pub phi: [f64; MAX_ROOTS],
+}
+
+impl YawRoots {
+    pub(crate) fn as_slice(&self) -> &[f64] {
+        &self.phi[..self.len]
+    }
+}
+
+/// Finds every real root of E.
+pub(crate) fn find(coupled: &Coupled) -> YawRoots {
+    // Fourier coefficients from nine samples.
+    let mut samples = [0.0; 9];
+    let mut far = 0;
+    for (n, &(c, s)) in NINTHS.iter().enumerate() {
+        samples[n] = coupled.e(c, s);
+        if samples[n].abs() > samples[far].abs() {
+            far = n;
+        }
+    }
+    let mut a = [0.0; 5];
+    let mut b = [0.0; 5];
+    for k in 0..=4 {
+        let (mut sa, mut sb) = (0.0, 0.0);
+        for (n, e) in samples.iter().enumerate() {
+            let (c, s) = NINTHS[(k * n) % 9];
+            sa += e * c;
+            sb += e * s;
+        }
+        let w = if k == 0 { 1.0 / 9.0 } else { 2.0 / 9.0 };
+        a[k] = w * sa;
+        b[k] = w * sb;
+    }
+    let mut out = YawRoots {
+        len: 0,
+        phi: [0.0; MAX_ROOTS],
+    };
+    if samples[far] == 0.0 || !samples[far].is_finite() {
+        return out;
+    }
+    // Rotate to θ = φ − φ_0 with φ_0 = φ_far − π.
+    let (s_far, c_far) = (NINTHS[far].1, NINTHS[far].0);
+    let phi_far = core::f64::consts::TAU * far as f64 / 9.0;
+    let phi0 = phi_far - core::f64::consts::PI;
+    let (c1, s1) = (-c_far, -s_far); // cos, sin of φ_0
+    let mut poly = [0.0; 9];
+    let (mut ck, mut sk) = (1.0, 0.0);
+    for k in 0..=4 {
+        let ak = a[k] * ck + b[k] * sk;
+        let bk = -a[k] * sk + b[k] * ck;
+        for d in 0..9 {
+            poly[d] += ak * BASIS[2 * k][d] + bk * BASIS[2 * k + 1][d];
+        }
+        let next_c = ck * c1 - sk * s1;
+        let next_s = sk * c1 + ck * s1;
+        ck = next_c;
+        sk = next_s;
+    }
+    let mut t_roots = [0.0; MAX_ROOTS];
+    let n = real_roots(&poly, &mut t_roots);
+    for &t in &t_roots[..n] {
+        let phi = polish(coupled, phi0 + 2.0 * t.atan());
+        if out.phi[..out.len].iter().any(|&p| (p - phi).abs() <= 1e-12) {
+            continue;
+        }
+        if out.len < MAX_ROOTS {
+            out.phi[out.len] = phi;
+            out.len += 1;
+        }
+    }
+    out
+}
+
+/// Newton on E itself from a root of the polynomial. The polynomial root
+/// is already accurate to ~1e-12, so one step lands at rounding level; a
+/// larger first step (an ill-conditioned polynomial root) is followed by at
+/// most three more, each kept only if it reduces |E|.
+fn polish(coupled: &Coupled, mut phi: f64) -> f64 {
+    let (s, c) = phi.sin_cos();
+    let mut v = coupled.value(c, s);
+    for iteration in 0..4 {
+        if v.e == 0.0 || v.de == 0.0 {
+            break;
+        }
+        let next = phi - v.e / v.de;
+        if iteration == 0 && (next - phi).abs() <= 1e-7 {
+            return next;
+        }
+        let (s, c) = next.sin_cos();
+        let w = coupled.value(c, s);
+        if !(w.e.abs() < v.e.abs()) {
+            break;
+        }
+        let done = (next - phi).abs() <= 1e-15 * (1.0 + phi.abs());
+        phi = next;
+        v = w;
+        if done {
+            break;
+        }
+    }
+    phi
+}
+
+fn eval(p: &[f64], t: f64) -> f64 {
+    p.iter().rev().fold(0.0, |acc, &c| acc * t + c)
+}
+
+/// Real roots of the polynomial `p` (lowest degree first, at most degree 8),
+/// ascending. Returns how many were written.
+pub(crate) fn real_roots(p: &[f64; 9], out: &mut [f64; MAX_ROOTS]) -> usize {
+    let mut degree = 8;
+    while degree > 0 && p[degree] == 0.0 {
+        degree -= 1;
+    }
+    if degree == 0 {
+        return 0;
+    }
+    // Fujiwara's bound on the roots' magnitude: 2 max |a_{n−k}/a_n|^(1/k)
+    // (the last term halved), far tighter than Cauchy's.
+    let lead = p[degree];
+    let mut bound = 0.0_f64;
+    for k in 1..=degree {
+        let mut ratio = (p[degree - k] / lead).abs();
+        if k == degree {
+            ratio *= 0.5;
+        }
+        bound = bound.max(ratio.powf(1.0 / k as f64));
+    }
+    let bound = 2.0 * bound * (1.0 + 1e-12) + f64::MIN_POSITIVE;
+    roots_in(&p[..=degree], -bound, bound, 1e-12, out)
+}
+
+fn roots_in(p: &[f64], lo: f64, hi: f64, accuracy: f64, out: &mut [f64; MAX_ROOTS]) -> usize {
+    let degree = p.len() - 1;
+    if degree == 2 && p[2] != 0.0 {
+        // closed form, without cancellation
+        let (a, b, c) = (p[2], p[1], p[0]);
+        let disc = b * b - 4.0 * a * c;
+        if disc < 0.0 {
+            return 0;
+        }
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        let (r1, r2) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
+        let (r1, r2) = (r1.min(r2), r1.max(r2));
+        let mut n = 0;
+        for r in [r1, r2] {
+            if r.is_finite() && r >= lo && r <= hi && (n == 0 || r > out[0]) {
+                out[n] = r;
+                n += 1;
+            }
+        }
+        return n;
+    }
+    if degree == 1 {
+        let t = -p[0] / p[1];
+        if t.is_finite() && t >= lo && t <= hi {
+            out[0] = t;
+            return 1;
+        }
+        return 0;
+    }
+    // Critical points: the real roots of p'.
+    let mut dp = [0.0; 8];
+    for d in 1..=degree {
+        dp[d - 1] = d as f64 * p[d];
+    }
+    let mut crit = [0.0; MAX_ROOTS];
+    // Critical points only bracket, and p is flat there: p(c + δ) − p(c) is
+    // of order δ², far below rounding for δ = 1e-9, so the test for a
+    // touching root below is unaffected.
+    let nc = roots_in(&dp[..degree], lo, hi, 1e-9, &mut crit);
+    let mut points = [0.0; MAX_ROOTS + 2];
+    points[0] = lo;
+    points[1..=nc].copy_from_slice(&crit[..nc]);
+    points[nc + 1] = hi;
+    let mut n = 0;
+    let magnitude = |t: f64| p.iter().rev().fold(0.0, |acc, &c| acc * t.abs() + c.abs());
+    for w in 0..=nc {
+        let (u, v) = (points[w], points[w + 1]);
+        let (pu, pv) = (eval(p, u), eval(p, v));
+        // A critical point where p touches zero is a (double) root.
+        if w > 0 && pu.abs() <= 64.0 * f64::EPSILON * magnitude(u) {
+            if n == 0 || out[n - 1] < u {
+                out[n] = u;
+                n += 1;
+            }
+            continue;
+        }
+        if pu.signum() != pv.signum() && pv != 0.0 && n < MAX_ROOTS.min(degree) {
+            out[n] = monotone_root(p, u, v, pu, pv, accuracy);
+            n += 1;
+        } else if pv == 0.0 && w == nc && n < MAX_ROOTS.min(degree) {
+            out[n] = v;
+            n += 1;
+        }
+    }
+    n
+}
+
+/// The root of `p` in [u, v] where it is monotone with a sign change.
+fn monotone_root(
+    p: &[f64],
+    mut u: f64,
+    mut v: f64,
+    mut pu: f64,
+    mut pv: f64,
+    accuracy: f64,
+) -> f64 {
+    // The Illinois variant of regula falsi (superlinear from any bracket,
+    // never creeping like Newton far from a root of a high-degree polynomial
+    // or next to a flat critical point) until the bracket is small, then
+    // Newton for the last digits, kept inside the bracket.
+    let mut last_side = 0i8;
+    let mut t = u - pu * (v - u) / (pv - pu);
+    for _ in 0..100 {
+        if !(t > u && t < v) {
+            t = 0.5 * (u + v);
+        }
+        let (mut value, mut slope, mut size) = (0.0, 0.0, 0.0);
+        for &c in p.iter().rev() {
+            slope = slope * t + value;
+            value = value * t + c;
+            size = size * t.abs() + c.abs();
+        }
+        // at rounding level: the root is as accurate as the polynomial allows
+        if value.abs() <= 16.0 * f64::EPSILON * size {
+            return t;
+        }
+        if (value < 0.0) == (pu < 0.0) {
+            u = t;
+            pu = value;
+            if last_side == -1 {
+                pv *= 0.5;
+            }
+            last_side = -1;
+        } else {
+            v = t;
+            pv = value;
+            if last_side == 1 {
+                pu *= 0.5;
+            }
+            last_side = 1;
+        }
+        let tol = accuracy * (1.0 + t.abs());
+        if v - u <= tol {
+            return 0.5 * (u + v);
+        }
+        let next = if v - u < 1e-3 * (1.0 + t.abs()) && slope != 0.0 {
+            t - value / slope
+        } else {
+            u - pu * (v - u) / (pv - pu)
+        };
+        if (next - t).abs() <= tol {
+            return next;
+        }
+        t = next;
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn basis_is_the_half_angle_image() {
+        for theta in [-2.9f64, -1.0, 0.0, 0.4, 2.5] {
+            let t = (theta / 2.0).tan();
+            let w = (1.0 + t * t).powi(4);
+            for k in 0..=4 {
+                let c = eval(&BASIS[2 * k], t) / w;
+                let s = eval(&BASIS[2 * k + 1], t) / w;
+                assert!((c - (k as f64 * theta).cos()).abs() < 1e-12);
+                assert!((s - (k as f64 * theta).sin()).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn roots_of_a_known_polynomial() {
+        // (t − 1)(t + 2)(t − 0.5)(t² + 1) and a double root at 3: (t − 3)²
+        let roots = [1.0, -2.0, 0.5, 3.0, 3.0];
+        let mut p = [0.0; 9];
+        p[0] = 1.0;
+        let mut deg = 0;
+        for r in roots {
+            let mut q = [0.0; 9];
+            for d in 0..=deg {
+                q[d + 1] += p[d];
+                q[d] -= r * p[d];
+            }
+            p = q;
+            deg += 1;
+        }
+        // times (t² + 1)
+        let mut q = [0.0; 9];
+        for d in 0..=deg {
+            q[d] += p[d];
+            q[d + 2] += p[d];
+        }
+        let mut out = [0.0; MAX_ROOTS];
+        let n = real_roots(&q, &mut out);
+        let found = &out[..n];
+        for r in [-2.0, 0.5, 1.0, 3.0] {
+            assert!(
+                found.iter().any(|f| (f - r).abs() < 1e-7),
+                "{r} not in {found:?}"
+            );
+        }
+        assert!(n <= 5, "{found:?}");
+    }
+}

@@ -1,0 +1,289 @@
+//! Errors you can match on: the model, the inverse and the forward kinematics.
+//!
+//! Every variant carries the data a user needs to act on it: which arm, which
+//! link (counted from 1, as in the robot file and the paper), which field and
+//! by how much.
+
+use alloc::string::String;
+use thiserror::Error;
+
+/// A field of a link, named as in the robot file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum LinkField {
+    /// `a`: radial distance of the upper-arm joint from the axis.
+    A,
+    /// `h`: height of the upper-arm joint.
+    H,
+    /// `l`: link length.
+    L,
+    /// `p`: platform joint in the tool frame.
+    P,
+    /// `theta`: angular offset of the upper-arm joint around the axis.
+    Theta,
+}
+
+impl LinkField {
+    /// The field's name in the robot file.
+    ///
+    /// ```
+    /// assert_eq!(axisym::LinkField::Theta.name(), "theta");
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            LinkField::A => "a",
+            LinkField::H => "h",
+            LinkField::L => "l",
+            LinkField::P => "p",
+            LinkField::Theta => "theta",
+        }
+    }
+}
+
+impl core::fmt::Display for LinkField {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Why a manipulator description was rejected (see DESIGN §1 and the README's
+/// "Structure of a valid manipulator"). Arms and links count from 1.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// The manipulator does not have exactly three arms.
+    #[error("a manipulator has exactly three arms, this one has {found}")]
+    ArmCount {
+        /// Number of arms given.
+        found: usize,
+    },
+    /// An arm carries no link.
+    #[error("arm {arm} has no link")]
+    EmptyArm {
+        /// The arm (from 1).
+        arm: usize,
+    },
+    /// A number is NaN or infinite.
+    #[error("arm {arm}, link {link}: field `{field}` is not a finite number")]
+    NonFinite {
+        /// The arm (from 1).
+        arm: usize,
+        /// The link (from 1).
+        link: usize,
+        /// The field.
+        field: LinkField,
+    },
+    /// A length that must be positive is not.
+    #[error("arm {arm}, link {link}: `{field}` must be positive, it is {value}")]
+    NonPositive {
+        /// The arm (from 1).
+        arm: usize,
+        /// The link (from 1).
+        link: usize,
+        /// The field (`a` or `l`).
+        field: LinkField,
+        /// The value given.
+        value: f64,
+    },
+    /// The home configuration has a non-finite number.
+    #[error("home: `{field}` is not a finite number")]
+    NonFiniteHome {
+        /// `tcp` or `yaw`.
+        field: &'static str,
+    },
+    /// Two links of one arm coincide (same joints on the arm and on the platform).
+    #[error(
+        "arm {arm}: links {first} and {second} are the same link (no vertical offset between them)"
+    )]
+    DuplicateLink {
+        /// The arm (from 1).
+        arm: usize,
+        /// The first link (from 1).
+        first: usize,
+        /// The second link (from 1).
+        second: usize,
+    },
+    /// Two links share their horizontal projection but do not form a vertical
+    /// parallelogram: their two length equations contradict each other.
+    #[error(
+        "arm {arm}: links {first} and {second} have the same horizontal projection but are not a \
+         vertical parallelogram: {reason}"
+    )]
+    NotAParallelogram {
+        /// The arm (from 1).
+        arm: usize,
+        /// The first link (from 1).
+        first: usize,
+        /// The second link (from 1).
+        second: usize,
+        /// What differs, with the numbers.
+        reason: String,
+    },
+    /// After collapsing parallelograms the arms do not carry 2, 1 and 1
+    /// independent constraints.
+    #[error(
+        "after collapsing vertical parallelograms the arms carry {counts:?} independent link \
+         constraints; a valid manipulator has one coupled arm with 2 and two arms with 1 each"
+    )]
+    ConstraintCount {
+        /// Independent constraints per arm, in arm order.
+        counts: [usize; 3],
+    },
+    /// Fewer than two vertical parallelograms: the platform would not stay level.
+    #[error("the manipulator has {found} vertical parallelogram(s); two are needed to keep the platform level")]
+    TooFewParallelograms {
+        /// How many were found.
+        found: usize,
+    },
+    /// All vertical parallelograms lie in parallel planes at home.
+    #[error(
+        "the vertical parallelograms lie in parallel planes at home (arm {first_arm} and arm \
+         {second_arm}): the platform would not be kept level"
+    )]
+    ParallelParallelograms {
+        /// Arm (from 1) of one parallelogram.
+        first_arm: usize,
+        /// Arm (from 1) of another.
+        second_arm: usize,
+    },
+    /// A link cannot be closed at home: `by` is the length error in metres.
+    #[error("home does not close: arm {arm}, link {link} misses its length by {by:.3e} m")]
+    HomeDoesNotClose {
+        /// The arm (from 1).
+        arm: usize,
+        /// The link (from 1).
+        link: usize,
+        /// The length error (m).
+        by: f64,
+    },
+    /// A link is not in its arm's working mode at home.
+    #[error("arm {arm}, link {link} is in the {found} working mode at home, but the arm is declared {declared}")]
+    HomeModeMismatch {
+        /// The arm (from 1).
+        arm: usize,
+        /// The link (from 1).
+        link: usize,
+        /// The declared mode.
+        declared: crate::model::link::WorkingMode,
+        /// The mode found at home.
+        found: crate::model::link::WorkingMode,
+    },
+    /// Home is at (or too close to) a singularity, so it cannot define a branch.
+    #[error("home is singular: {what}")]
+    HomeSingular {
+        /// Which singularity, with the numbers.
+        what: String,
+    },
+    /// A value of the `[limits]` table is out of its range.
+    #[error("limits: `{field}` must be {rule}, it is {value}")]
+    InvalidLimit {
+        /// `column_radius` or `joint_cone`.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        rule: &'static str,
+    },
+}
+
+/// Why an inverse-kinematics call gave no solution. Arms and links count from 1.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum IkError {
+    /// A coordinate of the TCP is NaN or infinite.
+    #[error("TCP coordinate {coordinate} is not a finite number")]
+    NonFinite {
+        /// `x`, `y` or `z`.
+        coordinate: &'static str,
+    },
+    /// Once the yaw is known, a link cannot reach its platform joint.
+    #[error("arm {arm}, link {link} cannot reach its platform joint: short by {shortfall:.3e} m")]
+    OutOfReach {
+        /// The arm (from 1).
+        arm: usize,
+        /// The link (from 1).
+        link: usize,
+        /// How far the joint is out of reach (m).
+        shortfall: f64,
+    },
+    /// No yaw closes the coupled arm's two links in its working mode on the
+    /// branch of the home configuration.
+    #[error("no yaw closes the coupled arm {arm}'s links in its working mode on home's branch")]
+    NoYaw {
+        /// The coupled arm (from 1).
+        arm: usize,
+    },
+    /// The solution in the working modes lies across a direct singularity
+    /// from home: it belongs to another assembly mode, which the robot cannot
+    /// reach without losing control of the platform.
+    #[error("the solution lies across a direct singularity from home (another assembly mode)")]
+    OtherAssembly,
+    /// The pose is at (or within the solver's resolution of) a singularity.
+    #[error("singular pose: {0}")]
+    Singular(crate::model::singularity::Singularity),
+    /// The method does not apply to this manipulator or TCP.
+    #[error("the {method} method does not apply: {why}")]
+    NotApplicable {
+        /// The method's name.
+        method: &'static str,
+        /// Why not.
+        why: crate::model::method::WhyNot,
+    },
+}
+
+impl IkError {
+    /// The status keyword of the command line (DESIGN §4) for this error.
+    ///
+    /// ```
+    /// use axisym::IkError;
+    /// assert_eq!(IkError::NoYaw { arm: 1 }.status(), "unreachable");
+    /// ```
+    pub fn status(&self) -> &'static str {
+        match self {
+            IkError::NonFinite { .. } => "invalid",
+            IkError::OutOfReach { .. } | IkError::NoYaw { .. } | IkError::OtherAssembly => {
+                "unreachable"
+            }
+            IkError::Singular(_) => "singular",
+            IkError::NotApplicable { .. } => "invalid",
+        }
+    }
+}
+
+/// Why a forward-kinematics call gave no solution. Arms count from 1.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum FkError {
+    /// A joint angle is NaN or infinite.
+    #[error("joint angle q{arm} is not a finite number")]
+    NonFinite {
+        /// The arm (from 1).
+        arm: usize,
+    },
+    /// No assembly of the platform on home's branch was found for these
+    /// joint angles (Newton from the seed and continuation from home failed).
+    #[error("no assembly on home's branch for these joint angles (largest link-length error {residual:.3e} m)")]
+    NoAssembly {
+        /// The largest link-length error of the best iterate (m).
+        residual: f64,
+    },
+    /// The solution is at (or too close to) a singularity.
+    #[error("singular configuration: {0}")]
+    Singular(crate::model::singularity::Singularity),
+}
+
+impl FkError {
+    /// The status keyword of the command line (DESIGN §4) for this error.
+    ///
+    /// ```
+    /// use axisym::FkError;
+    /// assert_eq!(FkError::NonFinite { arm: 2 }.status(), "invalid");
+    /// ```
+    pub fn status(&self) -> &'static str {
+        match self {
+            FkError::NonFinite { .. } => "invalid",
+            FkError::NoAssembly { .. } => "no-convergence",
+            FkError::Singular(_) => "singular",
+        }
+    }
+}

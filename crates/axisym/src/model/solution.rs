@@ -1,0 +1,48 @@
+//! What the solvers return and where they start: plain data.
+
+/// One solution of the inverse kinematics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkSolution {
+    /// Arm angles q1, q2, q3 (rad, wrapped to (−π, π]), in the robot file's arm order.
+    pub q: [f64; 3],
+    /// Platform yaw φ (rad, wrapped to (−π, π]).
+    pub phi: f64,
+}
+
+/// Where the yaw search starts.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum YawSeed {
+    /// Home's branch: the yaw tabulated over the workspace by continuation
+    /// from home when the manipulator was built, at the TCP's radius, height
+    /// and azimuth; where the table has no entry, the paper's seed
+    /// `atan2(y, x) + φ_m` (eq. 13, `φ_m` from home).
+    #[default]
+    Reference,
+    /// A known nearby yaw, e.g. the previous pose's on a path.
+    Near(f64),
+}
+
+/// One solution of the forward kinematics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FkSolution {
+    /// TCP position in F (m).
+    pub tcp: [f64; 3],
+    /// Platform yaw φ (rad, wrapped to (−π, π]).
+    pub phi: f64,
+}
+
+/// Where the forward-kinematics search starts.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum FkSeed {
+    /// The home configuration.
+    #[default]
+    Home,
+    /// A nearby known configuration, e.g. the previous one on a path: its
+    /// arm angles and pose.
+    Near {
+        /// The arm angles of the known configuration.
+        q: [f64; 3],
+        /// Its pose.
+        pose: FkSolution,
+    },
+}

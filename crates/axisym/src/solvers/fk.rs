@@ -1,0 +1,306 @@
+//! Forward kinematics: arm angles q1, q2, q3 give the TCP position and the
+//! yaw φ.
+//!
+//! Newton on the four independent length equations in (x, y, z, φ), seeded
+//! from home or from the previous pose. The result must lie on home's
+//! assembly branch (every link in its arm's working mode, home's yaw branch,
+//! DESIGN §3); when plain Newton lands elsewhere, continuation from home in
+//! joint space takes over.
+//!
+//! # Bounded cost
+//!
+//! Newton follows the assembly sheet of a start configuration along the
+//! straight joint-space line to the target, in steps of at most
+//! [`MAX_JOINT_STEP`] rad, each of at most [`NEWTON_ITERATIONS`] iterations.
+//! The starts are the seed (when one is given) and the three assembled
+//! configurations nearest in joint space up to a rotation about the axis,
+//! under which the manipulator is symmetric (a few hundred are computed on
+//! home's branch when the manipulator is built). Worst case 4 starts ×
+//! ⌈π / 0.05⌉ = 63 steps × 16 iterations; a path step or a pose near an
+//! anchor takes one step of 3–5 iterations.
+
+pub use crate::model::singularity::DIRECT_SINGULAR;
+pub use crate::model::solution::{FkSeed, FkSolution};
+
+use crate::formulas::arm::wrap;
+use crate::formulas::coupled::Coupled;
+use crate::formulas::determinant::det4;
+use crate::manipulator::seed_table::Anchor;
+use crate::manipulator::Manipulator;
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
+use crate::model::error::FkError;
+use crate::model::link::WorkingMode;
+use crate::model::singularity::Singularity;
+use crate::solvers::branch::{judge, Verdict};
+use nalgebra::{Matrix4, Vector4};
+
+/// Largest joint-space step (rad) of the continuation.
+pub const MAX_JOINT_STEP: f64 = 0.05;
+
+/// Newton steps per solve.
+pub const NEWTON_ITERATIONS: usize = 16;
+
+/// Solves the forward kinematics of one set of arm angles.
+///
+/// ```
+/// use axisym::fk::{self, FkSeed};
+/// let m = axisym::presets::get("tau-quadrilateral").unwrap();
+/// let ik = axisym::ik::solve(&m, [1.1, 0.3, -0.1]).unwrap();
+/// let back = fk::solve(&m, ik.q, FkSeed::Home).unwrap();
+/// assert!((back.tcp[0] - 1.1).abs() < 1e-9 && (back.tcp[1] - 0.3).abs() < 1e-9);
+/// ```
+///
+/// # Errors
+///
+/// [`FkError::NonFinite`] for a non-finite angle, [`FkError::NoAssembly`]
+/// when no assembly on home's branch is found, [`FkError::Singular`] at a
+/// singularity.
+pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, FkError> {
+    for (i, v) in q.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(FkError::NonFinite { arm: i + 1 });
+        }
+    }
+    let mut worst = f64::INFINITY;
+    // The seed first, when given.
+    if let FkSeed::Near { q: q0, pose } = seed {
+        if pose.tcp.iter().chain(&q0).all(|v| v.is_finite()) && pose.phi.is_finite() {
+            if let Some(result) = follow(m, q, q0, pose, &mut worst) {
+                return result;
+            }
+        }
+    }
+    // Then the three tabulated configurations nearest in joint space, up to
+    // a rotation about the axis, under which the manipulator is symmetric.
+    let mut nearest: [(f64, Option<Anchor>, f64); 3] = [(f64::INFINITY, None, 0.0); 3];
+    for anchor in m.table.anchors() {
+        let d = [
+            wrap(q[0] - anchor.q[0]),
+            wrap(q[1] - anchor.q[1]),
+            wrap(q[2] - anchor.q[2]),
+        ];
+        // the rotation that best aligns the anchor: the mean offset
+        let alpha = d[0] + (wrap(d[1] - d[0]) + wrap(d[2] - d[0])) / 3.0;
+        let distance = d
+            .iter()
+            .map(|di| wrap(di - alpha).abs())
+            .fold(0.0, f64::max);
+        if distance < nearest[2].0 {
+            nearest[2] = (distance, Some(*anchor), alpha);
+            nearest.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+    }
+    for (_, anchor, alpha) in nearest {
+        let Some(anchor) = anchor else { continue };
+        let (sa, ca) = alpha.sin_cos();
+        let q0 = anchor.q.map(|qi| qi + alpha);
+        let start = FkSolution {
+            tcp: [
+                ca * anchor.tcp[0] - sa * anchor.tcp[1],
+                sa * anchor.tcp[0] + ca * anchor.tcp[1],
+                anchor.tcp[2],
+            ],
+            phi: anchor.phi + alpha,
+        };
+        if let Some(result) = follow(m, q, q0, start, &mut worst) {
+            return result;
+        }
+    }
+    Err(FkError::NoAssembly {
+        residual: if worst.is_finite() { worst } else { m.scale },
+    })
+}
+
+/// Continuation along the straight joint-space line from a start
+/// configuration `(q0, start)` to `q`, in steps of at most
+/// [`MAX_JOINT_STEP`], so that Newton follows the start's assembly sheet.
+/// `None` if it does not get there on home's branch.
+fn follow(
+    m: &Manipulator,
+    q: [f64; 3],
+    q0: [f64; 3],
+    start: FkSolution,
+    worst: &mut f64,
+) -> Option<Result<FkSolution, FkError>> {
+    let dq = [wrap(q[0] - q0[0]), wrap(q[1] - q0[1]), wrap(q[2] - q0[2])];
+    let largest = dq.iter().fold(0.0_f64, |acc, d| acc.max(d.abs()));
+    let steps = ((largest / MAX_JOINT_STEP).ceil() as usize).max(1);
+    let mut current = (start, [[0.0; 4]; 4]);
+    for n in 1..=steps {
+        let qt = if n == steps {
+            q
+        } else {
+            let t = n as f64 / steps as f64;
+            [q0[0] + t * dq[0], q0[1] + t * dq[1], q0[2] + t * dq[2]]
+        };
+        match newton(m, qt, current.0) {
+            Ok(sol) => current = sol,
+            Err(residual) => {
+                *worst = worst.min(residual);
+                return None;
+            }
+        }
+    }
+    match branch(m, q, &current.0, &current.1) {
+        Ok(true) => Some(finish(current.0)),
+        Ok(false) => None,
+        Err(e) => Some(Err(e)),
+    }
+}
+
+fn finish(sol: FkSolution) -> Result<FkSolution, FkError> {
+    Ok(FkSolution {
+        tcp: sol.tcp,
+        phi: wrap(sol.phi),
+    })
+}
+
+/// Whether a converged assembly is on home's branch (`rows`: the scaled
+/// forward Jacobian there).
+fn branch(
+    m: &Manipulator,
+    q: [f64; 3],
+    sol: &FkSolution,
+    rows: &[[f64; 4]; 4],
+) -> Result<bool, FkError> {
+    let (s, c) = sol.phi.sin_cos();
+    for constraint in &m.constraints[2..] {
+        let eq = constraint.equation(sol.tcp).at(c, s);
+        let (sq, cq) = q[constraint.arm].sin_cos();
+        let g_q = eq.g_q(sq, cq);
+        let right = g_q < 0.0;
+        if right != (constraint.mode == WorkingMode::Right) {
+            return Ok(false);
+        }
+    }
+    let coupled = Coupled::new(&m.constraints, sol.tcp);
+    let (sq, cq) = q[m.constraints[0].arm].sin_cos();
+    let root = coupled.classify(c, s, sq, cq);
+    match judge(m, &root) {
+        Verdict::Valid => {
+            let det = det4(rows);
+            if det.abs() < DIRECT_SINGULAR {
+                return Err(FkError::Singular(Singularity::Direct { det: det.abs() }));
+            }
+            Ok((det > 0.0) == m.assembly)
+        }
+        Verdict::Singular(s) => Err(FkError::Singular(s)),
+        Verdict::Other => Ok(false),
+    }
+}
+
+/// Newton on the four length equations; `Err(residual)` if it does not
+/// converge. Returns the solution and the scaled Jacobian rows there (as
+/// [`residuals`] gives them).
+fn newton(
+    m: &Manipulator,
+    q: [f64; 3],
+    start: FkSolution,
+) -> Result<(FkSolution, [[f64; 4]; 4]), f64> {
+    let scale = m.scale;
+    // The upper-arm joints do not move during the solve.
+    let mut upper = [[0.0; 2]; 4];
+    for (row, c) in m.constraints.iter().enumerate() {
+        let (sp, cp) = (q[c.arm] + c.theta).sin_cos();
+        upper[row] = [c.a * cp, c.a * sp];
+    }
+    let mut v = [start.tcp[0], start.tcp[1], start.tcp[2], start.phi];
+    let mut residual = f64::INFINITY;
+    for iteration in 0..=NEWTON_ITERATIONS {
+        let (s, c) = v[3].sin_cos();
+        let mut r = Vector4::zeros();
+        let mut jac = Matrix4::zeros();
+        let mut rows = [[0.0; 4]; 4];
+        residual = 0.0_f64;
+        for (row, constraint) in m.constraints.iter().enumerate() {
+            let [mx, my, _] = constraint.m;
+            let (rx, ry) = (c * mx - s * my, s * mx + c * my);
+            let d = [
+                v[0] + rx - upper[row][0],
+                v[1] + ry - upper[row][1],
+                v[2] + constraint.dz,
+            ];
+            let l = constraint.l;
+            let inv_l = 1.0 / l;
+            r[row] = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - l * l) * 0.5 * inv_l;
+            residual = residual.max(r[row].abs());
+            let yaw = (d[1] * rx - d[0] * ry) * inv_l;
+            rows[row] = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l, yaw / scale];
+            jac[(row, 0)] = rows[row][0];
+            jac[(row, 1)] = rows[row][1];
+            jac[(row, 2)] = rows[row][2];
+            jac[(row, 3)] = yaw;
+        }
+        if !residual.is_finite() {
+            return Err(f64::INFINITY);
+        }
+        let Some(delta) = jac.lu().solve(&(-r)) else {
+            return Err(residual);
+        };
+        if residual <= 1e-14 * scale {
+            // Converged: the residual is at rounding level. Apply the last
+            // correction, which an ill-conditioned Jacobian makes larger
+            // than the residual, without another evaluation.
+            let solution = FkSolution {
+                tcp: [v[0] + delta[0], v[1] + delta[1], v[2] + delta[2]],
+                phi: v[3] + delta[3],
+            };
+            return Ok((solution, rows));
+        }
+        if iteration == NEWTON_ITERATIONS {
+            break;
+        }
+        // Limit the step: a tenth of the scale in position, 0.3 rad in yaw.
+        let norm = delta.fixed_rows::<3>(0).norm() / (0.1 * scale) + delta[3].abs() / 0.3;
+        let delta = if norm > 1.0 { delta / norm } else { delta };
+        for (vi, di) in v.iter_mut().zip(delta.iter()) {
+            *vi += di;
+        }
+        if iteration + 1 == NEWTON_ITERATIONS && residual <= 1e-11 * scale {
+            // the last step from a nearly converged iterate: accept it below
+            continue;
+        }
+    }
+    Err(residual)
+}
+
+/// Forward kinematics along a path: each set of angles is seeded with the
+/// previous pose; after a failure the next one starts again from home.
+///
+/// ```
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let mut path = axisym::fk::PathFk::new(&m);
+/// let home = m.home();
+/// let sol = path.solve(home.q).unwrap();
+/// assert!((sol.phi - home.phi).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone)]
+pub struct PathFk<'m> {
+    manipulator: &'m Manipulator,
+    previous: Option<([f64; 3], FkSolution)>,
+}
+
+impl<'m> PathFk<'m> {
+    /// A tracker that starts from home.
+    pub fn new(manipulator: &'m Manipulator) -> Self {
+        PathFk {
+            manipulator,
+            previous: None,
+        }
+    }
+
+    /// Solves the next set of angles of the path.
+    ///
+    /// # Errors
+    ///
+    /// As [`solve`]; the next call then restarts from home.
+    pub fn solve(&mut self, q: [f64; 3]) -> Result<FkSolution, FkError> {
+        let seed = self
+            .previous
+            .map_or(FkSeed::Home, |(q, pose)| FkSeed::Near { q, pose });
+        let result = solve(self.manipulator, q, seed);
+        self.previous = result.as_ref().ok().map(|pose| (q, *pose));
+        result
+    }
+}
