@@ -259,12 +259,30 @@ pub enum FkError {
         /// The arm (from 1).
         arm: usize,
     },
-    /// No assembly of the platform on home's branch was found for these
-    /// joint angles (Newton from the seed and continuation from home failed).
+    /// No assembly of the platform on home's branch was found by an
+    /// iteration. Not returned by [`crate::fk::solve`] or
+    /// [`crate::fk::solve_all`], which decide existence by elimination
+    /// ([`FkError::Unreachable`], [`FkError::OtherAssembly`]); kept for
+    /// callers that match on it.
     #[error("no assembly on home's branch for these joint angles (largest link-length error {residual:.3e} m)")]
     NoAssembly {
         /// The largest link-length error of the best iterate (m).
         residual: f64,
+    },
+    /// No assembly exists for these joint angles: the eliminated equation
+    /// in the yaw has no real root, or no root at which all links close
+    /// (see [`crate::fk::all`]). The links cannot be closed at all.
+    #[error("no assembly exists for these joint angles: the links cannot all be closed")]
+    Unreachable,
+    /// The platform can be assembled, but in no assembly on home's branch:
+    /// every solution lies across a singularity from home (another assembly
+    /// mode or working mode). [`crate::fk::solve_all`] lists them.
+    #[error(
+        "{count} assembly mode(s) exist for these joint angles, none of them home's (see fk --all)"
+    )]
+    OtherAssembly {
+        /// How many assemblies exist.
+        count: usize,
     },
     /// The solution is at (or too close to) a singularity.
     #[error("singular configuration: {0}")]
@@ -277,11 +295,15 @@ impl FkError {
     /// ```
     /// use axisym::FkError;
     /// assert_eq!(FkError::NonFinite { arm: 2 }.status(), "invalid");
+    /// assert_eq!(FkError::Unreachable.status(), "unreachable");
+    /// assert_eq!(FkError::OtherAssembly { count: 2 }.status(), "other-assembly");
     /// ```
     pub fn status(&self) -> &'static str {
         match self {
             FkError::NonFinite { .. } => "invalid",
             FkError::NoAssembly { .. } => "no-convergence",
+            FkError::Unreachable => "unreachable",
+            FkError::OtherAssembly { .. } => "other-assembly",
             FkError::Singular(_) => "singular",
         }
     }

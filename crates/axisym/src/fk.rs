@@ -1,23 +1,42 @@
 //! Forward kinematics: arm angles q1, q2, q3 give the TCP position and the
 //! yaw φ.
 //!
-//! Newton on the four independent length equations in (x, y, z, φ), seeded
-//! from home or from the previous pose. The result must lie on home's
-//! assembly branch (every link in its arm's working mode, home's yaw branch,
-//! DESIGN §3); when plain Newton lands elsewhere, continuation from home in
-//! joint space takes over.
+//! [`solve_all`] finds every assembly of the platform by elimination (one
+//! trigonometric polynomial in φ, every real root: [`all`]), with no seed,
+//! and proves that none exists when there is none. [`solve`] returns the
+//! one on home's assembly (every link in its arm's working mode, home's yaw
+//! branch and home's sign of the forward Jacobian's determinant, DESIGN §3):
+//!
+//! * with a seed near the target ([`FkSeed::Near`], e.g. the previous pose
+//!   of a path, [`PathFk`]), Newton on the four independent length
+//!   equations from the seed, followed along the straight joint-space line
+//!   in steps of at most [`MAX_JOINT_STEP`] rad; its result is kept when it
+//!   settles on home's assembly;
+//! * otherwise (a cold call, [`FkSeed::Home`], or a Newton that does not
+//!   settle there) [`solve_all`], and of its solutions on home's assembly
+//!   the one nearest the seed pose — for a cold call the configuration
+//!   tabulated on home's branch nearest in joint space, up to a rotation
+//!   about the axis. There is usually exactly one.
+//!
+//! Statuses ([`FkError::status`]): `ok`; `unreachable` when no assembly
+//! exists ([`FkError::Unreachable`], proven); `other-assembly` when
+//! assemblies exist but none is home's ([`FkError::OtherAssembly`],
+//! `fk --all` lists them); `singular` when the assembly in home's modes is
+//! at a singularity. `no-convergence` does not occur: no iteration decides
+//! existence.
 //!
 //! # Bounded cost
 //!
-//! Newton follows the assembly sheet of a start configuration along the
-//! straight joint-space line to the target, in steps of at most
-//! [`MAX_JOINT_STEP`] rad, each of at most [`NEWTON_ITERATIONS`] iterations.
-//! The starts are the seed (when one is given) and the three assembled
-//! configurations nearest in joint space up to a rotation about the axis,
-//! under which the manipulator is symmetric (a few hundred are computed on
-//! home's branch when the manipulator is built). Worst case 4 starts ×
-//! ⌈π / 0.05⌉ = 63 steps × 16 iterations; a path step or a pose near an
-//! anchor takes one step of 3–5 iterations.
+//! [`solve_all`]: 9 samples of the eliminated equation, a fixed 32-point
+//! grid with bounded halving, at most 8 roots × 2 TCPs each polished by at
+//! most 8 Newton steps. The seeded Newton: ⌈π / 0.05⌉ = 63 steps × 16
+//! iterations at worst; a path step takes one step of 3–5 iterations.
+
+pub mod all;
+mod elimination;
+mod trig_roots;
+
+pub use all::{solve_all, FkSolutions};
 
 use crate::arm::wrap;
 use crate::error::FkError;
@@ -62,7 +81,8 @@ pub enum FkSeed {
     },
 }
 
-/// Solves the forward kinematics of one set of arm angles.
+/// Solves the forward kinematics of one set of arm angles: the assembly on
+/// home's branch (see the [module documentation](self)).
 ///
 /// ```
 /// use axisym::fk::{self, FkSeed};
@@ -70,31 +90,96 @@ pub enum FkSeed {
 /// let ik = axisym::ik::solve(&m, [1.1, 0.3, -0.1]).unwrap();
 /// let back = fk::solve(&m, ik.q, FkSeed::Home).unwrap();
 /// assert!((back.tcp[0] - 1.1).abs() < 1e-9 && (back.tcp[1] - 0.3).abs() < 1e-9);
+/// // no platform pose closes the links at q = 0: proven unreachable
+/// let e = fk::solve(&m, [0.0; 3], FkSeed::Home).unwrap_err();
+/// assert_eq!(e.status(), "unreachable");
 /// ```
 ///
 /// # Errors
 ///
-/// [`FkError::NonFinite`] for a non-finite angle, [`FkError::NoAssembly`]
-/// when no assembly on home's branch is found, [`FkError::Singular`] at a
-/// singularity.
+/// [`FkError::NonFinite`] for a non-finite angle, [`FkError::Unreachable`]
+/// when no assembly exists, [`FkError::OtherAssembly`] when assemblies
+/// exist but none on home's branch, [`FkError::Singular`] when the assembly
+/// in home's working modes is at a singularity (or the platform moves with
+/// the arms locked).
 pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, FkError> {
     for (i, v) in q.iter().enumerate() {
         if !v.is_finite() {
             return Err(FkError::NonFinite { arm: i + 1 });
         }
     }
-    let mut worst = f64::INFINITY;
-    // The seed first, when given.
+    // The seed first, when given: kept if Newton settles on home's assembly.
+    let mut reference = None;
     if let FkSeed::Near { q: q0, pose } = seed {
         if pose.tcp.iter().chain(&q0).all(|v| v.is_finite()) && pose.phi.is_finite() {
-            if let Some(result) = follow(m, q, q0, pose, &mut worst) {
-                return result;
+            let mut worst = f64::INFINITY;
+            if let Some(Ok(sol)) = follow(m, q, q0, pose, &mut worst) {
+                return Ok(sol);
             }
+            reference = Some(pose);
         }
     }
-    // Then the three tabulated configurations nearest in joint space, up to
-    // a rotation about the axis, under which the manipulator is symmetric.
-    let mut nearest: [(f64, Option<Anchor>, f64); 3] = [(f64::INFINITY, None, 0.0); 3];
+    let all = solve_all(m, q)?;
+    pick(m, q, &all, reference)
+}
+
+/// Home's assembly among all solutions: the one nearest `reference` (or,
+/// without one, nearest the tabulated configuration closest in joint space)
+/// when there are several; the status otherwise.
+fn pick(
+    m: &Manipulator,
+    q: [f64; 3],
+    all: &FkSolutions,
+    reference: Option<FkSolution>,
+) -> Result<FkSolution, FkError> {
+    let homes = all
+        .iter()
+        .filter(|s| s.assembly == all::Assembly::Home)
+        .count();
+    if homes == 1 {
+        if let Some(s) = all.home() {
+            return Ok(s.pose());
+        }
+    }
+    if homes > 1 {
+        let near = reference.or_else(|| nearest_anchor(m, q));
+        let distance = |s: &all::Solution| match near {
+            Some(r) => {
+                let dt = (0..3).map(|k| (s.tcp[k] - r.tcp[k]).powi(2)).sum::<f64>();
+                dt.sqrt() / m.scale + wrap(s.phi - r.phi).abs()
+            }
+            None => 0.0,
+        };
+        let best = all
+            .iter()
+            .filter(|s| s.assembly == all::Assembly::Home)
+            .min_by(|a, b| distance(a).total_cmp(&distance(b)));
+        if let Some(s) = best {
+            return Ok(s.pose());
+        }
+    }
+    // A singular assembly in home's working modes: home's assembly at (or
+    // next to) a singularity.
+    if let Some(s) = all
+        .iter()
+        .find(|s| s.assembly == all::Assembly::Singular && s.declared_modes(m))
+    {
+        if let Some(singularity) = s.singularity {
+            return Err(FkError::Singular(singularity));
+        }
+    }
+    if all.is_empty() {
+        Err(FkError::Unreachable)
+    } else {
+        Err(FkError::OtherAssembly { count: all.len() })
+    }
+}
+
+/// The configuration tabulated on home's branch nearest `q` in joint space,
+/// up to a rotation about the axis (under which the manipulator is
+/// symmetric), rotated onto `q`.
+fn nearest_anchor(m: &Manipulator, q: [f64; 3]) -> Option<FkSolution> {
+    let mut nearest: Option<(f64, Anchor, f64)> = None;
     for anchor in m.table.anchors() {
         let d = [
             wrap(q[0] - anchor.q[0]),
@@ -107,29 +192,19 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
             .iter()
             .map(|di| wrap(di - alpha).abs())
             .fold(0.0, f64::max);
-        if distance < nearest[2].0 {
-            nearest[2] = (distance, Some(*anchor), alpha);
-            nearest.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if nearest.is_none_or(|(best, _, _)| distance < best) {
+            nearest = Some((distance, *anchor, alpha));
         }
     }
-    for (_, anchor, alpha) in nearest {
-        let Some(anchor) = anchor else { continue };
-        let (sa, ca) = alpha.sin_cos();
-        let q0 = anchor.q.map(|qi| qi + alpha);
-        let start = FkSolution {
-            tcp: [
-                ca * anchor.tcp[0] - sa * anchor.tcp[1],
-                sa * anchor.tcp[0] + ca * anchor.tcp[1],
-                anchor.tcp[2],
-            ],
-            phi: anchor.phi + alpha,
-        };
-        if let Some(result) = follow(m, q, q0, start, &mut worst) {
-            return result;
-        }
-    }
-    Err(FkError::NoAssembly {
-        residual: if worst.is_finite() { worst } else { m.scale },
+    let (_, anchor, alpha) = nearest?;
+    let (sa, ca) = alpha.sin_cos();
+    Some(FkSolution {
+        tcp: [
+            ca * anchor.tcp[0] - sa * anchor.tcp[1],
+            sa * anchor.tcp[0] + ca * anchor.tcp[1],
+            anchor.tcp[2],
+        ],
+        phi: anchor.phi + alpha,
     })
 }
 

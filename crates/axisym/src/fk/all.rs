@@ -1,0 +1,474 @@
+//! Every assembly of the platform for one set of arm angles, with no initial
+//! guess: the forward kinematics by elimination (beyond the paper).
+//!
+//! The four independent length equations are reduced to one trigonometric
+//! polynomial in the yaw φ ([`super::elimination`], eq. F1–F7: degree 4,
+//! or degree 2 with two heights per root when all sphere centres are level),
+//! every real root of it is isolated over the whole circle
+//! ([`super::trig_roots`]), the TCP is recovered at each root, polished by
+//! Newton's method on the four length equations, and kept if **all** links
+//! close (the parallelogram partners too) to [`CLOSURE_TOLERANCE`] times
+//! the scale. So an empty set is a proof that no assembly exists (no real
+//! root, or none whose links close), not a failed iteration.
+//!
+//! Each solution is tagged with its [`Assembly`]: home's (every arm in its
+//! declared working mode, home's yaw branch, and home's sign of the forward
+//! Jacobian's determinant, DESIGN §3), another one, or singular (the
+//! determinant below [`DIRECT_SINGULAR`], or home's modes at an inverse
+//! singularity). At most [`MAX_SOLUTIONS`] = 8 solutions, in a fixed-capacity
+//! [`FkSolutions`]: no heap allocation.
+
+use super::elimination::Spheres;
+use super::{FkSolution, DIRECT_SINGULAR};
+use crate::arm::wrap;
+use crate::error::FkError;
+use crate::ik::polynomial::ArmMode;
+use crate::ik::{det4, judge, Coupled, Verdict};
+use crate::model::{Manipulator, WorkingMode};
+use crate::singularity::Singularity;
+use nalgebra::{Matrix4, Vector4};
+
+/// The most assemblies one set of arm angles can have: the 8 real roots of
+/// the degree-4 equation (F4), or 4 roots × 2 heights in the level case.
+pub const MAX_SOLUTIONS: usize = 8;
+
+/// A solution's links must close to this times the scale (every link).
+pub const CLOSURE_TOLERANCE: f64 = 1e-9;
+
+/// Newton steps of the polish on the four length equations.
+const POLISH_ITERATIONS: usize = 8;
+
+/// Links whose upper-arm joints are precomputed per call; links beyond
+/// (a manipulator with more than this many) are checked one by one.
+const LINK_CAPACITY: usize = 12;
+
+/// The assembly mode of a solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Assembly {
+    /// Home's: every arm in its declared working mode, home's yaw branch,
+    /// home's sign of the forward Jacobian's determinant. The robot reaches
+    /// it from home without crossing a singularity of this kind.
+    Home,
+    /// Another assembly mode (or working mode): assembled, but across a
+    /// singularity from home.
+    Other,
+    /// At a singularity: the forward Jacobian's |det| is below
+    /// [`DIRECT_SINGULAR`] (two assemblies meet), or home's modes at an
+    /// inverse singularity.
+    Singular,
+}
+
+impl Assembly {
+    /// `"home"`, `"other"` or `"singular"` (the `assembly` column of
+    /// `fk --all`).
+    ///
+    /// ```
+    /// assert_eq!(axisym::fk::all::Assembly::Other.name(), "other");
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            Assembly::Home => "home",
+            Assembly::Other => "other",
+            Assembly::Singular => "singular",
+        }
+    }
+}
+
+impl std::fmt::Display for Assembly {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One assembly of the platform, tagged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution {
+    /// TCP position in F (m).
+    pub tcp: [f64; 3],
+    /// Yaw φ (rad, wrapped to (−π, π]).
+    pub phi: f64,
+    /// Home's assembly, another one, or singular.
+    pub assembly: Assembly,
+    /// The forward Jacobian's determinant, signed (rows: unit link
+    /// directions, yaw column divided by the scale, as
+    /// [`crate::Singularity::Direct`]); home's sign is the assembly's.
+    pub det: f64,
+    /// Each arm's working mode at this assembly, in arm order.
+    pub modes: [ArmMode; 3],
+    /// Whether df/dφ of the coupled arm has home's sign (home's yaw branch).
+    pub yaw_branch: bool,
+    /// The singularity, when `assembly` is [`Assembly::Singular`].
+    pub singularity: Option<Singularity>,
+}
+
+impl Solution {
+    /// The pose alone.
+    ///
+    /// ```
+    /// let m = axisym::presets::get("tau-triangular").unwrap();
+    /// let all = axisym::fk::solve_all(&m, m.home().q).unwrap();
+    /// let home = all.home().unwrap().pose();
+    /// assert!((home.phi - m.home().phi).abs() < 1e-9);
+    /// ```
+    pub fn pose(&self) -> FkSolution {
+        FkSolution {
+            tcp: self.tcp,
+            phi: self.phi,
+        }
+    }
+
+    /// Whether every arm is in its declared working mode.
+    pub(crate) fn declared_modes(&self, m: &Manipulator) -> bool {
+        (0..3).all(|i| self.modes[i] == ArmMode::from(m.arms()[i].mode))
+    }
+}
+
+/// Every assembly of one set of arm angles: a fixed-capacity set.
+#[derive(Debug, Clone, Copy)]
+pub struct FkSolutions {
+    len: usize,
+    items: [Solution; MAX_SOLUTIONS],
+}
+
+impl FkSolutions {
+    const EMPTY: Solution = Solution {
+        tcp: [0.0; 3],
+        phi: 0.0,
+        assembly: Assembly::Other,
+        det: 0.0,
+        modes: [ArmMode::Right; 3],
+        yaw_branch: false,
+        singularity: None,
+    };
+
+    fn new() -> Self {
+        FkSolutions {
+            len: 0,
+            items: [Self::EMPTY; MAX_SOLUTIONS],
+        }
+    }
+
+    /// The solutions: home's assembly first, then the others, then the
+    /// singular ones; within each, by yaw (ascending in (−π, π]), then by
+    /// height.
+    pub fn as_slice(&self) -> &[Solution] {
+        &self.items[..self.len]
+    }
+
+    /// Iterates over the solutions.
+    pub fn iter(&self) -> std::slice::Iter<'_, Solution> {
+        self.as_slice().iter()
+    }
+
+    /// How many assemblies.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether no assembly exists (proven: see the module documentation).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The first solution on home's assembly, if any.
+    pub fn home(&self) -> Option<&Solution> {
+        self.iter().find(|s| s.assembly == Assembly::Home)
+    }
+}
+
+impl<'a> IntoIterator for &'a FkSolutions {
+    type Item = &'a Solution;
+    type IntoIter = std::slice::Iter<'a, Solution>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
+/// Every assembly of the platform for the arm angles `q`. An empty set
+/// means no assembly exists.
+///
+/// ```
+/// use axisym::fk::{self, all::Assembly};
+/// let m = axisym::presets::get("tau-quadrilateral").unwrap();
+/// let q = axisym::ik::solve(&m, [1.1, 0.3, -0.1]).unwrap().q;
+/// let all = fk::solve_all(&m, q).unwrap();
+/// let home = all.iter().find(|s| s.assembly == Assembly::Home).unwrap();
+/// assert!((home.tcp[0] - 1.1).abs() < 1e-9 && (home.tcp[1] - 0.3).abs() < 1e-9);
+/// for s in &all {
+///     assert!(m.max_closure_error(q, s.tcp, s.phi) < 1e-9 * m.scale());
+/// }
+/// // no assembly at all (the links cannot close): proven, not a failure
+/// assert!(fk::solve_all(&m, [0.0, 0.0, 0.0]).unwrap().is_empty());
+/// ```
+///
+/// # Errors
+///
+/// [`FkError::NonFinite`] for a non-finite angle; [`FkError::Singular`]
+/// with `det` 0 when the eliminated equation vanishes identically (the
+/// platform moves with the arms locked: a continuum of assemblies).
+pub fn solve_all(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
+    for (i, v) in q.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(FkError::NonFinite { arm: i + 1 });
+        }
+    }
+    let spheres = Spheres::new(m, q);
+    let equation = spheres.equation();
+    if equation.is_zero() {
+        return Err(FkError::Singular(Singularity::Direct { det: 0.0 }));
+    }
+    let roots = equation.roots();
+    let links = Links::new(m, q);
+    let arms = q.map(f64::sin_cos);
+    let mut out = FkSolutions::new();
+    let tol = CLOSURE_TOLERANCE * m.scale;
+    for &phi in roots.as_slice() {
+        let (s, c) = phi.sin_cos();
+        let tcps = spheres.tcps_at(c, s);
+        for &tcp in &tcps.tcp[..tcps.len] {
+            let Some((tcp, phi, rows)) = polish(m, &spheres, tcp, phi) else {
+                continue;
+            };
+            if out.as_slice().iter().any(|o| {
+                wrap(o.phi - phi).abs() <= 1e-9
+                    && (0..3).all(|k| (o.tcp[k] - tcp[k]).abs() <= 1e-7 * m.scale)
+            }) {
+                continue;
+            }
+            let (s, c) = phi.sin_cos();
+            if !(links.max_error(m, q, tcp, c, s) <= tol) {
+                continue;
+            }
+            let solution = classify(m, &arms, tcp, phi, c, s, &rows);
+            if out.len < MAX_SOLUTIONS {
+                out.items[out.len] = solution;
+                out.len += 1;
+            }
+        }
+    }
+    out.items[..out.len].sort_unstable_by(|a, b| {
+        a.assembly
+            .cmp(&b.assembly)
+            .then(a.phi.total_cmp(&b.phi))
+            .then(a.tcp[2].total_cmp(&b.tcp[2]))
+            .then(a.tcp[0].total_cmp(&b.tcp[0]))
+            .then(a.tcp[1].total_cmp(&b.tcp[1]))
+    });
+    Ok(out)
+}
+
+/// Newton's method on the four length equations `(|T − c_k(φ)|² − l_k²)/(2 l_k)`
+/// in (x, y, z, φ) from a root of the eliminated equation; returns the
+/// polished pose (φ wrapped) and the scaled forward Jacobian there, or
+/// `None` for a non-finite iterate.
+fn polish(
+    m: &Manipulator,
+    spheres: &Spheres,
+    tcp: [f64; 3],
+    phi: f64,
+) -> Option<([f64; 3], f64, [[f64; 4]; 4])> {
+    let mut v = [tcp[0], tcp[1], tcp[2], phi];
+    let mut rows = [[0.0; 4]; 4];
+    for _ in 0..POLISH_ITERATIONS {
+        let (s, c) = v[3].sin_cos();
+        let mut r = Vector4::zeros();
+        let mut jac = Matrix4::zeros();
+        let mut residual = 0.0_f64;
+        for k in 0..4 {
+            let ck = spheres.centre(k, c, s);
+            let d = [v[0] - ck[0], v[1] - ck[1], v[2] - ck[2]];
+            let l = spheres.l[k];
+            let inv_l = 1.0 / l;
+            r[k] = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - l * l) * 0.5 * inv_l;
+            residual = residual.max(r[k].abs());
+            // R(φ) Mp_k and its φ-derivative (−ry, rx)
+            let [px, py] = spheres.p[k];
+            let (rx, ry) = (c * px - s * py, s * px + c * py);
+            let yaw = (d[1] * rx - d[0] * ry) * inv_l;
+            rows[k] = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l, yaw / m.scale];
+            for (col, value) in [rows[k][0], rows[k][1], rows[k][2], yaw]
+                .into_iter()
+                .enumerate()
+            {
+                jac[(k, col)] = value;
+            }
+        }
+        if !residual.is_finite() {
+            return None;
+        }
+        let Some(delta) = jac.lu().solve(&(-r)) else {
+            break;
+        };
+        let done = residual <= 1e-14 * m.scale;
+        let step = delta.fixed_rows::<3>(0).norm() / (0.1 * m.scale) + delta[3].abs() / 0.3;
+        let delta = if step > 1.0 { delta / step } else { delta };
+        for (vi, di) in v.iter_mut().zip(delta.iter()) {
+            *vi += di;
+        }
+        if done {
+            // at rounding level: the last correction applied, the rows are
+            // those of the point just before it (equal to rounding)
+            break;
+        }
+    }
+    if !v.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    Some(([v[0], v[1], v[2]], wrap(v[3]), rows))
+}
+
+/// Tags a closed assembly (`rows`: the scaled forward Jacobian there).
+fn classify(
+    m: &Manipulator,
+    arms: &[(f64, f64); 3],
+    tcp: [f64; 3],
+    phi: f64,
+    c: f64,
+    s: f64,
+    rows: &[[f64; 4]; 4],
+) -> Solution {
+    let det = det4(rows);
+    let mut modes = [ArmMode::Right; 3];
+    let mut others_declared = true;
+    for constraint in &m.constraints[2..] {
+        let eq = constraint.equation(tcp).at(c, s);
+        let (sq, cq) = arms[constraint.arm];
+        let mode = if eq.g_q(sq, cq) < 0.0 {
+            WorkingMode::Right
+        } else {
+            WorkingMode::Left
+        };
+        modes[constraint.arm] = ArmMode::from(mode);
+        others_declared &= mode == constraint.mode;
+    }
+    let coupled = Coupled::new(&m.constraints, tcp);
+    let arm = m.constraints[0].arm;
+    let (sq, cq) = arms[arm];
+    let root = coupled.classify(c, s, sq, cq);
+    modes[arm] = if root.modes[0] == root.modes[1] {
+        ArmMode::from(root.modes[0])
+    } else {
+        ArmMode::Mixed
+    };
+    let (assembly, singularity) = if !(det.abs() >= DIRECT_SINGULAR) {
+        (
+            Assembly::Singular,
+            Some(Singularity::Direct { det: det.abs() }),
+        )
+    } else if !others_declared {
+        (Assembly::Other, None)
+    } else {
+        match judge(m, &root) {
+            Verdict::Valid if (det > 0.0) == m.assembly => (Assembly::Home, None),
+            Verdict::Valid | Verdict::Other => (Assembly::Other, None),
+            Verdict::Singular(s) => (Assembly::Singular, Some(s)),
+        }
+    };
+    Solution {
+        tcp,
+        phi,
+        assembly,
+        det,
+        modes,
+        yaw_branch: (root.slope > 0.0) == m.branch,
+        singularity,
+    }
+}
+
+/// Every link's upper-arm joint, platform joint and length, for the closure
+/// check of all links (parallelogram partners included).
+struct Links {
+    len: usize,
+    /// `U` (m), `Mp` (m), `l` (m).
+    items: [([f64; 3], [f64; 3], f64); LINK_CAPACITY],
+    /// Whether some link did not fit.
+    overflow: bool,
+}
+
+impl Links {
+    fn new(m: &Manipulator, q: [f64; 3]) -> Self {
+        let mut out = Links {
+            len: 0,
+            items: [([0.0; 3], [0.0; 3], 0.0); LINK_CAPACITY],
+            overflow: false,
+        };
+        for (i, arm) in m.arms().iter().enumerate() {
+            let (sq, cq) = q[i].sin_cos();
+            for link in &arm.links {
+                if out.len == LINK_CAPACITY {
+                    out.overflow = true;
+                    continue;
+                }
+                let (sp, cp) = if link.theta == 0.0 {
+                    (sq, cq)
+                } else {
+                    (q[i] + link.theta).sin_cos()
+                };
+                out.items[out.len] = ([link.a * cp, link.a * sp, link.h], link.p, link.l);
+                out.len += 1;
+            }
+        }
+        out
+    }
+
+    /// The largest |length error| (m) over all links.
+    fn max_error(&self, m: &Manipulator, q: [f64; 3], tcp: [f64; 3], c: f64, s: f64) -> f64 {
+        if self.overflow {
+            return m.max_closure_error(q, tcp, wrap(s.atan2(c)));
+        }
+        let mut worst = 0.0_f64;
+        for (u, p, l) in &self.items[..self.len] {
+            let d = [
+                tcp[0] + c * p[0] - s * p[1] - u[0],
+                tcp[1] + s * p[0] + c * p[1] - u[1],
+                tcp[2] + p[2] - u[2],
+            ];
+            let e = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - l;
+            // NaN propagates as "not closed" through the caller's `<=`
+            worst = if e.is_nan() { e } else { worst.max(e.abs()) };
+        }
+        worst
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn home_is_found_and_tagged_home_on_every_preset() {
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let h = m.home();
+            let all = solve_all(&m, h.q).unwrap();
+            let homes: Vec<_> = all
+                .iter()
+                .filter(|s| s.assembly == Assembly::Home)
+                .collect();
+            assert!(!homes.is_empty(), "{name}: {:?}", all.as_slice());
+            assert!(
+                homes.iter().any(|s| wrap(s.phi - h.phi).abs() < 1e-9
+                    && (0..3).all(|k| (s.tcp[k] - h.tcp[k]).abs() < 1e-9)),
+                "{name}"
+            );
+            assert_eq!(all.as_slice()[0].assembly, Assembly::Home);
+            for s in &all {
+                assert!(m.max_closure_error(h.q, s.tcp, s.phi) <= 1e-9 * m.scale());
+            }
+        }
+    }
+
+    #[test]
+    fn level_case_pairs_heights() {
+        // presets have all sphere centres level: assemblies come in pairs
+        // mirrored in the plane of the centres, one per sign of (F6)
+        let m = crate::presets::get("symmetric-parallel").unwrap();
+        let h = m.home();
+        let all = solve_all(&m, h.q).unwrap();
+        let zc = -m.constraints[0].dz;
+        for s in &all {
+            assert!(all.iter().any(|o| wrap(o.phi - s.phi).abs() < 1e-9
+                && (o.tcp[2] - zc + (s.tcp[2] - zc)).abs() < 1e-9));
+        }
+    }
+}
