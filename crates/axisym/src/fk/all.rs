@@ -212,21 +212,21 @@ pub fn solve_all(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
             return Err(FkError::NonFinite { arm: i + 1 });
         }
     }
-    let spheres = Spheres::new(m, q);
+    let arms = q.map(f64::sin_cos);
+    let spheres = Spheres::new(m, &arms);
     let equation = spheres.equation();
     if equation.is_zero() {
         return Err(FkError::Singular(Singularity::Direct { det: 0.0 }));
     }
     let roots = equation.roots();
-    let links = Links::new(m, q);
-    let arms = q.map(f64::sin_cos);
+    let links = Links::new(m, q, &arms);
     let mut out = FkSolutions::new();
     let tol = CLOSURE_TOLERANCE * m.scale;
     for &phi in roots.as_slice() {
         let (s, c) = phi.sin_cos();
         let tcps = spheres.tcps_at(c, s);
         for &tcp in &tcps.tcp[..tcps.len] {
-            let Some((tcp, phi, rows)) = polish(m, &spheres, tcp, phi) else {
+            let Some((tcp, phi, (c, s), rows)) = polish(m, &spheres, tcp, phi, (c, s)) else {
                 continue;
             };
             if out.as_slice().iter().any(|o| {
@@ -235,7 +235,6 @@ pub fn solve_all(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
             }) {
                 continue;
             }
-            let (s, c) = phi.sin_cos();
             if !(links.max_error(m, q, tcp, c, s) <= tol) {
                 continue;
             }
@@ -258,19 +257,25 @@ pub fn solve_all(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
 }
 
 /// Newton's method on the four length equations `(|T − c_k(φ)|² − l_k²)/(2 l_k)`
-/// in (x, y, z, φ) from a root of the eliminated equation; returns the
-/// polished pose (φ wrapped) and the scaled forward Jacobian there, or
-/// `None` for a non-finite iterate.
+/// in (x, y, z, φ) from a root of the eliminated equation (with its
+/// `(cos φ, sin φ)`); returns the polished pose (φ wrapped), its
+/// `(cos φ, sin φ)` and the scaled forward Jacobian there, or `None` for a
+/// non-finite iterate.
+#[allow(clippy::type_complexity)]
 fn polish(
     m: &Manipulator,
     spheres: &Spheres,
     tcp: [f64; 3],
     phi: f64,
-) -> Option<([f64; 3], f64, [[f64; 4]; 4])> {
+    cs: (f64, f64),
+) -> Option<([f64; 3], f64, (f64, f64), [[f64; 4]; 4])> {
     let mut v = [tcp[0], tcp[1], tcp[2], phi];
     let mut rows = [[0.0; 4]; 4];
-    for _ in 0..POLISH_ITERATIONS {
-        let (s, c) = v[3].sin_cos();
+    let (mut c, mut s) = cs;
+    for iteration in 0..POLISH_ITERATIONS {
+        if iteration > 0 {
+            (s, c) = v[3].sin_cos();
+        }
         let mut r = Vector4::zeros();
         let mut jac = Matrix4::zeros();
         let mut residual = 0.0_f64;
@@ -296,6 +301,9 @@ fn polish(
         if !residual.is_finite() {
             return None;
         }
+        if residual <= 1e-14 * m.scale && iteration == 0 {
+            return Some(([v[0], v[1], v[2]], wrap(v[3]), (c, s), rows));
+        }
         let Some(delta) = jac.lu().solve(&(-r)) else {
             break;
         };
@@ -306,15 +314,26 @@ fn polish(
             *vi += di;
         }
         if done {
-            // at rounding level: the last correction applied, the rows are
-            // those of the point just before it (equal to rounding)
-            break;
+            // at rounding level: the last correction applied (its yaw part
+            // turns (cos, sin) to first order, exact for |δ| ≲ 1e-8), the
+            // rows are those of the point just before it (equal to rounding)
+            let d = delta[3];
+            if d.abs() <= 1e-8 {
+                (c, s) = (c - s * d, s + c * d);
+            } else {
+                (s, c) = v[3].sin_cos();
+            }
+            if !v.iter().all(|x| x.is_finite()) {
+                return None;
+            }
+            return Some(([v[0], v[1], v[2]], wrap(v[3]), (c, s), rows));
         }
     }
     if !v.iter().all(|x| x.is_finite()) {
         return None;
     }
-    Some(([v[0], v[1], v[2]], wrap(v[3]), rows))
+    let (s, c) = v[3].sin_cos();
+    Some(([v[0], v[1], v[2]], wrap(v[3]), (c, s), rows))
 }
 
 /// Tags a closed assembly (`rows`: the scaled forward Jacobian there).
@@ -386,14 +405,14 @@ struct Links {
 }
 
 impl Links {
-    fn new(m: &Manipulator, q: [f64; 3]) -> Self {
+    fn new(m: &Manipulator, q: [f64; 3], arms: &[(f64, f64); 3]) -> Self {
         let mut out = Links {
             len: 0,
             items: [([0.0; 3], [0.0; 3], 0.0); LINK_CAPACITY],
             overflow: false,
         };
         for (i, arm) in m.arms().iter().enumerate() {
-            let (sq, cq) = q[i].sin_cos();
+            let (sq, cq) = arms[i];
             for link in &arm.links {
                 if out.len == LINK_CAPACITY {
                     out.overflow = true;

@@ -142,12 +142,8 @@ pub(crate) struct Tcps {
 }
 
 impl Spheres {
-    /// The spheres of the arm angles `q`.
-    pub(crate) fn new(m: &Manipulator, q: [f64; 3]) -> Self {
-        let mut arm = [(0.0, 0.0); 3];
-        for (i, a) in arm.iter_mut().enumerate() {
-            *a = q[i].sin_cos();
-        }
+    /// The spheres of the arm angles `q`, given as their `(sin q, cos q)`.
+    pub(crate) fn new(m: &Manipulator, arm: &[(f64, f64); 3]) -> Self {
         let mut spheres = Spheres {
             u: [[0.0; 2]; 4],
             p: [[0.0; 2]; 4],
@@ -316,7 +312,7 @@ mod tests {
 
     fn spheres(name: &str, q: [f64; 3]) -> (Manipulator, Spheres) {
         let m = crate::presets::get(name).unwrap();
-        let s = Spheres::new(&m, q);
+        let s = Spheres::new(&m, &q.map(f64::sin_cos));
         (m, s)
     }
 
@@ -374,7 +370,7 @@ mod tests {
     fn the_trigonometric_polynomial_is_the_eliminated_equation() {
         let m = tilted();
         for q in [m.home().q, [0.3, -1.0, 2.0], [1.0, 1.5, -2.5]] {
-            let s = Spheres::new(&m, q);
+            let s = Spheres::new(&m, &q.map(f64::sin_cos));
             assert!(!s.level);
             let p = s.equation();
             assert_eq!(p.degree, 4);
@@ -435,7 +431,7 @@ mod tests {
     fn home_is_a_root_and_its_tcp_is_recovered() {
         for m in [crate::presets::get("symmetric-parallel").unwrap(), tilted()] {
             let h = m.home();
-            let s = Spheres::new(&m, h.q);
+            let s = Spheres::new(&m, &h.q.map(f64::sin_cos));
             let p = s.equation();
             let roots = p.roots();
             let near = roots

@@ -15,7 +15,7 @@
 //! The roots are isolated on the circle itself, so no root hides at
 //! infinity (the half-angle substitution of `yaw_roots` needs a rotation for
 //! that) and no polynomial of twice the degree is formed. `P` and `P′` are
-//! evaluated on a grid of 32 points (cosines from a table, no trigonometric
+//! evaluated on a grid of 16 points per degree (cosines from a table, no trigonometric
 //! call). On each grid interval `[u, v]`, Taylor's theorem with
 //! `|P″| ≤ M_2 = Σ k² hypot(a_k, b_k)` bounds `P` from below,
 //!
@@ -52,46 +52,79 @@ const SIMPLE_MERGE: f64 = 1e-12;
 /// A touching root closer than this (rad) to another root is that root.
 const TOUCHING_MERGE: f64 = 1e-7;
 
-/// Grid intervals per period.
-const GRID_POINTS: usize = 32;
+/// Grid intervals per period: 16 per degree (64 for degree 4; the
+/// exclusion test (R2) weakens with the degree through `M_2`).
+const GRID_POINTS: usize = 64;
 
 /// Halving stops below this width (rad).
 const FINEST: f64 = 1e-13;
 
-/// `(cos, sin)` of `2πi/32`: the grid.
-const GRID: [(f64, f64); 32] = [
+/// `(cos, sin)` of `2πi/64`: the finest grid.
+const GRID: [(f64, f64); 64] = [
     (1.0, 0.0),
+    (0.9951847266721969, 0.0980171403295606),
     (0.9807852804032304, 0.19509032201612825),
+    (0.9569403357322088, 0.29028467725446233),
     (0.9238795325112867, 0.3826834323650898),
+    (0.881921264348355, 0.47139673682599764),
     (0.8314696123025452, 0.5555702330196022),
+    (0.773010453362737, 0.6343932841636455),
     (0.7071067811865476, 0.7071067811865475),
+    (0.6343932841636455, 0.773010453362737),
     (0.5555702330196023, 0.8314696123025452),
+    (0.4713967368259978, 0.8819212643483549),
     (0.38268343236508984, 0.9238795325112867),
+    (0.29028467725446233, 0.9569403357322089),
     (0.19509032201612833, 0.9807852804032304),
+    (0.09801714032956077, 0.9951847266721968),
     (6.123233995736766e-17, 1.0),
+    (-0.09801714032956065, 0.9951847266721969),
     (-0.1950903220161282, 0.9807852804032304),
+    (-0.29028467725446216, 0.9569403357322089),
     (-0.3826834323650897, 0.9238795325112867),
+    (-0.4713967368259977, 0.881921264348355),
     (-0.555570233019602, 0.8314696123025455),
+    (-0.6343932841636454, 0.7730104533627371),
     (-0.7071067811865475, 0.7071067811865476),
+    (-0.773010453362737, 0.6343932841636455),
     (-0.8314696123025453, 0.5555702330196022),
+    (-0.8819212643483549, 0.47139673682599786),
     (-0.9238795325112867, 0.3826834323650899),
+    (-0.9569403357322088, 0.2902846772544624),
     (-0.9807852804032304, 0.1950903220161286),
+    (-0.9951847266721968, 0.09801714032956083),
     (-1.0, 1.2246467991473532e-16),
+    (-0.9951847266721969, -0.09801714032956059),
     (-0.9807852804032304, -0.19509032201612836),
+    (-0.9569403357322089, -0.2902846772544621),
     (-0.9238795325112868, -0.38268343236508967),
+    (-0.881921264348355, -0.47139673682599764),
     (-0.8314696123025455, -0.555570233019602),
+    (-0.7730104533627371, -0.6343932841636453),
     (-0.7071067811865477, -0.7071067811865475),
+    (-0.6343932841636459, -0.7730104533627367),
     (-0.5555702330196022, -0.8314696123025452),
+    (-0.47139673682599786, -0.8819212643483549),
     (-0.38268343236509034, -0.9238795325112865),
+    (-0.29028467725446244, -0.9569403357322088),
     (-0.19509032201612866, -0.9807852804032303),
+    (-0.09801714032956045, -0.9951847266721969),
     (-1.8369701987210297e-16, -1.0),
+    (0.09801714032956009, -0.9951847266721969),
     (0.1950903220161283, -0.9807852804032304),
+    (0.29028467725446205, -0.9569403357322089),
     (0.38268343236509, -0.9238795325112866),
+    (0.4713967368259976, -0.881921264348355),
     (0.5555702330196018, -0.8314696123025455),
+    (0.6343932841636456, -0.7730104533627369),
     (0.7071067811865474, -0.7071067811865477),
+    (0.7730104533627367, -0.6343932841636459),
     (0.8314696123025452, -0.5555702330196022),
+    (0.8819212643483548, -0.4713967368259979),
     (0.9238795325112865, -0.3826834323650904),
+    (0.9569403357322088, -0.2902846772544625),
     (0.9807852804032303, -0.19509032201612872),
+    (0.9951847266721969, -0.0980171403295605),
 ];
 /// `(cos, sin)` of `2πj/5`: the sample points of a degree-2 polynomial.
 pub(crate) const FIFTHS: [(f64, f64); 5] = [
@@ -157,16 +190,40 @@ impl TrigRoots {
     }
 }
 
-/// One grid interval, with `P` and `P′` at its ends.
-#[derive(Debug, Clone, Copy, Default)]
-struct Node {
-    u: f64,
-    v: f64,
-    fu: f64,
-    du: f64,
-    fv: f64,
-    dv: f64,
-    width: f64,
+/// One end of an interval: φ, its cosine and sine, `P` and `P′` there.
+#[derive(Debug, Clone, Copy)]
+struct End {
+    phi: f64,
+    c: f64,
+    s: f64,
+    f: f64,
+    d: f64,
+}
+
+/// `(sin δ, cos δ)` for |δ| ≤ 0.25 by their Taylor series (error below
+/// 1e-18): a step of Newton's method turns the cosine and sine of the
+/// iterate instead of calling `sin_cos`.
+#[inline]
+fn small_sin_cos(d: f64) -> (f64, f64) {
+    let x = d * d;
+    let s = d
+        * (1.0
+            - x / 6.0 * (1.0 - x / 20.0 * (1.0 - x / 42.0 * (1.0 - x / 72.0 * (1.0 - x / 110.0)))));
+    let c = 1.0
+        - x / 2.0
+            * (1.0
+                - x / 12.0
+                    * (1.0 - x / 30.0 * (1.0 - x / 56.0 * (1.0 - x / 90.0 * (1.0 - x / 132.0)))));
+    (s, c)
+}
+
+/// Bounds of the isolation, fixed per polynomial.
+#[derive(Debug, Clone, Copy)]
+struct Bounds {
+    /// `M_2 = Σ k² hypot(a_k, b_k) ≥ |P″|`.
+    m2: f64,
+    /// Rounding level of a value of `P`.
+    noise: f64,
 }
 
 impl TrigPoly {
@@ -223,22 +280,29 @@ impl TrigPoly {
     }
 
     /// `P(φ)` and `P′(φ)`.
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn eval(&self, phi: f64) -> (f64, f64) {
         let (s, c) = phi.sin_cos();
         self.eval_cs(c, s)
     }
 
-    /// `P` and `P′` at grid point `i` (φ = 2πi/32).
+    /// `P` and `P′` at point `i` of the grid of `stride` (φ = 2π i·stride/64).
     #[inline]
-    fn eval_grid(&self, i: usize) -> (f64, f64) {
+    fn eval_grid(&self, i: usize, stride: usize) -> End {
         let (mut value, mut slope) = (self.a[0], 0.0);
         for k in 1..=self.degree {
-            let (ck, sk) = GRID[(k * i) % GRID_POINTS];
+            let (ck, sk) = GRID[(k * i * stride) % GRID_POINTS];
             value += self.a[k] * ck + self.b[k] * sk;
             slope += k as f64 * (self.b[k] * ck - self.a[k] * sk);
         }
-        (value, slope)
+        let (c, s) = GRID[(i * stride) % GRID_POINTS];
+        End {
+            phi: std::f64::consts::TAU * (i * stride) as f64 / GRID_POINTS as f64,
+            c,
+            s,
+            f: value,
+            d: slope,
+        }
     }
 
     /// Every real root in one period (R2), ascending in [0, 2π).
@@ -260,123 +324,122 @@ impl TrigPoly {
             // identically zero at rounding level, or not finite: no isolated root
             return out;
         }
-        let step = std::f64::consts::TAU / GRID_POINTS as f64;
-        let mut stack = [Node::default(); 64];
-        let (mut f0, mut d0) = self.eval_grid(0);
-        let (first_f, first_d) = (f0, d0);
-        for i in 0..GRID_POINTS {
-            let (f1, d1) = if i + 1 == GRID_POINTS {
-                (first_f, first_d)
-            } else {
-                self.eval_grid(i + 1)
-            };
-            stack[0] = Node {
-                u: i as f64 * step,
-                v: (i + 1) as f64 * step,
-                fu: f0,
-                du: d0,
-                fv: f1,
-                dv: d1,
-                width: step,
-            };
-            let mut depth = 1;
-            while depth > 0 {
-                depth -= 1;
-                let node = stack[depth];
-                if node.fu == 0.0 {
-                    out.push(node.u, SIMPLE_MERGE);
-                }
-                let h = 0.5 * node.width;
-                let low_u = node.fu.abs() - h * node.du.abs() - 0.5 * h * h * m2;
-                let low_v = node.fv.abs() - h * node.dv.abs() - 0.5 * h * h * m2;
-                if low_u > noise && low_v > noise {
-                    continue; // excluded
-                }
-                let monotone = node.du.abs() - h * m2 > 0.0
-                    && node.dv.abs() - h * m2 > 0.0
-                    && (node.du > 0.0) == (node.dv > 0.0);
-                if monotone {
-                    if node.fu != 0.0 && node.fv != 0.0 && (node.fu < 0.0) != (node.fv < 0.0) {
-                        out.push(self.refine(node), SIMPLE_MERGE);
-                    }
-                    continue;
-                }
-                if node.fu.abs() <= noise && node.fv.abs() <= noise {
-                    // P at rounding level across the interval: a touching
-                    // root (halving would not tell more)
-                    out.push(node.u + h, TOUCHING_MERGE);
-                    continue;
-                }
-                if node.width <= FINEST || depth + 2 > stack.len() {
-                    let (phi, f) = if node.fu.abs() <= node.fv.abs() {
-                        (node.u, node.fu)
-                    } else {
-                        (node.v, node.fv)
-                    };
-                    if f.abs() <= noise {
-                        out.push(phi, TOUCHING_MERGE);
-                    } else if (node.fu < 0.0) != (node.fv < 0.0) {
-                        out.push(node.u + h, SIMPLE_MERGE);
-                    }
-                    continue;
-                }
-                let mid = node.u + h;
-                let (fm, dm) = self.eval(mid);
-                // right half below the left one: the left is taken first
-                stack[depth] = Node {
-                    u: mid,
-                    v: node.v,
-                    fu: fm,
-                    du: dm,
-                    fv: node.fv,
-                    dv: node.dv,
-                    width: h,
-                };
-                stack[depth + 1] = Node {
-                    u: node.u,
-                    v: mid,
-                    fu: node.fu,
-                    du: node.du,
-                    fv: fm,
-                    dv: dm,
-                    width: h,
-                };
-                depth += 2;
+        let bounds = Bounds { m2, noise };
+        let points = (16 * self.degree).clamp(16, GRID_POINTS);
+        let stride = GRID_POINTS / points;
+        let step = std::f64::consts::TAU / points as f64;
+        // the exclusion test (R2) of a whole grid interval, inline
+        let (h, curvature) = (0.5 * step, 0.125 * step * step * m2);
+        let mut left = self.eval_grid(0, stride);
+        for i in 0..points {
+            let mut right = self.eval_grid(i + 1, stride);
+            if i + 1 == points {
+                right.phi = std::f64::consts::TAU;
             }
-            f0 = f1;
-            d0 = d1;
+            let excluded = left.f.abs() - h * left.d.abs() - curvature > noise
+                && right.f.abs() - h * right.d.abs() - curvature > noise;
+            if !excluded {
+                self.isolate(left, right, step, &bounds, &mut out);
+            }
+            left = right;
         }
         // intervals are visited left to right, but a refined root may
         // precede a touching one found in an earlier sub-interval: sort
         let roots = &mut out.phi[..out.len];
-        roots.sort_by(f64::total_cmp);
+        roots.sort_unstable_by(f64::total_cmp);
         out
     }
 
-    /// The root in a monotone bracket with a sign change: Newton's method
-    /// from the secant point, kept inside the bracket (bisection otherwise).
-    fn refine(&self, node: Node) -> f64 {
-        let (mut u, mut v) = (node.u, node.v);
-        let rising = node.fv > node.fu;
-        let mut phi = u - node.fu * (v - u) / (node.fv - node.fu);
-        for _ in 0..60 {
-            if !(phi > u && phi < v) {
-                phi = 0.5 * (u + v);
+    /// The roots in `[u.phi, v.phi)` (width `width`): excluded, monotone,
+    /// touching, or halved (R2).
+    fn isolate(&self, u: End, v: End, width: f64, b: &Bounds, out: &mut TrigRoots) {
+        if u.f == 0.0 {
+            out.push(u.phi, SIMPLE_MERGE);
+        }
+        let h = 0.5 * width;
+        let low_u = u.f.abs() - h * u.d.abs() - 0.5 * h * h * b.m2;
+        let low_v = v.f.abs() - h * v.d.abs() - 0.5 * h * h * b.m2;
+        if low_u > b.noise && low_v > b.noise {
+            return; // excluded
+        }
+        let monotone =
+            u.d.abs() - h * b.m2 > 0.0 && v.d.abs() - h * b.m2 > 0.0 && (u.d > 0.0) == (v.d > 0.0);
+        if monotone {
+            if u.f != 0.0 && v.f != 0.0 && (u.f < 0.0) != (v.f < 0.0) {
+                out.push(self.refine(u, v, b.noise), SIMPLE_MERGE);
             }
-            let (f, d) = self.eval(phi);
+            return;
+        }
+        if u.f.abs() <= b.noise && v.f.abs() <= b.noise {
+            // P at rounding level across the interval: a touching root
+            // (halving would not tell more)
+            out.push(u.phi + h, TOUCHING_MERGE);
+            return;
+        }
+        if width <= FINEST {
+            let (phi, f) = if u.f.abs() <= v.f.abs() {
+                (u.phi, u.f)
+            } else {
+                (v.phi, v.f)
+            };
+            if f.abs() <= b.noise {
+                out.push(phi, TOUCHING_MERGE);
+            } else if (u.f < 0.0) != (v.f < 0.0) {
+                out.push(u.phi + h, SIMPLE_MERGE);
+            }
+            return;
+        }
+        // the arc's midpoint: the chord's, normalised (no sin_cos)
+        let (cm, sm) = (u.c + v.c, u.s + v.s);
+        let norm = (cm * cm + sm * sm).sqrt();
+        let (c, s) = (cm / norm, sm / norm);
+        let (f, d) = self.eval_cs(c, s);
+        let mid = End {
+            phi: u.phi + h,
+            c,
+            s,
+            f,
+            d,
+        };
+        self.isolate(u, mid, h, b, out);
+        self.isolate(mid, v, h, b, out);
+    }
+
+    /// The root in a monotone bracket with a sign change: Newton's method
+    /// from the secant point, kept inside the bracket (bisection otherwise),
+    /// until `|P|` is at its rounding level `noise`; the cosine and sine of
+    /// each iterate are turned from the last ones.
+    fn refine(&self, lo: End, hi: End, noise: f64) -> f64 {
+        let (mut u, mut v) = (lo.phi, hi.phi);
+        let rising = hi.f > lo.f;
+        let (mut phi, mut c, mut s) = (lo.phi, lo.c, lo.s);
+        let mut next = u - lo.f * (v - u) / (hi.f - lo.f);
+        for _ in 0..60 {
+            if !(next > u && next < v) {
+                next = 0.5 * (u + v);
+            }
+            let (sd, cd) = small_sin_cos(next - phi);
+            (c, s) = (c * cd - s * sd, s * cd + c * sd);
+            phi = next;
+            let (f, d) = self.eval_cs(c, s);
             if f == 0.0 {
                 return phi;
+            }
+            if f.abs() <= noise {
+                // at rounding level: one more Newton step can only add noise
+                // below the polynomial's resolution, `f/P′`
+                let last = if d != 0.0 { phi - f / d } else { phi };
+                return last.clamp(u, v);
             }
             if (f > 0.0) == rising {
                 v = phi;
             } else {
                 u = phi;
             }
-            let next = if d != 0.0 { phi - f / d } else { 0.5 * (u + v) };
+            next = if d != 0.0 { phi - f / d } else { 0.5 * (u + v) };
             if (next - phi).abs() <= 4.0 * f64::EPSILON * (1.0 + phi.abs()) || v - u <= FINEST {
                 return next.clamp(u, v);
             }
-            phi = next;
         }
         phi
     }
@@ -401,9 +464,20 @@ mod tests {
     }
 
     #[test]
+    fn small_sin_cos_is_sin_cos() {
+        for d in [-0.25, -0.1, -1e-5, 0.0, 1e-9, 0.03, 0.19, 0.25f64] {
+            let (s, c) = small_sin_cos(d);
+            assert!(
+                (s - d.sin()).abs() < 2e-16 && (c - d.cos()).abs() < 2e-16,
+                "{d}"
+            );
+        }
+    }
+
+    #[test]
     fn grid_and_ninths_tables_are_the_angles() {
         for (i, (c, s)) in GRID.iter().enumerate() {
-            let phi = std::f64::consts::TAU * i as f64 / 32.0;
+            let phi = std::f64::consts::TAU * i as f64 / 64.0;
             assert!((c - phi.cos()).abs() < 1e-15 && (s - phi.sin()).abs() < 1e-15);
         }
         for (i, (c, s)) in NINTHS.iter().enumerate() {
