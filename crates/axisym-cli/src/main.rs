@@ -47,6 +47,10 @@ enum Command {
     Fk {
         #[command(flatten)]
         common: Common,
+        /// Every assembly of the platform for each row, one row per solution:
+        /// q1,q2,q3,solution,x,y,z,phi,assembly,status (elimination, no seed).
+        #[arg(long)]
+        all: bool,
     },
     /// Kinematic analysis per pose: reads x,y,z; writes the IK, the IK
     /// Jacobian j11..j33 (∂q_i/∂(x,y,z)_k), the yaw gradient, the condition
@@ -142,9 +146,13 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 commands::ik::run(&m, method, common.io())
             }
         }
-        Command::Fk { common } => {
+        Command::Fk { common, all } => {
             let m = robot::resolve(&common.robot)?;
-            commands::fk::run(&m, common.io())
+            if all {
+                commands::fk_all::run(&m, common.io())
+            } else {
+                commands::fk::run(&m, common.io())
+            }
         }
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Analyze { common } => {

@@ -44,10 +44,19 @@ pub enum Status {
     NoConvergence = 3,
     /// A non-finite input, or a method that does not apply.
     Invalid = 4,
+    /// The forward kinematics found assemblies, none of them home's.
+    OtherAssembly = 5,
 }
 
 /// The status names, indexed by code.
-pub const STATUS_NAMES: [&str; 5] = ["ok", "unreachable", "singular", "no-convergence", "invalid"];
+pub const STATUS_NAMES: [&str; 6] = [
+    "ok",
+    "unreachable",
+    "singular",
+    "no-convergence",
+    "invalid",
+    "other-assembly",
+];
 
 impl Status {
     /// The status of a command-line status keyword; an unknown keyword (a
@@ -58,6 +67,7 @@ impl Status {
             "unreachable" => Status::Unreachable,
             "singular" => Status::Singular,
             "no-convergence" => Status::NoConvergence,
+            "other-assembly" => Status::OtherAssembly,
             _ => Status::Invalid,
         }
     }

@@ -11,6 +11,7 @@
 //! Batches release the GIL and run on all cores (see [`batch`]).
 
 pub mod batch;
+pub mod fk_all;
 
 use axisym::ik::Method;
 use axisym::{presets, robot_file, Manipulator};
@@ -45,6 +46,7 @@ static ARM: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static HOME: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static ROBOT_FILE_ERROR: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static IK_ALL: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static FK_ALL: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static JACOBIAN: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static FROM_TOML: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
@@ -352,7 +354,7 @@ impl PyManipulator {
     ///     ``q`` (N, 3) and ``phi`` (N,) float64 (rad, wrapped to (-pi, pi]),
     ///     ``status`` (N,) uint8 codes (``axisym.STATUS[code]`` is the name:
     ///     0 'ok', 1 'unreachable', 2 'singular', 3 'no-convergence',
-    ///     4 'invalid'), and ``ok`` (N,) bool. Rows that fail hold NaN in
+    ///     4 'invalid', 5 'other-assembly'), and ``ok`` (N,) bool. Rows that fail hold NaN in
     ///     ``q`` and ``phi`` and a non-zero status: a NaN is never a value of
     ///     an ok row. ``r.masked()`` gives an (N, 4) masked array of
     ///     q1, q2, q3, phi; ``r.status_names()`` the names. No exception is
@@ -451,6 +453,50 @@ impl PyManipulator {
         ))
     }
 
+    /// Every assembly of the platform for each row of arm angles: the
+    /// forward kinematics by elimination (no seed), ``fk --all``.
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (3,) or (N, 3)
+    ///     Arm angles q1, q2, q3 (rad).
+    ///
+    /// Returns
+    /// -------
+    /// axisym.FkAllResult
+    ///     Flat arrays over all M solutions: ``pose`` (M,) int64, the input
+    ///     row each belongs to (non-decreasing); ``xyz`` (M, 3); ``phi``
+    ///     (M,); ``assembly`` (M,) str, 'home', 'other' (assembled across a
+    ///     singularity from home) or 'singular'; ``home`` (M,) bool; ``det``
+    ///     (M,), the forward Jacobian's signed determinant. Per row:
+    ///     ``count`` (N,) and ``status`` (N,) codes: 'ok', 'unreachable'
+    ///     when no assembly exists (proven), 'invalid' for a NaN or infinite
+    ///     angle. Home's assembly comes first in each row. Runs in parallel
+    ///     with the GIL released.
+    ///
+    /// >>> m = axisym.Manipulator.preset("tau-triangular")
+    /// >>> r = m.fk_all(m.home.q)
+    /// >>> r.assembly[0], r.status_names().tolist()
+    /// ('home', ['ok'])
+    fn fk_all<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let q = match triples(py, q, "q")? {
+            Triples::One(q) => q.to_vec(),
+            Triples::Many(q) => q,
+        };
+        let all = py.detach(|| fk_all::fk_all(&self.inner, &q));
+        let m = all.phi.len();
+        let xyz = all.tcp.into_pyarray(py).reshape([m, 3])?;
+        py_type(py, &FK_ALL, "FkAllResult")?.bind(py).call1((
+            all.pose.into_pyarray(py),
+            xyz,
+            all.phi.into_pyarray(py),
+            PyList::new(py, all.assembly)?,
+            all.det.into_pyarray(py),
+            all.status.into_pyarray(py),
+            all.count.into_pyarray(py),
+        ))
+    }
+
     /// The inverse-kinematics Jacobian at every pose: how the arm angles and
     /// the yaw follow the TCP, by implicit differentiation of the link
     /// equations at the IK solution.
@@ -520,8 +566,9 @@ impl PyManipulator {
     /// axisym.FkResult, for a batch
     ///     ``xyz`` (N, 3) and ``phi`` (N,) float64, ``status`` (N,) uint8
     ///     codes and ``ok`` (N,) bool, as ``IkResult``; failed rows hold NaN
-    ///     and a non-zero status ('no-convergence' when no assembly on home's
-    ///     branch is found, 'singular', 'invalid').
+    ///     and a non-zero status ('unreachable' when no assembly exists,
+    ///     'other-assembly' when assemblies exist but none is home's — see
+    ///     ``fk_all`` —, 'singular', 'invalid').
     /// axisym.FkPose, for a single configuration
     ///     ``xyz`` (a tuple) and ``phi``, or None when it fails; ``status``,
     ///     ``ok`` and ``message``. Solved from home.

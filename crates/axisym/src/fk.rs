@@ -33,8 +33,8 @@
 //! iterations at worst; a path step takes one step of 3–5 iterations.
 
 pub mod all;
-mod elimination;
-mod trig_roots;
+pub mod elimination;
+pub mod trig_roots;
 
 pub use all::{solve_all, FkSolutions};
 

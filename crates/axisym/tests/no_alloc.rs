@@ -79,11 +79,19 @@ fn single_pose_calls_do_not_allocate() {
                 let _ = std::hint::black_box(arm::algebraic(&link, p));
             }
             for &q in &qs {
+                // cold (the elimination), along a path (Newton), all assemblies
                 let _ = std::hint::black_box(fk::solve(&m, q, FkSeed::Home));
                 let _ = std::hint::black_box(fk_path.solve(q));
+                let _ = std::hint::black_box(fk::solve_all(&m, q));
+                // off home's assembly or without any: other-assembly, unreachable
+                let _ = std::hint::black_box(fk::solve(&m, q.map(|v| -v), FkSeed::Home));
+                let _ = std::hint::black_box(fk::solve_all(&m, q.map(|v| v + 1.0)));
             }
             let _ = std::hint::black_box(fk::solve(&m, [f64::NAN, 0.0, 0.0], FkSeed::Home));
             let _ = std::hint::black_box(fk::solve(&m, [3.0, -3.0, 0.1], FkSeed::Home));
+            let _ = std::hint::black_box(fk::solve(&m, [0.0; 3], FkSeed::Home));
+            let _ = std::hint::black_box(fk::solve_all(&m, [f64::INFINITY, 0.0, 0.0]));
+            let _ = std::hint::black_box(fk::solve_all(&m, [1e300, -1e300, 0.0]));
         });
         assert_eq!(n, 0, "{name}: {n} heap allocations in single-pose calls");
     }

@@ -3,6 +3,7 @@
 pub mod analyze;
 pub mod draw;
 pub mod fk;
+pub mod fk_all;
 pub mod ik;
 pub mod ik_all;
 pub mod presets;

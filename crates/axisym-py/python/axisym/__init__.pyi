@@ -7,6 +7,8 @@ from ._types import STATUS as STATUS
 from ._types import STATUS_CODES as STATUS_CODES
 from ._types import Arm as Arm
 from ._types import FkPose as FkPose
+from ._types import FkAllResult as FkAllResult
+from ._types import FkAllSolution as FkAllSolution
 from ._types import FkResult as FkResult
 from ._types import Home as Home
 from ._types import IkAllResult as IkAllResult
@@ -24,6 +26,8 @@ __all__ = [
     "STATUS_CODES",
     "Arm",
     "FkPose",
+    "FkAllResult",
+    "FkAllSolution",
     "FkResult",
     "Home",
     "IkAllResult",

@@ -8,7 +8,7 @@ from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union, o
 import numpy as np
 import numpy.typing as npt
 
-from ._types import Arm, FkPose, FkResult, Home, IkAllResult, IkPose, IkResult, JacobianResult
+from ._types import Arm, FkAllResult, FkPose, FkResult, Home, IkAllResult, IkPose, IkResult, JacobianResult
 
 #: Status names indexed by code.
 STATUS: Tuple[str, ...]
@@ -64,6 +64,8 @@ class Manipulator:
         """The IK Jacobians d(q, phi)/d(x, y, z) at every pose."""
     def ik_all(self, xyz: npt.ArrayLike) -> IkAllResult:
         """Every solution of every pose (the polynomial method)."""
+    def fk_all(self, q: npt.ArrayLike) -> FkAllResult:
+        """Every assembly of the platform for each row of arm angles (elimination, no seed)."""
     def workspace(
         self, resolution: int = 200, *, column_radius: Optional[float] = None, joint_cone: Optional[float] = None
     ) -> Dict[str, Any]:

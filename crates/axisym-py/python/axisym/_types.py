@@ -12,7 +12,7 @@ import numpy as np
 
 #: Status names indexed by the codes of ``IkResult.status``/``FkResult.status``.
 #: They are the command line's status keywords.
-STATUS: Tuple[str, ...] = ("ok", "unreachable", "singular", "no-convergence", "invalid")
+STATUS: Tuple[str, ...] = ("ok", "unreachable", "singular", "no-convergence", "invalid", "other-assembly")
 #: Status codes by name: ``STATUS_CODES["unreachable"] == 1``.
 STATUS_CODES: Dict[str, int] = {name: code for code, name in enumerate(STATUS)}
 
@@ -110,7 +110,8 @@ class FkPose(NamedTuple):
     """The forward kinematics of one set of arm angles.
 
     ``xyz`` and ``phi`` are None when it failed; ``status`` then names why
-    ('no-convergence', 'singular', 'invalid') and ``message`` says it in words.
+    ('unreachable', 'other-assembly', 'singular', 'invalid') and ``message``
+    says it in words.
     """
 
     #: TCP position (m), or None.
@@ -184,7 +185,8 @@ class IkResult(_Batch):
         Platform yaw (rad); NaN in failed rows.
     status : (N,) uint8 array
         Status codes: ``axisym.STATUS[code]`` is the name (0 'ok',
-        1 'unreachable', 2 'singular', 3 'no-convergence', 4 'invalid').
+        1 'unreachable', 2 'singular', 3 'no-convergence', 4 'invalid',
+        5 'other-assembly').
     ok : (N,) bool array
         ``status == 0``. A NaN in ``q`` or ``phi`` occurs exactly in the rows
         where ``ok`` is False.
@@ -292,6 +294,82 @@ class IkAllResult:
 
     def __repr__(self) -> str:
         return f"<axisym.IkAllResult: {len(self)} poses, {len(self.phi)} solutions>"
+
+
+class FkAllSolution(NamedTuple):
+    """One assembly of ``Manipulator.fk_all``."""
+
+    #: TCP position (m).
+    xyz: Triple
+    #: Platform yaw (rad).
+    phi: float
+    #: 'home', 'other' (assembled across a singularity from home) or 'singular'.
+    assembly: str
+    #: The forward Jacobian's signed determinant (home's assembly has home's sign).
+    det: float
+
+
+class FkAllResult:
+    """Every assembly of N rows of arm angles (``Manipulator.fk_all``), as flat arrays over M solutions.
+
+    Attributes
+    ----------
+    pose : (M,) int64 array
+        The input row each solution belongs to (non-decreasing).
+    xyz : (M, 3) float64 array
+        TCP positions (m).
+    phi : (M,) float64 array
+        Platform yaw (rad).
+    assembly : (M,) str array
+        'home', 'other' or 'singular'; home's assembly first in each row.
+    home : (M,) bool array
+        ``assembly == 'home'``.
+    det : (M,) float64 array
+        The forward Jacobian's signed determinant.
+    count : (N,) int64 array
+        Assemblies per row.
+    status : (N,) uint8 array
+        Per row: 0 'ok', 1 'unreachable' (no assembly exists), 2 'singular'
+        (the platform moves with the arms locked), 4 'invalid' (a NaN or
+        infinite angle).
+    ok : (N,) bool array
+        ``status == 0``.
+    """
+
+    def __init__(self, pose, xyz, phi, assembly, det, status, count) -> None:
+        self.pose: np.ndarray = pose
+        self.xyz: np.ndarray = xyz
+        self.phi: np.ndarray = phi
+        self.assembly: np.ndarray = np.asarray(assembly, dtype="<U8").reshape(len(phi))
+        self.home: np.ndarray = self.assembly == "home"
+        self.det: np.ndarray = det
+        self.status: np.ndarray = status
+        self.count: np.ndarray = count
+        self.ok: np.ndarray = status == 0
+
+    def __len__(self) -> int:
+        return int(self.status.shape[0])
+
+    def __reduce__(self):
+        return (
+            type(self),
+            (self.pose, self.xyz, self.phi, self.assembly.tolist(), self.det, self.status, self.count),
+        )
+
+    def status_names(self) -> np.ndarray:
+        """The status of every row as a name, an (N,) str array."""
+        return np.asarray(STATUS)[self.status]
+
+    def solutions(self, i: int) -> Tuple[FkAllSolution, ...]:
+        """The assemblies of row ``i`` (home's first)."""
+        lo, hi = np.searchsorted(self.pose, [i, i + 1])
+        return tuple(
+            FkAllSolution(tuple(map(float, self.xyz[k])), float(self.phi[k]), str(self.assembly[k]), float(self.det[k]))
+            for k in range(lo, hi)
+        )
+
+    def __repr__(self) -> str:
+        return f"<axisym.FkAllResult: {len(self)} rows, {len(self.phi)} solutions>"
 
 
 class JacobianResult:
