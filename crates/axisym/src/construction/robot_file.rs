@@ -14,8 +14,8 @@ use crate::manipulator::Manipulator;
 use crate::model::error::{LinkField, ModelError};
 use crate::model::link::{Link, WorkingMode};
 use crate::model::spec::{Arm, Home, Limits, ManipulatorSpec};
+use core::ops::Range;
 use serde::Deserialize;
-use std::ops::Range;
 use toml::Spanned;
 
 /// Why a robot file was rejected, with where.

@@ -11,4 +11,5 @@ pub(crate) mod determinant;
 pub(crate) mod length_equation;
 pub(crate) mod structure;
 pub(crate) mod trig;
+pub(crate) mod trig_roots;
 pub(crate) mod yaw_roots;

@@ -1,0 +1,535 @@
+//! Every real root of a trigonometric polynomial of degree ≤ 4 over one
+//! period, without an initial guess: the root finder of the forward
+//! kinematics' eliminated equation (see [`super::elimination`]).
+//!
+//! A trigonometric polynomial
+//!
+//! ```text
+//! P(φ) = a_0 + Σ_{k=1..n} (a_k cos kφ + b_k sin kφ)          (R1)
+//! ```
+//!
+//! of degree `n` is fixed by `2n + 1` equally spaced samples, exactly: its
+//! Fourier coefficients are their discrete Fourier transform (as in the
+//! IK's `yaw_roots`). It has at most `2n` real roots per period.
+//!
+//! The roots are isolated on the circle itself, so no root hides at
+//! infinity (the half-angle substitution of `yaw_roots` needs a rotation for
+//! that) and no polynomial of twice the degree is formed. `P` and `P′` are
+//! evaluated on a grid of 16 points per degree (cosines from a table, no trigonometric
+//! call). On each grid interval `[u, v]`, Taylor's theorem with
+//! `|P″| ≤ M_2 = Σ k² hypot(a_k, b_k)` bounds `P` from below,
+//!
+//! ```text
+//! |P(u + δ)| ≥ |P(u)| − δ |P′(u)| − δ² M_2 / 2,   0 ≤ δ ≤ (v − u)/2     (R2)
+//! ```
+//!
+//! (and alike from `v`), and `|P′| ≥ |P′(u)| − δ M_2` bounds its slope. An
+//! interval is either *excluded* (the bound (R2) exceeds the rounding level
+//! of `P` from both ends: no root), or *monotone* (the slope bound keeps
+//! `P′` away from zero with one sign: at most one root, present exactly when
+//! the ends differ in sign; it is refined by Newton's method kept inside the
+//! bracket), or it is halved. Halving stops at a width of about 1e-13 rad;
+//! such an interval is a touching (double) root when `|P|` there is within
+//! the rounding level. So every real root is found, and no root is reported
+//! where `|P|` provably exceeds its rounding level.
+//!
+//! Fixed-size arrays throughout: no heap allocation.
+
+/// Highest degree handled.
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
+
+pub(crate) const MAX_DEGREE: usize = 4;
+
+/// Most real roots in one period.
+pub(crate) const MAX_ROOTS: usize = 2 * MAX_DEGREE;
+
+/// Capacity of the root list: a flat stretch of `P` at rounding level (a
+/// touching root) may be reported at a few points, so room is left beyond
+/// [`MAX_ROOTS`]; the caller merges what describes one configuration.
+pub(crate) const ROOT_CAPACITY: usize = 2 * MAX_ROOTS;
+
+/// Two refined simple roots closer than this (rad) are one.
+const SIMPLE_MERGE: f64 = 1e-12;
+
+/// A touching root closer than this (rad) to another root is that root.
+const TOUCHING_MERGE: f64 = 1e-7;
+
+/// Grid intervals per period: 16 per degree (64 for degree 4; the
+/// exclusion test (R2) weakens with the degree through `M_2`).
+const GRID_POINTS: usize = 64;
+
+/// Halving stops below this width (rad).
+const FINEST: f64 = 1e-13;
+
+/// `(cos, sin)` of `2πi/64`: the finest grid (the correctly rounded values,
+/// which at π/4 are not `FRAC_1_SQRT_2` for both).
+#[allow(clippy::approx_constant)]
+const GRID: [(f64, f64); 64] = [
+    (1.0, 0.0),
+    (0.9951847266721969, 0.0980171403295606),
+    (0.9807852804032304, 0.19509032201612825),
+    (0.9569403357322088, 0.29028467725446233),
+    (0.9238795325112867, 0.3826834323650898),
+    (0.881921264348355, 0.47139673682599764),
+    (0.8314696123025452, 0.5555702330196022),
+    (0.773010453362737, 0.6343932841636455),
+    (0.7071067811865476, 0.7071067811865475),
+    (0.6343932841636455, 0.773010453362737),
+    (0.5555702330196023, 0.8314696123025452),
+    (0.4713967368259978, 0.8819212643483549),
+    (0.38268343236508984, 0.9238795325112867),
+    (0.29028467725446233, 0.9569403357322089),
+    (0.19509032201612833, 0.9807852804032304),
+    (0.09801714032956077, 0.9951847266721968),
+    (6.123233995736766e-17, 1.0),
+    (-0.09801714032956065, 0.9951847266721969),
+    (-0.1950903220161282, 0.9807852804032304),
+    (-0.29028467725446216, 0.9569403357322089),
+    (-0.3826834323650897, 0.9238795325112867),
+    (-0.4713967368259977, 0.881921264348355),
+    (-0.555570233019602, 0.8314696123025455),
+    (-0.6343932841636454, 0.7730104533627371),
+    (-0.7071067811865475, 0.7071067811865476),
+    (-0.773010453362737, 0.6343932841636455),
+    (-0.8314696123025453, 0.5555702330196022),
+    (-0.8819212643483549, 0.47139673682599786),
+    (-0.9238795325112867, 0.3826834323650899),
+    (-0.9569403357322088, 0.2902846772544624),
+    (-0.9807852804032304, 0.1950903220161286),
+    (-0.9951847266721968, 0.09801714032956083),
+    (-1.0, 1.2246467991473532e-16),
+    (-0.9951847266721969, -0.09801714032956059),
+    (-0.9807852804032304, -0.19509032201612836),
+    (-0.9569403357322089, -0.2902846772544621),
+    (-0.9238795325112868, -0.38268343236508967),
+    (-0.881921264348355, -0.47139673682599764),
+    (-0.8314696123025455, -0.555570233019602),
+    (-0.7730104533627371, -0.6343932841636453),
+    (-0.7071067811865477, -0.7071067811865475),
+    (-0.6343932841636459, -0.7730104533627367),
+    (-0.5555702330196022, -0.8314696123025452),
+    (-0.47139673682599786, -0.8819212643483549),
+    (-0.38268343236509034, -0.9238795325112865),
+    (-0.29028467725446244, -0.9569403357322088),
+    (-0.19509032201612866, -0.9807852804032303),
+    (-0.09801714032956045, -0.9951847266721969),
+    (-1.8369701987210297e-16, -1.0),
+    (0.09801714032956009, -0.9951847266721969),
+    (0.1950903220161283, -0.9807852804032304),
+    (0.29028467725446205, -0.9569403357322089),
+    (0.38268343236509, -0.9238795325112866),
+    (0.4713967368259976, -0.881921264348355),
+    (0.5555702330196018, -0.8314696123025455),
+    (0.6343932841636456, -0.7730104533627369),
+    (0.7071067811865474, -0.7071067811865477),
+    (0.7730104533627367, -0.6343932841636459),
+    (0.8314696123025452, -0.5555702330196022),
+    (0.8819212643483548, -0.4713967368259979),
+    (0.9238795325112865, -0.3826834323650904),
+    (0.9569403357322088, -0.2902846772544625),
+    (0.9807852804032303, -0.19509032201612872),
+    (0.9951847266721969, -0.0980171403295605),
+];
+/// `(cos, sin)` of `2πj/5`: the sample points of a degree-2 polynomial.
+pub(crate) const FIFTHS: [(f64, f64); 5] = [
+    (1.0, 0.0),
+    (0.30901699437494745, 0.9510565162951535),
+    (-0.8090169943749473, 0.5877852522924732),
+    (-0.8090169943749476, -0.587785252292473),
+    (0.30901699437494723, -0.9510565162951536),
+];
+
+/// `(cos, sin)` of `2πj/9`: the sample points of a degree-4 polynomial.
+pub(crate) const NINTHS: [(f64, f64); 9] = [
+    (1.0, 0.0),
+    (0.766044443118978, 0.6427876096865393),
+    (0.17364817766693041, 0.984807753012208),
+    (-0.4999999999999998, 0.8660254037844387),
+    (-0.9396926207859083, 0.3420201433256689),
+    (-0.9396926207859084, -0.34202014332566866),
+    (-0.5000000000000004, -0.8660254037844384),
+    (0.17364817766692997, -0.9848077530122081),
+    (0.7660444431189778, -0.6427876096865396),
+];
+
+/// A trigonometric polynomial (R1) of degree ≤ [`MAX_DEGREE`], with the
+/// absolute rounding level of the values it was built from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TrigPoly {
+    /// The degree `n` (coefficients above it are zero).
+    pub degree: usize,
+    /// `a_0 … a_n`.
+    pub a: [f64; MAX_DEGREE + 1],
+    /// `b_0 (= 0) … b_n`.
+    pub b: [f64; MAX_DEGREE + 1],
+    /// Absolute rounding level of a value of `P`.
+    pub noise: f64,
+}
+
+/// The real roots found, ascending in [0, 2π).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TrigRoots {
+    pub len: usize,
+    pub phi: [f64; ROOT_CAPACITY],
+}
+
+impl TrigRoots {
+    pub(crate) fn as_slice(&self) -> &[f64] {
+        &self.phi[..self.len]
+    }
+
+    /// Adds a root unless one is within `merge` (rad) of it.
+    fn push(&mut self, phi: f64, merge: f64) {
+        let apart = |p: f64| {
+            let d = (p - phi).abs();
+            d.min(core::f64::consts::TAU - d)
+        };
+        if self.phi[..self.len].iter().any(|&p| apart(p) <= merge) {
+            return;
+        }
+        if self.len < ROOT_CAPACITY {
+            self.phi[self.len] = phi;
+            self.len += 1;
+        }
+    }
+}
+
+/// One end of an interval: φ, its cosine and sine, `P` and `P′` there.
+#[derive(Debug, Clone, Copy)]
+struct End {
+    phi: f64,
+    c: f64,
+    s: f64,
+    f: f64,
+    d: f64,
+}
+
+/// `(sin δ, cos δ)` for |δ| ≤ 0.25 by their Taylor series (error below
+/// 1e-18): a step of Newton's method turns the cosine and sine of the
+/// iterate instead of calling `sin_cos`.
+#[inline]
+fn small_sin_cos(d: f64) -> (f64, f64) {
+    let x = d * d;
+    let s = d
+        * (1.0
+            - x / 6.0 * (1.0 - x / 20.0 * (1.0 - x / 42.0 * (1.0 - x / 72.0 * (1.0 - x / 110.0)))));
+    let c = 1.0
+        - x / 2.0
+            * (1.0
+                - x / 12.0
+                    * (1.0 - x / 30.0 * (1.0 - x / 56.0 * (1.0 - x / 90.0 * (1.0 - x / 132.0)))));
+    (s, c)
+}
+
+/// Bounds of the isolation, fixed per polynomial.
+#[derive(Debug, Clone, Copy)]
+struct Bounds {
+    /// `M_2 = Σ k² hypot(a_k, b_k) ≥ |P″|`.
+    m2: f64,
+    /// Rounding level of a value of `P`.
+    noise: f64,
+}
+
+impl TrigPoly {
+    /// The polynomial of degree `n` through `2n + 1` samples at
+    /// `φ_j = 2πj/(2n + 1)`, with the `(cos, sin)` of those angles in
+    /// `table`, and `noise` the rounding level of a sample.
+    pub(crate) fn from_samples(samples: &[f64], table: &[(f64, f64)], noise: f64) -> Self {
+        let count = samples.len();
+        let degree = ((count - 1) / 2).min(MAX_DEGREE);
+        let mut a = [0.0; MAX_DEGREE + 1];
+        let mut b = [0.0; MAX_DEGREE + 1];
+        for k in 0..=degree {
+            let (mut sa, mut sb) = (0.0, 0.0);
+            for (j, e) in samples.iter().enumerate() {
+                let (c, s) = table[(k * j) % count];
+                sa += e * c;
+                sb += e * s;
+            }
+            let w = if k == 0 { 1.0 } else { 2.0 } / count as f64;
+            a[k] = w * sa;
+            b[k] = w * sb;
+        }
+        TrigPoly {
+            degree,
+            a,
+            b,
+            noise,
+        }
+    }
+
+    /// Whether `P` vanishes identically, to its rounding level (or is not
+    /// finite): then it has no isolated root.
+    pub(crate) fn is_zero(&self) -> bool {
+        let mut size = self.a[0].abs();
+        for k in 1..=self.degree {
+            size += self.a[k].hypot(self.b[k]);
+        }
+        !(size > self.noise + 16.0 * f64::EPSILON * size)
+    }
+
+    /// `P(φ)` and `P′(φ)` from `(cos φ, sin φ)`.
+    #[inline]
+    pub(crate) fn eval_cs(&self, c: f64, s: f64) -> (f64, f64) {
+        let (mut ck, mut sk) = (1.0, 0.0);
+        let (mut value, mut slope) = (self.a[0], 0.0);
+        for k in 1..=self.degree {
+            let next = (ck * c - sk * s, sk * c + ck * s);
+            ck = next.0;
+            sk = next.1;
+            value += self.a[k] * ck + self.b[k] * sk;
+            slope += k as f64 * (self.b[k] * ck - self.a[k] * sk);
+        }
+        (value, slope)
+    }
+
+    /// `P(φ)` and `P′(φ)`.
+    #[cfg(test)]
+    pub(crate) fn eval(&self, phi: f64) -> (f64, f64) {
+        let (s, c) = phi.sin_cos();
+        self.eval_cs(c, s)
+    }
+
+    /// `P` and `P′` at point `i` of the grid of `stride` (φ = 2π i·stride/64).
+    #[inline]
+    fn eval_grid(&self, i: usize, stride: usize) -> End {
+        let (mut value, mut slope) = (self.a[0], 0.0);
+        for k in 1..=self.degree {
+            let (ck, sk) = GRID[(k * i * stride) % GRID_POINTS];
+            value += self.a[k] * ck + self.b[k] * sk;
+            slope += k as f64 * (self.b[k] * ck - self.a[k] * sk);
+        }
+        let (c, s) = GRID[(i * stride) % GRID_POINTS];
+        End {
+            phi: core::f64::consts::TAU * (i * stride) as f64 / GRID_POINTS as f64,
+            c,
+            s,
+            f: value,
+            d: slope,
+        }
+    }
+
+    /// Every real root in one period (R2), ascending in [0, 2π).
+    pub(crate) fn roots(&self) -> TrigRoots {
+        let mut out = TrigRoots {
+            len: 0,
+            phi: [0.0; ROOT_CAPACITY],
+        };
+        let mut m2 = 0.0;
+        let mut size = self.a[0].abs();
+        for k in 1..=self.degree {
+            let r = self.a[k].hypot(self.b[k]);
+            m2 += (k * k) as f64 * r;
+            size += r;
+        }
+        // rounding of the evaluation itself, on top of the samples'
+        let noise = self.noise + 16.0 * f64::EPSILON * size;
+        if !(noise.is_finite() && m2.is_finite()) || size <= noise {
+            // identically zero at rounding level, or not finite: no isolated root
+            return out;
+        }
+        let bounds = Bounds { m2, noise };
+        let points = (16 * self.degree).clamp(16, GRID_POINTS);
+        let stride = GRID_POINTS / points;
+        let step = core::f64::consts::TAU / points as f64;
+        // the exclusion test (R2) of a whole grid interval, inline
+        let (h, curvature) = (0.5 * step, 0.125 * step * step * m2);
+        let mut left = self.eval_grid(0, stride);
+        for i in 0..points {
+            let mut right = self.eval_grid(i + 1, stride);
+            if i + 1 == points {
+                right.phi = core::f64::consts::TAU;
+            }
+            let excluded = left.f.abs() - h * left.d.abs() - curvature > noise
+                && right.f.abs() - h * right.d.abs() - curvature > noise;
+            if !excluded {
+                self.isolate(left, right, step, &bounds, &mut out);
+            }
+            left = right;
+        }
+        // intervals are visited left to right, but a refined root may
+        // precede a touching one found in an earlier sub-interval: sort
+        let roots = &mut out.phi[..out.len];
+        roots.sort_unstable_by(f64::total_cmp);
+        out
+    }
+
+    /// The roots in `[u.phi, v.phi)` (width `width`): excluded, monotone,
+    /// touching, or halved (R2).
+    fn isolate(&self, u: End, v: End, width: f64, b: &Bounds, out: &mut TrigRoots) {
+        if u.f == 0.0 {
+            out.push(u.phi, SIMPLE_MERGE);
+        }
+        let h = 0.5 * width;
+        let low_u = u.f.abs() - h * u.d.abs() - 0.5 * h * h * b.m2;
+        let low_v = v.f.abs() - h * v.d.abs() - 0.5 * h * h * b.m2;
+        if low_u > b.noise && low_v > b.noise {
+            return; // excluded
+        }
+        let monotone =
+            u.d.abs() - h * b.m2 > 0.0 && v.d.abs() - h * b.m2 > 0.0 && (u.d > 0.0) == (v.d > 0.0);
+        if monotone {
+            if u.f != 0.0 && v.f != 0.0 && (u.f < 0.0) != (v.f < 0.0) {
+                out.push(self.refine(u, v, b.noise), SIMPLE_MERGE);
+            }
+            return;
+        }
+        if u.f.abs() <= b.noise && v.f.abs() <= b.noise {
+            // P at rounding level across the interval: a touching root
+            // (halving would not tell more)
+            out.push(u.phi + h, TOUCHING_MERGE);
+            return;
+        }
+        if width <= FINEST {
+            let (phi, f) = if u.f.abs() <= v.f.abs() {
+                (u.phi, u.f)
+            } else {
+                (v.phi, v.f)
+            };
+            if f.abs() <= b.noise {
+                out.push(phi, TOUCHING_MERGE);
+            } else if (u.f < 0.0) != (v.f < 0.0) {
+                out.push(u.phi + h, SIMPLE_MERGE);
+            }
+            return;
+        }
+        // the arc's midpoint: the chord's, normalised (no sin_cos)
+        let (cm, sm) = (u.c + v.c, u.s + v.s);
+        let norm = (cm * cm + sm * sm).sqrt();
+        let (c, s) = (cm / norm, sm / norm);
+        let (f, d) = self.eval_cs(c, s);
+        let mid = End {
+            phi: u.phi + h,
+            c,
+            s,
+            f,
+            d,
+        };
+        self.isolate(u, mid, h, b, out);
+        self.isolate(mid, v, h, b, out);
+    }
+
+    /// The root in a monotone bracket with a sign change: Newton's method
+    /// from the secant point, kept inside the bracket (bisection otherwise),
+    /// until `|P|` is at its rounding level `noise`; the cosine and sine of
+    /// each iterate are turned from the last ones.
+    fn refine(&self, lo: End, hi: End, noise: f64) -> f64 {
+        let (mut u, mut v) = (lo.phi, hi.phi);
+        let rising = hi.f > lo.f;
+        let (mut phi, mut c, mut s) = (lo.phi, lo.c, lo.s);
+        let mut next = u - lo.f * (v - u) / (hi.f - lo.f);
+        for _ in 0..60 {
+            if !(next > u && next < v) {
+                next = 0.5 * (u + v);
+            }
+            let (sd, cd) = small_sin_cos(next - phi);
+            (c, s) = (c * cd - s * sd, s * cd + c * sd);
+            phi = next;
+            let (f, d) = self.eval_cs(c, s);
+            if f == 0.0 {
+                return phi;
+            }
+            if f.abs() <= noise {
+                // at rounding level: one more Newton step can only add noise
+                // below the polynomial's resolution, `f/P′`
+                let last = if d != 0.0 { phi - f / d } else { phi };
+                return last.clamp(u, v);
+            }
+            if (f > 0.0) == rising {
+                v = phi;
+            } else {
+                u = phi;
+            }
+            next = if d != 0.0 { phi - f / d } else { 0.5 * (u + v) };
+            if (next - phi).abs() <= 4.0 * f64::EPSILON * (1.0 + phi.abs()) || v - u <= FINEST {
+                return next.clamp(u, v);
+            }
+        }
+        phi
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A polynomial with prescribed real roots: Π (cos(φ − r) − cos ρ)-type
+    /// products are awkward to expand, so build from samples of a product.
+    fn from_fn(degree: usize, f: impl Fn(f64) -> f64) -> TrigPoly {
+        let count = 2 * degree + 1;
+        let mut table = [(0.0, 0.0); 9];
+        let mut samples = [0.0; 9];
+        for j in 0..count {
+            let phi = core::f64::consts::TAU * j as f64 / count as f64;
+            table[j] = (phi.cos(), phi.sin());
+            samples[j] = f(phi);
+        }
+        TrigPoly::from_samples(&samples[..count], &table[..count], 1e-15)
+    }
+
+    #[test]
+    fn small_sin_cos_is_sin_cos() {
+        for d in [-0.25, -0.1, -1e-5, 0.0, 1e-9, 0.03, 0.19, 0.25f64] {
+            let (s, c) = small_sin_cos(d);
+            assert!(
+                (s - d.sin()).abs() < 2e-16 && (c - d.cos()).abs() < 2e-16,
+                "{d}"
+            );
+        }
+    }
+
+    #[test]
+    fn grid_and_ninths_tables_are_the_angles() {
+        for (i, (c, s)) in GRID.iter().enumerate() {
+            let phi = core::f64::consts::TAU * i as f64 / 64.0;
+            assert!((c - phi.cos()).abs() < 1e-15 && (s - phi.sin()).abs() < 1e-15);
+        }
+        for (i, (c, s)) in NINTHS.iter().enumerate() {
+            let phi = core::f64::consts::TAU * i as f64 / 9.0;
+            assert!((c - phi.cos()).abs() < 1e-15 && (s - phi.sin()).abs() < 1e-15);
+        }
+        for (i, (c, s)) in FIFTHS.iter().enumerate() {
+            let phi = core::f64::consts::TAU * i as f64 / 5.0;
+            assert!((c - phi.cos()).abs() < 1e-15 && (s - phi.sin()).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn eight_simple_roots_of_a_degree_four_product() {
+        // Π_k sin((φ − r_k)/2) over 8 roots is a trigonometric polynomial of
+        // degree 4 (an even number of half-angle factors).
+        let r = [0.1, 0.5, 0.52, 1.9, 3.0, 4.4, 5.0, 6.2];
+        let f = |phi: f64| r.iter().map(|rk| ((phi - rk) / 2.0).sin()).product::<f64>();
+        let p = from_fn(4, f);
+        for phi in [0.3, 2.0, 4.0] {
+            assert!((p.eval(phi).0 - f(phi)).abs() < 1e-14);
+        }
+        let roots = p.roots();
+        assert_eq!(roots.len, 8, "{:?}", roots.as_slice());
+        for (found, expected) in roots.as_slice().iter().zip(r) {
+            assert!((found - expected).abs() < 1e-12, "{found} vs {expected}");
+        }
+    }
+
+    #[test]
+    fn a_touching_root_and_none_where_the_minimum_is_positive() {
+        // (cos φ − 1)·(cos φ + 1.5): touches zero at φ = 0 only
+        let p = from_fn(2, |phi: f64| (phi.cos() - 1.0) * (phi.cos() + 1.5));
+        let roots = p.roots();
+        assert_eq!(roots.len, 1, "{:?}", roots.as_slice());
+        assert!(roots.phi[0].abs() < 1e-6 || (roots.phi[0] - core::f64::consts::TAU).abs() < 1e-6);
+        // lifted by 1e-6: no real root at all
+        let p = from_fn(2, |phi: f64| (phi.cos() - 1.0) * (phi.cos() + 1.5) - 1e-6);
+        assert_eq!(p.roots().len, 0);
+    }
+
+    #[test]
+    fn two_roots_closer_than_the_grid() {
+        let f = |phi: f64| ((phi - 2.0) / 2.0).sin() * ((phi - 2.0 - 1e-6) / 2.0).sin();
+        let p = from_fn(1, f);
+        let roots = p.roots();
+        assert_eq!(roots.len, 2, "{:?}", roots.as_slice());
+        assert!((roots.phi[0] - 2.0).abs() < 1e-9 && (roots.phi[1] - 2.0 - 1e-6).abs() < 1e-9);
+    }
+}
