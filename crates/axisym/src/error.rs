@@ -72,6 +72,12 @@ pub enum ModelError {
         /// The field.
         field: LinkField,
     },
+    /// An arm's encoder offset is NaN or infinite.
+    #[error("arm {arm}: `offset` is not a finite number")]
+    NonFiniteOffset {
+        /// The arm (from 1).
+        arm: usize,
+    },
     /// A length that must be positive is not.
     #[error("arm {arm}, link {link}: `{field}` must be positive, it is {value}")]
     NonPositive {

@@ -76,6 +76,12 @@ pub struct Arm {
     /// The links, in any order.
     #[serde(rename = "link")]
     pub links: Vec<Link>,
+    /// Encoder offset (rad): the model's arm angle is the reading plus this,
+    /// `q_model = q + offset`. Every solver speaks in readings `q`; the
+    /// offset is folded into each link's `θ` when the [`Manipulator`] is
+    /// built (see [`Manipulator::arms`]). Default 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub offset: f64,
 }
 
 /// One assembled configuration, in the intended assembly mode.
@@ -164,6 +170,8 @@ pub struct HomeConfiguration {
 #[derive(Debug, Clone)]
 pub struct Manipulator {
     spec: ManipulatorSpec,
+    /// The arms with each encoder offset folded into the links' θ (offsets 0).
+    arms: Vec<Arm>,
     structure: Structure,
     /// Constraints 0 and 1: the coupled arm's two links; 2 and 3: one link of
     /// each other arm.
@@ -206,6 +214,10 @@ impl Manipulator {
     /// A [`ModelError`] naming the arm, link and rule that fails.
     pub fn new(spec: ManipulatorSpec) -> Result<Self, ModelError> {
         check_values(&spec)?;
+        let file = spec;
+        // The geometry the solvers see: each arm's encoder offset folded into
+        // its links' θ, so that every solver speaks in readings.
+        let spec = folded(&file);
         let scale = spec
             .arms
             .iter()
@@ -220,7 +232,8 @@ impl Manipulator {
         let yaw_offset = home.phi - home.tcp[1].atan2(home.tcp[0]);
         let applicability = crate::applicability::Applicability::new(&constraints, &home, scale);
         let mut m = Manipulator {
-            spec,
+            spec: file,
+            arms: spec.arms,
             structure,
             constraints,
             scale,
@@ -256,9 +269,21 @@ impl Manipulator {
         &self.spec.name
     }
 
-    /// The arms.
+    /// The arms as the kinematics sees them: each arm's encoder
+    /// [`Arm::offset`] is folded into its links' `θ` (and the offsets are
+    /// 0), so that a link's upper-arm joint is at angle `q + θ` for the
+    /// reading `q`. [`Manipulator::spec`] keeps the file's values.
+    ///
+    /// ```
+    /// let mut spec = axisym::presets::spec("tau-triangular").unwrap();
+    /// spec.arms[1].offset = 0.01;
+    /// let m = axisym::Manipulator::new(spec.clone()).unwrap();
+    /// assert_eq!(m.spec().arms[1].offset, 0.01);
+    /// assert_eq!(m.arms()[1].offset, 0.0);
+    /// assert_eq!(m.arms()[1].links[0].theta, spec.arms[1].links[0].theta + 0.01);
+    /// ```
     pub fn arms(&self) -> &[Arm] {
-        &self.spec.arms
+        &self.arms
     }
 
     /// Parallelograms, clustering and the coupled arm.
@@ -313,14 +338,14 @@ impl Manipulator {
     /// }
     /// ```
     pub fn closure(&self, q: [f64; 3], tcp: [f64; 3], phi: f64) -> Vec<Vec<f64>> {
-        closure(&self.spec.arms, q, tcp, phi)
+        closure(&self.arms, q, tcp, phi)
     }
 
     /// The largest |length error| (m) over all links, see [`Manipulator::closure`].
     pub fn max_closure_error(&self, q: [f64; 3], tcp: [f64; 3], phi: f64) -> f64 {
         let (s, c) = phi.sin_cos();
         let mut worst = 0.0_f64;
-        for (i, arm) in self.spec.arms.iter().enumerate() {
+        for (i, arm) in self.arms.iter().enumerate() {
             for link in &arm.links {
                 worst = worst.max(link_error(link, q[i], tcp, c, s).abs());
             }
@@ -355,6 +380,21 @@ pub(crate) fn closure(arms: &[Arm], q: [f64; 3], tcp: [f64; 3], phi: f64) -> Vec
         .collect()
 }
 
+/// The description with each arm's encoder offset folded into its links' θ
+/// (bit-identical when every offset is 0).
+fn folded(spec: &ManipulatorSpec) -> ManipulatorSpec {
+    let mut out = spec.clone();
+    for arm in &mut out.arms {
+        if arm.offset != 0.0 {
+            for link in &mut arm.links {
+                link.theta += arm.offset;
+            }
+            arm.offset = 0.0;
+        }
+    }
+    out
+}
+
 fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
     if spec.arms.len() != 3 {
         return Err(ModelError::ArmCount {
@@ -364,6 +404,9 @@ fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
     for (i, arm) in spec.arms.iter().enumerate() {
         if arm.links.is_empty() {
             return Err(ModelError::EmptyArm { arm: i + 1 });
+        }
+        if !arm.offset.is_finite() {
+            return Err(ModelError::NonFiniteOffset { arm: i + 1 });
         }
         for (j, link) in arm.links.iter().enumerate() {
             let fields = [

@@ -234,6 +234,7 @@ fn build(
         .enumerate()
         .map(|(i, (mode, joints))| Arm {
             mode: *mode,
+            offset: 0.0,
             links: joints
                 .iter()
                 .map(|jt| {

@@ -69,6 +69,8 @@ struct HomeDoc {
 struct ArmDoc {
     mode: Spanned<WorkingMode>,
     #[serde(default)]
+    offset: Option<Spanned<f64>>,
+    #[serde(default)]
     link: Vec<Spanned<LinkDoc>>,
 }
 
@@ -149,6 +151,7 @@ fn to_spec(doc: &FileDoc) -> ManipulatorSpec {
                         }
                     })
                     .collect(),
+                offset: arm.get_ref().offset.as_ref().map_or(0.0, |o| *o.get_ref()),
             })
             .collect(),
         limits: doc.limits.as_ref().map_or(Limits::default(), |l| {
@@ -224,6 +227,13 @@ fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String) {
         ModelError::HomeDoesNotClose { arm, link, .. }
         | ModelError::HomeModeMismatch { arm, link, .. } => link_span(*arm, *link, None),
         ModelError::EmptyArm { arm } => arm_span(*arm),
+        ModelError::NonFiniteOffset { arm } => match doc.arm.get(arm.wrapping_sub(1)) {
+            Some(a) => (
+                a.get_ref().offset.as_ref().map_or(a.span(), |o| o.span()),
+                format!("arm[{arm}].offset"),
+            ),
+            None => (0..0, String::new()),
+        },
         ModelError::ParallelParallelograms { second_arm, .. } => arm_span(*second_arm),
         ModelError::NonFiniteHome { field } if *field == "yaw" => {
             (home.yaw.span(), "home.yaw".into())
@@ -290,6 +300,9 @@ pub fn to_toml(spec: &ManipulatorSpec) -> String {
     }
     for arm in &spec.arms {
         let _ = writeln!(out, "\n[[arm]]\nmode = \"{}\"", arm.mode);
+        if arm.offset != 0.0 {
+            let _ = writeln!(out, "offset = {}", f(arm.offset));
+        }
         for link in &arm.links {
             let _ = writeln!(
                 out,
@@ -437,6 +450,56 @@ mod tests {
         let unknown = text.replace("joint_cone = 1.5", "cone = 1.5");
         let err = parse(&unknown).unwrap_err();
         assert!(err.message.contains("unknown field `cone`"), "{err}");
+    }
+
+    #[test]
+    fn offsets_round_trip_and_a_bad_offset_points_at_the_field() {
+        let mut spec = crate::presets::spec("tau-triangular").unwrap();
+        spec.arms[1].offset = 0.0125;
+        let text = to_toml(&spec);
+        assert!(text.contains("offset = 0.0125\n"));
+        assert_eq!(parse_spec(&text).unwrap(), spec);
+        assert_eq!(parse(&text).unwrap().spec().arms[1].offset, 0.0125);
+        // zero offsets are not written
+        assert!(!preset_text().contains("offset"));
+
+        let bad = text.replace("offset = 0.0125", "offset = nan");
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "arm[2].offset");
+        let line = bad.lines().position(|l| l.starts_with("offset")).unwrap() + 1;
+        assert_eq!(err.line, line);
+        assert!(matches!(
+            err.model,
+            Some(ModelError::NonFiniteOffset { arm: 2 })
+        ));
+    }
+
+    #[test]
+    fn an_offset_shifts_the_readings_and_nothing_else() {
+        // model angle = reading + offset: the same TCP is reached with
+        // readings smaller by the offset, at the same yaw.
+        let spec = crate::presets::spec("tau-triangular").unwrap();
+        let nominal = Manipulator::new(spec.clone()).unwrap();
+        let mut shifted = spec;
+        let offsets = [0.01, -0.02, 0.003];
+        for (arm, o) in shifted.arms.iter_mut().zip(offsets) {
+            arm.offset = o;
+        }
+        let m = Manipulator::new(shifted).unwrap();
+        let tcp = [1.2, 0.3, 0.1];
+        let a = crate::ik::solve(&nominal, tcp).unwrap();
+        let b = crate::ik::solve(&m, tcp).unwrap();
+        for i in 0..3 {
+            assert!((b.q[i] - (a.q[i] - offsets[i])).abs() < 1e-12);
+        }
+        assert!((a.phi - b.phi).abs() < 1e-12);
+        let back = crate::fk::solve(&m, b.q, crate::fk::FkSeed::Home).unwrap();
+        for k in 0..3 {
+            assert!((back.tcp[k] - tcp[k]).abs() < 1e-9);
+        }
+        for i in 0..3 {
+            assert!((m.home().q[i] - (nominal.home().q[i] - offsets[i])).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -611,6 +611,7 @@ fn degenerate_robot_files_give_the_specific_error() {
     let arms = vec![
         Arm {
             mode: mode_of(tcp, q1, p1),
+            offset: 0.0,
             links: vec![
                 closing(tcp, q1, 1.0, 0.0, p1),
                 closing(tcp, q1, 1.0, 0.3, p1b),
@@ -619,6 +620,7 @@ fn degenerate_robot_files_give_the_specific_error() {
         },
         Arm {
             mode: mode_of(tcp, q2, p2),
+            offset: 0.0,
             links: vec![
                 closing(tcp, q2, 0.9, 0.1, p2),
                 closing(tcp, q2, 0.9, 0.4, p2b),
@@ -626,6 +628,7 @@ fn degenerate_robot_files_give_the_specific_error() {
         },
         Arm {
             mode: mode_of(tcp, q3, p3),
+            offset: 0.0,
             links: vec![closing(tcp, q3, 1.0, 0.0, p3)],
         },
     ];
@@ -651,6 +654,7 @@ fn degenerate_robot_files_give_the_specific_error() {
     let p2b = [p2[0], p2[1], p2[2] + 0.3];
     spec.arms[1] = Arm {
         mode: mode_of(tcp, q2, p2),
+        offset: 0.0,
         links: vec![
             closing(tcp, q2, 0.9, 0.1, p2),
             closing(tcp, q2, 0.9, 0.4, p2b),

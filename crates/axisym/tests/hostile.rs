@@ -63,7 +63,11 @@ fn spec() -> impl Strategy<Value = ManipulatorSpec> {
             home: Home { tcp, yaw },
             arms: arms
                 .into_iter()
-                .map(|(mode, links)| Arm { mode, links })
+                .map(|(mode, links)| Arm {
+                    mode,
+                    links,
+                    offset: 0.0,
+                })
                 .collect(),
             limits: Default::default(),
         })

@@ -188,6 +188,7 @@ pub fn random_manipulator(seed: u64, clustering: Clustering, scale: f64) -> Opti
         arms.push(Arm {
             mode: role.mode,
             links,
+            offset: 0.0,
         });
     }
     let spec = ManipulatorSpec {
