@@ -1,0 +1,189 @@
+//! The closure equations of the distinct links as functions of the pose and
+//! of the parameters: what the identification differentiates.
+//!
+//! For a distinct link with parameters `(a, θ, h, l, p)` on arm `i` with
+//! encoder offset `o_i`, at reading `q_i` and pose `X = (x, y, z, φ)`:
+//!
+//! ```text
+//! r = |P − U| − l,   P = (x, y, z) + R_z(φ)·p,   U = (a cos ψ, a sin ψ, h),   ψ = q_i + o_i + θ
+//! ```
+//!
+//! (eq. 1–6 of the paper with the offset). The four distinct links give four
+//! independent equations in the four unknowns `X`.
+
+use super::parameters::ErrorModel;
+use nalgebra::{Matrix4, Vector4};
+
+/// One distinct link's values.
+#[derive(Debug, Clone, Copy)]
+struct Row {
+    arm: usize,
+    a: f64,
+    /// θ + the arm's offset.
+    psi0: f64,
+    h: f64,
+    l: f64,
+    p: [f64; 3],
+}
+
+/// The four distinct links of a parameter vector.
+#[derive(Debug, Clone)]
+pub(crate) struct Geometry {
+    rows: [Row; 4],
+    /// Index of the offset parameter of arm 0.
+    offset0: usize,
+    n: usize,
+}
+
+/// The derivatives of the four residuals at a pose.
+pub(crate) struct Partials {
+    /// `∂r/∂X`.
+    pub pose: Matrix4<f64>,
+    /// `∂r/∂p`, 4 × (number of parameters), row-major by residual: only the
+    /// eight entries of each row that depend on the parameter vector are
+    /// non-zero.
+    pub params: Vec<[f64; 8]>,
+}
+
+/// Newton steps of [`Geometry::pose`].
+const NEWTON: usize = 40;
+
+impl Geometry {
+    pub(crate) fn new(model: &ErrorModel, values: &[f64]) -> Self {
+        let offset0 = 7 * model.classes.len();
+        let mut rows = [Row {
+            arm: 0,
+            a: 0.0,
+            psi0: 0.0,
+            h: 0.0,
+            l: 0.0,
+            p: [0.0; 3],
+        }; 4];
+        for (c, class) in model.classes.iter().enumerate().take(4) {
+            let v = &values[7 * c..7 * c + 7];
+            rows[c] = Row {
+                arm: class.arm,
+                a: v[0],
+                psi0: v[1] + values[offset0 + class.arm],
+                h: v[2],
+                l: v[3],
+                p: [v[4], v[5], v[6]],
+            };
+        }
+        Geometry {
+            rows,
+            offset0,
+            n: model.len(),
+        }
+    }
+
+    /// The parameter indices of residual `c`'s eight non-zero partials:
+    /// its seven link parameters, then its arm's offset.
+    pub(crate) fn columns(&self, c: usize) -> [usize; 8] {
+        let b = 7 * c;
+        [
+            b,
+            b + 1,
+            b + 2,
+            b + 3,
+            b + 4,
+            b + 5,
+            b + 6,
+            self.offset0 + self.rows[c].arm,
+        ]
+    }
+
+    /// The number of parameters.
+    pub(crate) fn len(&self) -> usize {
+        self.n
+    }
+
+    /// The four residuals (m) at reading `q` and pose `x`.
+    pub(crate) fn residuals(&self, q: [f64; 3], x: [f64; 4]) -> Vector4<f64> {
+        let (s, c) = x[3].sin_cos();
+        Vector4::from_fn(|k, _| {
+            let row = &self.rows[k];
+            let d = difference(row, q[row.arm], x, c, s);
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - row.l
+        })
+    }
+
+    /// The residuals and their derivatives with respect to the pose and the
+    /// parameters.
+    pub(crate) fn partials(&self, q: [f64; 3], x: [f64; 4]) -> (Vector4<f64>, Partials) {
+        let (s, c) = x[3].sin_cos();
+        let mut r = Vector4::zeros();
+        let mut pose = Matrix4::zeros();
+        let mut params = vec![[0.0; 8]; 4];
+        for (k, row) in self.rows.iter().enumerate() {
+            let d = difference(row, q[row.arm], x, c, s);
+            let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            r[k] = n - row.l;
+            let e = if n > 0.0 {
+                [d[0] / n, d[1] / n, d[2] / n]
+            } else {
+                [0.0; 3]
+            };
+            let [px, py, _] = row.p;
+            // ∂P/∂φ = (−s px − c py, c px − s py, 0)
+            let dp_dphi = [-s * px - c * py, c * px - s * py];
+            pose[(k, 0)] = e[0];
+            pose[(k, 1)] = e[1];
+            pose[(k, 2)] = e[2];
+            pose[(k, 3)] = e[0] * dp_dphi[0] + e[1] * dp_dphi[1];
+            let (sp, cp) = (q[row.arm] + row.psi0).sin_cos();
+            let d_angle = -(e[0] * (-row.a * sp) + e[1] * (row.a * cp));
+            params[k] = [
+                -(e[0] * cp + e[1] * sp), // a
+                d_angle,                  // θ
+                -e[2],                    // h
+                -1.0,                     // l
+                e[0] * c + e[1] * s,      // p_x
+                -e[0] * s + e[1] * c,     // p_y
+                e[2],                     // p_z
+                d_angle,                  // offset
+            ];
+        }
+        (r, Partials { pose, params })
+    }
+
+    /// Newton on the four equations from `start`: the pose of reading `q`,
+    /// or `None` when it does not converge (to 1e-12 of `scale`).
+    pub(crate) fn pose(&self, q: [f64; 3], start: [f64; 4], scale: f64) -> Option<[f64; 4]> {
+        let mut x = start;
+        let tol = 1e-12 * scale;
+        let step_limit = 0.2 * scale;
+        for _ in 0..NEWTON {
+            let (r, p) = self.partials(q, x);
+            if !r.iter().all(|v| v.is_finite()) {
+                return None;
+            }
+            let dx = p.pose.lu().solve(&(-r))?;
+            // keep a step within reach of the linearisation
+            let len = dx.fixed_rows::<3>(0).norm() + scale * dx[3].abs();
+            let t = if len > step_limit {
+                step_limit / len
+            } else {
+                1.0
+            };
+            for i in 0..4 {
+                x[i] += t * dx[i];
+            }
+            if r.amax() <= tol && len <= 1e-9 * scale {
+                return Some(x);
+            }
+        }
+        let r = self.residuals(q, x);
+        (r.amax() <= 1e3 * tol).then_some(x)
+    }
+}
+
+fn difference(row: &Row, q: f64, x: [f64; 4], c: f64, s: f64) -> [f64; 3] {
+    let [px, py, pz] = row.p;
+    let (sp, cp) = (q + row.psi0).sin_cos();
+    [
+        x[0] + c * px - s * py - row.a * cp,
+        x[1] + s * px + c * py - row.a * sp,
+        x[2] + pz - row.h,
+    ]
+}

@@ -1,0 +1,317 @@
+//! Planning the measurements: N joint configurations that maximise an
+//! observability index.
+//!
+//! Candidates are TCP positions spread over a region of the workspace (a
+//! Halton sequence in radius², azimuth and height, so their density is
+//! uniform in volume), solved by the inverse kinematics on home's assembly
+//! and kept when they are within the robot's `[limits]` and away from
+//! singularities. The chosen set maximises the product of the singular
+//! values of the scaled identification Jacobian restricted to the
+//! identifiable directions (Borm & Menq's O1; D-optimality) by a DETMAX
+//! exchange (Mitchell 1974): start from a greedy design, then repeatedly
+//! add the candidate that raises the determinant most and remove the point
+//! whose removal lowers it least, until the pair coincides.
+
+use super::closure::Geometry;
+use super::error::CalibrationError;
+use super::identifiability::{self, Observability};
+use super::identify::Setup;
+use super::jacobian::tcp_jacobian;
+use super::parameters::ErrorModel;
+use crate::analysis::{singularities, workspace, Configuration};
+use crate::Manipulator;
+use nalgebra::{DMatrix, Matrix3};
+
+/// The part of the workspace to measure in: TCP radius from the axis, height
+/// and azimuth `atan2(y, x)`.
+///
+/// ```
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let r = axisym::calibration::Region::of(&m);
+/// assert!(r.r[0] < m.home().tcp[0] && m.home().tcp[0] < r.r[1]);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Region {
+    /// `[r_min, r_max]` (m).
+    pub r: [f64; 2],
+    /// `[z_min, z_max]` (m).
+    pub z: [f64; 2],
+    /// `[min, max]` azimuth (rad).
+    pub azimuth: [f64; 2],
+}
+
+impl Region {
+    /// The default: the box of [`workspace::Bounds::of`] the manipulator
+    /// over ±90° of azimuth about home's.
+    pub fn of(m: &Manipulator) -> Self {
+        let b = workspace::Bounds::of(m);
+        let h = m.home().tcp;
+        let az = h[1].atan2(h[0]);
+        let half = std::f64::consts::FRAC_PI_2;
+        Region {
+            r: b.r,
+            z: b.z,
+            azimuth: [az - half, az + half],
+        }
+    }
+
+    fn check(&self) -> Result<(), CalibrationError> {
+        let ok = |v: [f64; 2]| v[0].is_finite() && v[1].is_finite() && v[0] <= v[1];
+        if !(ok(self.r) && ok(self.z) && ok(self.azimuth) && self.r[0] >= 0.0) {
+            return Err(CalibrationError::InvalidOption {
+                option: "region",
+                rule: "finite ranges [min, max] with min ≤ max and r ≥ 0",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// How to plan.
+///
+/// ```
+/// let o = axisym::calibration::PlanOptions::default();
+/// assert_eq!(o.candidates, 10_000);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanOptions {
+    /// The region; `None`: [`Region::of`] the manipulator.
+    pub region: Option<Region>,
+    /// Candidate configurations to choose from.
+    pub candidates: usize,
+    /// Smallest scaled distance to a singularity
+    /// ([`singularities::SingularityReport::nearest`]) of a candidate.
+    pub min_singular_distance: f64,
+    /// Parameters the calibration will keep fixed (see
+    /// [`super::Options::fix`]).
+    pub fix: Vec<String>,
+    /// Largest number of DETMAX exchanges.
+    pub max_exchanges: usize,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        PlanOptions {
+            region: None,
+            candidates: 10_000,
+            min_singular_distance: 0.02,
+            fix: Vec::new(),
+            max_exchanges: 500,
+        }
+    }
+}
+
+/// The outcome of [`plan`].
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The configurations to measure (readings `q`, and the TCP and yaw the
+    /// nominal model predicts there).
+    pub configurations: Vec<Configuration>,
+    /// Figures of the chosen set.
+    pub observability: Observability,
+    /// Usable candidates the set was chosen from.
+    pub candidates: usize,
+    /// Exchanges made after the greedy start.
+    pub exchanges: usize,
+}
+
+/// Chooses `n` configurations to measure.
+///
+/// ```
+/// use axisym::calibration::{plan, PlanOptions};
+/// let m = axisym::presets::get("symmetric-parallel").unwrap();
+/// let p = plan(&m, 12, &PlanOptions { candidates: 400, ..Default::default() }).unwrap();
+/// assert_eq!(p.configurations.len(), 12);
+/// assert!(p.observability.smallest > 0.0);
+/// ```
+///
+/// # Errors
+///
+/// [`CalibrationError::TooFewMeasurements`] when `n` cannot identify the
+/// model, [`CalibrationError::TooFewCandidates`] when the region holds
+/// fewer usable candidates than `n`, [`CalibrationError::InvalidOption`],
+/// [`CalibrationError::UnknownParameter`].
+pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, CalibrationError> {
+    let region = options.region.unwrap_or_else(|| Region::of(m));
+    region.check()?;
+    if !(options.min_singular_distance >= 0.0 && options.min_singular_distance < 1.0) {
+        return Err(CalibrationError::InvalidOption {
+            option: "min_singular_distance",
+            rule: "a scaled distance in [0, 1)",
+        });
+    }
+    let model = ErrorModel::new(m);
+    let fixed = model.select(&options.fix)?;
+    let values = model.values(m.spec());
+    let identifiable = super::identify::structural_rank(&model, &fixed, &values);
+    if 3 * n < identifiable || n == 0 {
+        return Err(CalibrationError::TooFewMeasurements {
+            measurements: n,
+            identifiable,
+            needed: identifiable.div_ceil(3).max(1),
+        });
+    }
+    let g = Geometry::new(&model, &values);
+    let limits = m.spec().limits;
+    let mut configs = Vec::new();
+    let mut blocks = Vec::new();
+    let attempts = options.candidates.saturating_mul(20).max(100);
+    for k in 1..=attempts {
+        if configs.len() >= options.candidates {
+            break;
+        }
+        let (u, v, w) = (halton(k, 2), halton(k, 3), halton(k, 5));
+        let r2 =
+            region.r[0] * region.r[0] + u * (region.r[1] * region.r[1] - region.r[0] * region.r[0]);
+        let r = r2.max(0.0).sqrt();
+        let az = region.azimuth[0] + v * (region.azimuth[1] - region.azimuth[0]);
+        let z = region.z[0] + w * (region.z[1] - region.z[0]);
+        let tcp = [r * az.cos(), r * az.sin(), z];
+        let Ok(sol) = crate::ik::solve(m, tcp) else {
+            continue;
+        };
+        let c = Configuration::new(tcp, sol);
+        if workspace::check_limits(m, &c, &limits).violated().is_some() {
+            continue;
+        }
+        match singularities::report(m, &c) {
+            Ok(rep) if rep.kind().is_none() && rep.nearest() >= options.min_singular_distance => {}
+            _ => continue,
+        }
+        let Some(j) = tcp_jacobian(&g, c.q, [tcp[0], tcp[1], tcp[2], c.phi]) else {
+            continue;
+        };
+        configs.push(c);
+        blocks.push(j);
+    }
+    if configs.len() < n {
+        return Err(CalibrationError::TooFewCandidates {
+            found: configs.len(),
+            needed: n,
+        });
+    }
+    // scale and project with the whole candidate set, then express every
+    // candidate's block in an orthonormal basis of the identifiable
+    // directions
+    let mut all = DMatrix::zeros(3 * blocks.len(), model.len());
+    for (k, b) in blocks.iter().enumerate() {
+        all.view_mut((3 * k, 0), (3, model.len())).copy_from(b);
+    }
+    let setup = Setup::from_jacobian(&model, &all, &fixed, &values, configs.len());
+    let jp = setup.reduce(&all, &setup.null);
+    let spectrum =
+        identifiability::spectrum(&jp, &setup.null).ok_or(CalibrationError::TooFewCandidates {
+            found: 0,
+            needed: n,
+        })?;
+    let r = spectrum.directions.len();
+    let basis = DMatrix::from_fn(setup.free.len(), r, |i, k| spectrum.directions[k].2[i]);
+    let reduced: Vec<DMatrix<f64>> = (0..configs.len())
+        .map(|k| jp.rows(3 * k, 3) * &basis)
+        .collect();
+
+    let (chosen, exchanges) = detmax(&reduced, n, r, options.max_exchanges);
+    let mut stacked = DMatrix::zeros(3 * n, r);
+    for (k, &c) in chosen.iter().enumerate() {
+        stacked.rows_mut(3 * k, 3).copy_from(&reduced[c]);
+    }
+    let sv = stacked.singular_values();
+    Ok(Plan {
+        configurations: chosen.iter().map(|&c| configs[c]).collect(),
+        observability: Observability::from_singular_values(sv.as_slice(), 3 * n),
+        candidates: configs.len(),
+        exchanges,
+    })
+}
+
+/// The radical inverse of `k` in base `b`: the Halton sequence.
+fn halton(mut k: usize, b: usize) -> f64 {
+    let mut f = 1.0;
+    let mut out = 0.0;
+    while k > 0 {
+        f /= b as f64;
+        out += f * (k % b) as f64;
+        k /= b;
+    }
+    out
+}
+
+/// `det(I₃ + s·G M⁻¹ Gᵀ)`: the factor by which adding (`s = 1`) or removing
+/// (`s = −1`) a block multiplies `det M`.
+fn factor(g: &DMatrix<f64>, inv: &DMatrix<f64>, s: f64) -> f64 {
+    let h = g * inv * g.transpose();
+    let m = Matrix3::from_fn(|i, j| if i == j { 1.0 } else { 0.0 } + s * h[(i, j)]);
+    m.determinant()
+}
+
+fn information(blocks: &[DMatrix<f64>], set: &[usize], r: usize, ridge: f64) -> DMatrix<f64> {
+    let mut m = DMatrix::identity(r, r) * ridge;
+    for &k in set {
+        m += blocks[k].transpose() * &blocks[k];
+    }
+    m
+}
+
+fn inverse(m: &DMatrix<f64>) -> DMatrix<f64> {
+    m.clone()
+        .cholesky()
+        .map(|c| c.inverse())
+        .unwrap_or_else(|| DMatrix::identity(m.nrows(), m.ncols()))
+}
+
+/// A greedy start, then DETMAX excursions of one point.
+fn detmax(
+    blocks: &[DMatrix<f64>],
+    n: usize,
+    r: usize,
+    max_exchanges: usize,
+) -> (Vec<usize>, usize) {
+    let trace: f64 = blocks.iter().map(|b| b.norm_squared()).sum::<f64>() / blocks.len() as f64;
+    let ridge = 1e-6 * trace / r.max(1) as f64;
+    let mut set: Vec<usize> = Vec::with_capacity(n + 1);
+    let mut inv = inverse(&information(blocks, &set, r, ridge));
+    let best_addition = |set: &[usize], inv: &DMatrix<f64>| {
+        let mut best = (f64::NEG_INFINITY, usize::MAX);
+        for (k, b) in blocks.iter().enumerate() {
+            if set.contains(&k) {
+                continue;
+            }
+            let f = factor(b, inv, 1.0);
+            if f > best.0 {
+                best = (f, k);
+            }
+        }
+        best.1
+    };
+    while set.len() < n {
+        let k = best_addition(&set, &inv);
+        if k == usize::MAX {
+            break;
+        }
+        set.push(k);
+        inv = inverse(&information(blocks, &set, r, ridge));
+    }
+    let mut exchanges = 0;
+    while exchanges < max_exchanges {
+        let add = best_addition(&set, &inv);
+        if add == usize::MAX {
+            break;
+        }
+        set.push(add);
+        let inv_plus = inverse(&information(blocks, &set, r, ridge));
+        let mut worst = (f64::NEG_INFINITY, 0);
+        for (i, &k) in set.iter().enumerate() {
+            let f = factor(&blocks[k], &inv_plus, -1.0);
+            if f > worst.0 {
+                worst = (f, i);
+            }
+        }
+        let removed = set.swap_remove(worst.1);
+        if removed == add {
+            break;
+        }
+        exchanges += 1;
+        inv = inverse(&information(blocks, &set, r, ridge));
+    }
+    (set, exchanges)
+}
