@@ -129,6 +129,12 @@ pub struct Estimate {
     /// Whether the fit could move it (not fixed by the user, seen by the
     /// data).
     pub free: bool,
+    /// The norm of its column of the identification Jacobian at the nominal
+    /// parameters (m/m or m/rad), by which the fit scales it; 0 when not
+    /// free. A gauge direction `t` (in parameter units) is kept at its
+    /// nominal value in this metric: `Σ t_i · norm_i² · (value_i −
+    /// nominal_i) = 0`.
+    pub column_norm: f64,
 }
 
 /// The outcome of [`identify`].
@@ -281,10 +287,12 @@ pub fn identify(
             value: values[i],
             std_dev: None,
             free: false,
+            column_norm: 0.0,
         })
         .collect();
     for (k, &i) in setup.free.iter().enumerate() {
         estimates[i].free = true;
+        estimates[i].column_norm = setup.scales[k];
         estimates[i].std_dev = sigma.map(|s| s * var[k].sqrt() / setup.scales[k]);
     }
 

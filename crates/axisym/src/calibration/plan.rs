@@ -94,7 +94,7 @@ impl Default for PlanOptions {
         PlanOptions {
             region: None,
             candidates: 10_000,
-            min_singular_distance: 0.02,
+            min_singular_distance: 0.005,
             fix: Vec::new(),
             max_exchanges: 500,
         }

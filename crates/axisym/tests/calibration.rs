@@ -1,0 +1,413 @@
+//! Calibration from synthetic measurements: a preset or a random
+//! manipulator is perturbed within the model class (every distinct link's
+//! parameters, σ 0.5 mm and 0.05°; every encoder offset, σ 0.1°); its
+//! readings at 60 configurations reached continuously from home, with the
+//! TCP measured to 10 µm per axis, must calibrate the unperturbed model so
+//! that the TCP error at 40 *other* configurations falls to the noise level.
+
+mod common;
+
+use axisym::analysis::singularities;
+use axisym::analysis::Configuration;
+use axisym::calibration::{self, CalibrationError, ErrorModel, Kind, Measurement, Options};
+use axisym::fk::{self, FkSeed};
+use axisym::{FkError, Manipulator};
+use common::{random_manipulator, Rng, CLUSTERINGS};
+
+/// A normal deviate (Box–Muller).
+fn normal(rng: &mut Rng) -> f64 {
+    let u = rng.unit().max(1e-300);
+    let v = rng.unit();
+    (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+}
+
+/// The nominal parameters perturbed: lengths by σ = 0.5 mm, link angles by
+/// 0.05°, offsets by 0.1°.
+fn perturbed(m: &Manipulator, rng: &mut Rng) -> (Vec<f64>, Manipulator) {
+    try_perturbed(m, rng).unwrap()
+}
+
+fn try_perturbed(m: &Manipulator, rng: &mut Rng) -> Option<(Vec<f64>, Manipulator)> {
+    let model = ErrorModel::new(m);
+    let mut v = model.values(m.spec());
+    for (i, p) in model.parameters().iter().enumerate() {
+        let sigma = match p.kind {
+            Kind::Offset => 0.1_f64.to_radians(),
+            Kind::Theta => 0.05_f64.to_radians(),
+            _ => 0.5e-3,
+        };
+        v[i] += sigma * normal(rng);
+    }
+    let spec = model.apply(m, &v).ok()?;
+    Some((v, Manipulator::new(spec).ok()?))
+}
+
+/// `n` configurations of `real` reached from home along straight TCP paths
+/// (path continuation), away from singularities: readings and true TCP.
+fn configurations(real: &Manipulator, n: usize, rng: &mut Rng) -> Vec<([f64; 3], [f64; 3])> {
+    let home = real.home().tcp;
+    let s = real.scale();
+    let mut out = Vec::new();
+    let mut tries = 0;
+    while out.len() < n && tries < 200 * n {
+        tries += 1;
+        let target = [
+            home[0] + s * rng.range(-0.15, 0.15),
+            home[1] + s * rng.range(-0.25, 0.25),
+            home[2] + s * rng.range(-0.1, 0.1),
+        ];
+        let mut path = axisym::ik::PathIk::new(real);
+        let mut last = None;
+        for k in 0..=16 {
+            let t = k as f64 / 16.0;
+            let p = [
+                home[0] + t * (target[0] - home[0]),
+                home[1] + t * (target[1] - home[1]),
+                home[2] + t * (target[2] - home[2]),
+            ];
+            last = path.solve(p).ok();
+            if last.is_none() {
+                break;
+            }
+        }
+        let Some(sol) = last else { continue };
+        let c = Configuration::new(target, sol);
+        match singularities::report(real, &c) {
+            Ok(r) if r.nearest() > 0.005 && r.kind().is_none() => {}
+            _ => continue,
+        }
+        out.push((sol.q, target));
+    }
+    assert_eq!(out.len(), n, "too few configurations of {}", real.name());
+    out
+}
+
+fn measure(configs: &[([f64; 3], [f64; 3])], noise: f64, rng: &mut Rng) -> Vec<Measurement> {
+    configs
+        .iter()
+        .map(|(q, x)| Measurement {
+            q: *q,
+            tcp: [
+                x[0] + noise * normal(rng),
+                x[1] + noise * normal(rng),
+                x[2] + noise * normal(rng),
+            ],
+        })
+        .collect()
+}
+
+/// RMS of the forward-kinematics TCP error of `model` at the true
+/// configurations.
+fn fk_at(model: &Manipulator, q: [f64; 3], x: [f64; 3]) -> Option<[f64; 3]> {
+    let near = FkSeed::Near {
+        q,
+        pose: fk::FkSolution {
+            tcp: x,
+            phi: model.reference_yaw(x),
+        },
+    };
+    fk::solve(model, q, near).ok().map(|s| s.tcp)
+}
+
+fn fk_rms(model: &Manipulator, configs: &[([f64; 3], [f64; 3])]) -> f64 {
+    let sum: f64 = configs
+        .iter()
+        .map(|(q, x)| {
+            // seeded from the true pose: the readings of the real robot
+            // need not assemble from the nominal model's home
+            let near = FkSeed::Near {
+                q: *q,
+                pose: fk::FkSolution {
+                    tcp: *x,
+                    phi: model.reference_yaw(*x),
+                },
+            };
+            let p = fk::solve(model, *q, near).unwrap().tcp;
+            (0..3).map(|k| (p[k] - x[k]).powi(2)).sum::<f64>()
+        })
+        .sum();
+    (sum / configs.len() as f64).sqrt()
+}
+
+/// The calibrated model's figures on unseen configurations.
+fn check_calibration(nominal: &Manipulator, seed: u64, options: &Options) {
+    let mut rng = Rng(seed);
+    let (_, real) = perturbed(nominal, &mut rng);
+    let fit = configurations(&real, 60, &mut rng);
+    let mut check = configurations(&real, 40, &mut rng);
+    // the "before" figure needs readings the nominal model assembles
+    check.retain(|(q, x)| fk_at(nominal, *q, *x).is_some());
+    assert!(check.len() >= 35, "{}", check.len());
+    let noise = 10e-6;
+    let measurements = measure(&fit, noise, &mut rng);
+    let cal = calibration::identify(nominal, &measurements, options).unwrap();
+    // a reading of the real robot near the edge of its workspace may not
+    // assemble with the nominal model: skipped when asked, and reported
+    assert!(cal.skipped.len() <= 3, "{:?}", cal.skipped);
+    let before = fk_rms(nominal, &check);
+    let after = fk_rms(&cal.manipulator, &check);
+    let name = nominal.name();
+    assert!(
+        before > 3e-4,
+        "{name}: the perturbation is too small to test ({before:e})"
+    );
+    assert!(
+        after < 4e-5,
+        "{name}: {before:e} m before, {after:e} m after"
+    );
+    // the fit's own residual is the noise: 3 axes of 10 µm
+    assert!(
+        cal.after.rms < 3.0 * noise && cal.after.rms > 0.5 * noise,
+        "{name}: {}",
+        cal.after.rms
+    );
+    let sigma = cal.sigma.unwrap();
+    assert!(
+        sigma > 0.5 * noise && sigma < 1.5 * noise,
+        "{name}: σ = {sigma:e}"
+    );
+    // the gauge directions: named, and the calibrated values did not move
+    // along them
+    let named: Vec<&str> = cal.gauges.iter().map(|g| g.name.as_str()).collect();
+    assert!(named.contains(&"platform rotation"), "{name}: {named:?}");
+    assert_eq!(
+        named.iter().filter(|n| n.contains(".p_z")).count(),
+        4,
+        "{name}: {named:?}"
+    );
+    assert_eq!(
+        named.iter().filter(|n| n.contains(".offset")).count(),
+        3,
+        "{name}: {named:?}"
+    );
+    // four h/p_z pairs, three offset/θ, the platform rotation; the data may
+    // leave a few more directions unexcited, reported unnamed
+    assert_eq!(
+        named.iter().filter(|n| !n.starts_with("unnamed")).count(),
+        8,
+        "{name}: {named:?}"
+    );
+    let model = ErrorModel::new(nominal);
+    let index = |n: &str| model.index(n).unwrap();
+    for g in &cal.gauges {
+        if g.name == "platform rotation" || g.name.starts_with("unnamed") {
+            // a rotation is linear only at the nominal point; an unnamed
+            // direction is reported by its largest components only
+            continue;
+        }
+        // components of the change along the direction, in units of each
+        // parameter's change scale: a linear gauge keeps its nominal value
+        let along: f64 = g
+            .components
+            .iter()
+            .map(|(p, c)| {
+                let e = &cal.estimates[index(p)];
+                c * e.column_norm.powi(2) * (e.value - e.nominal)
+            })
+            .sum();
+        let change: f64 = g
+            .components
+            .iter()
+            .map(|(p, _)| {
+                let e = &cal.estimates[index(p)];
+                (e.column_norm.powi(2) * (e.value - e.nominal)).abs()
+            })
+            .sum();
+        assert!(
+            along.abs() <= 1e-9 * change.max(1e-12) + 1e-15,
+            "{name}: {} drifted: {along:e} of {change:e}",
+            g.name
+        );
+    }
+}
+
+#[test]
+fn calibrates_a_preset_of_every_clustering() {
+    for (k, name) in ["tau-triangular", "symmetric-parallel", "triangular-411-a"]
+        .into_iter()
+        .enumerate()
+    {
+        let m = axisym::presets::get(name).unwrap();
+        check_calibration(&m, 0xCA11 + k as u64, &Options::default());
+    }
+}
+
+#[test]
+fn calibrates_random_manipulators_of_every_clustering() {
+    for (k, c) in CLUSTERINGS.into_iter().enumerate() {
+        let mut seed = 0x5EED_0000 + 97 * k as u64;
+        // a draw whose home survives the perturbation (a random home may
+        // lie close to a singularity)
+        let g = loop {
+            if let Some(g) = random_manipulator(seed, c, 1.0) {
+                if try_perturbed(&g.manipulator, &mut Rng(seed)).is_some() {
+                    break g;
+                }
+            }
+            seed += 1;
+        };
+        let options = Options {
+            skip_bad_rows: true,
+            ..Options::default()
+        };
+        check_calibration(&g.manipulator, seed, &options);
+    }
+}
+
+fn small_case() -> (Manipulator, Vec<Measurement>) {
+    let m = axisym::presets::get("tau-quadrilateral").unwrap();
+    let mut rng = Rng(7);
+    let (_, real) = perturbed(&m, &mut rng);
+    let configs = configurations(&real, 30, &mut rng);
+    (m, measure(&configs, 0.0, &mut rng))
+}
+
+#[test]
+fn a_fixed_parameter_keeps_its_nominal_value() {
+    let (m, rows) = small_case();
+    let options = Options {
+        fix: vec!["arm2.link1.l".into(), "arm3.*".into()],
+        ..Options::default()
+    };
+    let cal = calibration::identify(&m, &rows, &options).unwrap();
+    for e in &cal.estimates {
+        if e.name == "arm2.link1.l" || e.name.starts_with("arm3.") {
+            assert_eq!(e.value, e.nominal, "{}", e.name);
+            assert!(!e.free && e.std_dev.is_none());
+        }
+    }
+    // fixing arm 3's θ and offset removes their gauge
+    assert!(!cal.gauges.iter().any(|g| g.name.starts_with("arm3.offset")));
+    // an unknown name is an error naming it
+    let bad = Options {
+        fix: vec!["arm1.link9.a".into()],
+        ..Options::default()
+    };
+    match calibration::identify(&m, &rows, &bad) {
+        Err(CalibrationError::UnknownParameter { name, .. }) => assert_eq!(name, "arm1.link9.a"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn bad_input_names_the_row() {
+    let (m, rows) = small_case();
+    let o = Options::default();
+    // too few
+    match calibration::identify(&m, &rows[..5], &o) {
+        Err(CalibrationError::TooFewMeasurements {
+            measurements: 5,
+            identifiable: 23,
+            needed: 8,
+        }) => {}
+        other => panic!("{other:?}"),
+    }
+    // NaN
+    let mut bad = rows.clone();
+    bad[3].tcp[1] = f64::NAN;
+    match calibration::identify(&m, &bad, &o) {
+        Err(CalibrationError::NonFinite {
+            row: 4,
+            column: "y",
+        }) => {}
+        other => panic!("{other:?}"),
+    }
+    // a TCP no configuration near the readings reaches
+    let mut bad = rows.clone();
+    bad[6].tcp[0] += 5.0;
+    match calibration::identify(&m, &bad, &o) {
+        Err(CalibrationError::Unreachable {
+            row: 7, distance, ..
+        }) => {
+            assert!((distance - 5.0).abs() < 0.01)
+        }
+        other => panic!("{other:?}"),
+    }
+    // readings that cannot be assembled
+    let mut bad = rows.clone();
+    bad[9].q = [0.0, 3.0, -3.0];
+    match calibration::identify(&m, &bad, &o) {
+        Err(CalibrationError::NotAssembled {
+            row: 10,
+            error: FkError::NoAssembly { .. } | FkError::Singular(_),
+        }) => {}
+        other => panic!("{other:?}"),
+    }
+    // skipping them instead, when the rest suffices
+    let skip = Options {
+        skip_bad_rows: true,
+        ..Options::default()
+    };
+    let cal = calibration::identify(&m, &bad, &skip).unwrap();
+    assert_eq!(cal.skipped.len(), 1);
+    assert_eq!(cal.skipped[0].row, 10);
+    assert!(!cal.after.rows.contains(&10));
+    assert!(cal.after.rms < 1e-9);
+}
+
+#[test]
+fn outliers_are_dropped_and_reported() {
+    let (m, mut rows) = small_case();
+    rows[11].tcp[2] += 2e-3;
+    let o = Options {
+        outliers: Some(20.0),
+        ..Options::default()
+    };
+    let cal = calibration::identify(&m, &rows, &o).unwrap();
+    assert_eq!(cal.dropped, vec![12]);
+    // a thousandth of the outlier, from millimetres before
+    assert!(cal.before.rms > 1e-4);
+    assert!(cal.after.rms < 1e-5, "{}", cal.after.rms);
+}
+
+#[test]
+fn the_calibrated_robot_file_validates_and_says_how_it_was_made() {
+    let (m, rows) = small_case();
+    let cal = calibration::identify(&m, &rows, &Options::default()).unwrap();
+    let text = axisym::robot_file::to_toml(&cal.spec);
+    let back = axisym::robot_file::parse(&text).unwrap();
+    assert!(back.spec().description.contains("calibrated"));
+    assert!(back.spec().arms.iter().any(|a| a.offset != 0.0));
+    let h = back.home();
+    assert!(back.max_closure_error(h.q, h.tcp, h.phi) < 1e-12);
+    // home's readings are unchanged
+    for i in 0..3 {
+        assert!((h.q[i] - m.home().q[i]).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn a_plan_is_within_the_region_and_identifies_the_model() {
+    let m = axisym::presets::get("tau-triangular").unwrap();
+    let options = calibration::PlanOptions {
+        candidates: 600,
+        ..Default::default()
+    };
+    let p = calibration::plan(&m, 20, &options).unwrap();
+    assert_eq!(p.configurations.len(), 20);
+    // 23 parameters less the directions this geometry leaves unexcited
+    let rank = p.observability.singular_values.len();
+    assert!((20..=23).contains(&rank), "{rank}");
+    let region = calibration::Region::of(&m);
+    for c in &p.configurations {
+        let r = c.tcp[0].hypot(c.tcp[1]);
+        assert!(r >= region.r[0] && r <= region.r[1]);
+        assert!(m.max_closure_error(c.q, c.tcp, c.phi) < 1e-9);
+    }
+    // the exchanges improve on the greedy start
+    let greedy = calibration::plan(
+        &m,
+        20,
+        &calibration::PlanOptions {
+            max_exchanges: 0,
+            ..options.clone()
+        },
+    )
+    .unwrap();
+    assert!(p.observability.product >= greedy.observability.product * (1.0 - 1e-12));
+    // too few
+    assert!(matches!(
+        calibration::plan(&m, 7, &options),
+        Err(CalibrationError::TooFewMeasurements { needed: 8, .. })
+    ));
+}
