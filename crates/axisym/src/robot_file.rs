@@ -453,6 +453,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::float_cmp)]
     fn offsets_round_trip_and_a_bad_offset_points_at_the_field() {
         let mut spec = crate::presets::spec("tau-triangular").unwrap();
         spec.arms[1].offset = 0.0125;
@@ -475,6 +476,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn an_offset_shifts_the_readings_and_nothing_else() {
         // model angle = reading + offset: the same TCP is reached with
         // readings smaller by the offset, at the same yaw.

@@ -5,6 +5,8 @@
 //! TCP measured to 10 µm per axis, must calibrate the unperturbed model so
 //! that the TCP error at 40 *other* configurations falls to the noise level.
 
+#![allow(clippy::unwrap_used, clippy::float_cmp)]
+
 mod common;
 
 use axisym::analysis::singularities;

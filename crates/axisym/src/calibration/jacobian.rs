@@ -57,6 +57,7 @@ pub(crate) fn tcp_jacobian(g: &Geometry, q: [f64; 3], pose: [f64; 4]) -> Option<
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)]
 mod tests {
     use super::*;
 
