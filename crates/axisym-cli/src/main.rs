@@ -87,6 +87,9 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
     },
+    /// Calibration: identify the geometry and encoder offsets from measured
+    /// TCP positions (q1,q2,q3,x,y,z), or plan the poses to measure (--plan N).
+    Calibrate(commands::calibrate::Args),
     /// Reproduces the paper's §VI: the radial sweep of three presets by the
     /// semi-numerical and the analytical method (and numerical, polynomial);
     /// prints the largest differences, writes Fig. 5 (PNG, SVG).
@@ -147,6 +150,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             commands::fk::run(&m, common.io())
         }
         Command::Verify { out, step } => commands::verify::run(&out, step),
+        Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Analyze { common } => {
             let m = robot::resolve(&common.robot)?;
             commands::analyze::run(&m, common.io())

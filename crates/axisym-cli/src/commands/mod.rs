@@ -1,6 +1,7 @@
 //! The subcommands.
 
 pub mod analyze;
+pub mod calibrate;
 pub mod draw;
 pub mod fk;
 pub mod ik;

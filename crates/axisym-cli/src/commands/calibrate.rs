@@ -1,0 +1,395 @@
+//! `axisym calibrate`: identify a robot's geometry and encoder offsets from
+//! measured TCP positions, or plan where to measure (`--plan N`).
+//!
+//! Exit status: 0 when every row was used, 1 when some rows were skipped (or
+//! dropped as outliers) and the rest sufficed, 2 for bad input.
+
+use crate::csv_io;
+use anyhow::{anyhow, bail, Context, Result};
+use axisym::calibration::{self, Calibration, Measurement, Options, PlanOptions, Region};
+use axisym::{robot_file, Manipulator};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The options of `axisym calibrate`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The nominal robot: a preset name or the path of a robot file.
+    #[arg(short, long, value_name = "R")]
+    pub robot: String,
+    /// Measurements: CSV with columns q1,q2,q3 (joint readings) and x,y,z
+    /// (the TCP measured in the base frame, m); other columns ignored.
+    #[arg(value_name = "MEASUREMENTS", required_unless_present = "plan")]
+    pub input: Option<PathBuf>,
+    /// The calibrated robot file (TOML), or with --plan the poses (CSV).
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+    /// Parameters to keep at their nominal values, comma-separated names or
+    /// prefixes ending in `*`: arm1.link2.a, arm2.offset, arm3.*.
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    pub fix: Vec<String>,
+    /// Write a JSON report: residuals, parameters, gauges, observability.
+    #[arg(long, value_name = "REPORT.json")]
+    pub report: Option<PathBuf>,
+    /// Folder for the plot of the residuals per measurement (SVG and PNG).
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Joint readings in degrees (input, and the --plan output).
+    #[arg(long)]
+    pub degrees: bool,
+    /// Drop measurements whose residual exceeds this many times the median
+    /// after the fit, and fit again.
+    #[arg(long, value_name = "K")]
+    pub outliers: Option<f64>,
+    /// Fail (exit 2) on the first unusable row instead of skipping it.
+    #[arg(long)]
+    pub strict: bool,
+    /// Plan N measurement poses instead of calibrating.
+    #[arg(long, value_name = "N")]
+    pub plan: Option<usize>,
+    /// With --plan: the region, `r=MIN:MAX,z=MIN:MAX,azimuth=MIN:MAX`
+    /// (m, m, degrees); any part may be left out.
+    #[arg(long, value_name = "REGION", allow_hyphen_values = true)]
+    pub region: Option<String>,
+    /// With --plan: candidate configurations to choose from.
+    #[arg(long, value_name = "N", default_value_t = 10_000)]
+    pub candidates: usize,
+}
+
+/// Runs the command.
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let m = crate::robot::resolve(&args.robot)?;
+    match args.plan {
+        Some(n) => plan(&m, n, args),
+        None => calibrate(&m, args),
+    }
+}
+
+fn plan(m: &Manipulator, n: usize, args: &Args) -> Result<ExitCode> {
+    let mut region = Region::of(m);
+    if let Some(text) = &args.region {
+        parse_region(text, &mut region)?;
+    }
+    let options = PlanOptions {
+        region: Some(region),
+        candidates: args.candidates,
+        fix: args.fix.clone(),
+        ..PlanOptions::default()
+    };
+    let p = calibration::plan(m, n, &options)?;
+    let mut w = csv_io::writer(Some(&args.output))?;
+    let k = if args.degrees {
+        180.0 / std::f64::consts::PI
+    } else {
+        1.0
+    };
+    for h in ["q1", "q2", "q3", "x", "y", "z", "phi"] {
+        w.text(h)?;
+    }
+    w.end_row()?;
+    for c in &p.configurations {
+        for v in c.q {
+            w.number(v * k)?;
+        }
+        for v in c.tcp {
+            w.number(v)?;
+        }
+        w.number(c.phi * k)?;
+        w.end_row()?;
+    }
+    w.flush()?;
+    let o = &p.observability;
+    writeln!(
+        std::io::stdout(),
+        "{n} poses chosen from {} candidates ({} exchanges) -> {}",
+        p.candidates,
+        p.exchanges,
+        args.output.display()
+    )?;
+    writeln!(std::io::stdout(),
+        "observability: O1 (product) {:.4e}, smallest singular value {:.4e}, noise amplification {:.4e}, condition {:.4e}",
+        o.product, o.smallest, o.noise_amplification, o.condition
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn parse_region(text: &str, region: &mut Region) -> Result<()> {
+    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
+        let (key, range) = part
+            .split_once('=')
+            .ok_or_else(|| anyhow!("--region: `{part}` is not KEY=MIN:MAX"))?;
+        let (lo, hi) = range
+            .split_once(':')
+            .ok_or_else(|| anyhow!("--region: `{range}` is not MIN:MAX"))?;
+        let lo: f64 = lo
+            .trim()
+            .parse()
+            .with_context(|| format!("--region: `{lo}`"))?;
+        let hi: f64 = hi
+            .trim()
+            .parse()
+            .with_context(|| format!("--region: `{hi}`"))?;
+        match key.trim() {
+            "r" => region.r = [lo, hi],
+            "z" => region.z = [lo, hi],
+            "azimuth" => region.azimuth = [lo.to_radians(), hi.to_radians()],
+            other => bail!("--region: unknown key `{other}` (r, z or azimuth)"),
+        }
+    }
+    Ok(())
+}
+
+fn read_measurements(path: &Path, degrees: bool) -> Result<Vec<Measurement>> {
+    let name = csv_io::input_name(Some(path));
+    let mut reader = csv_io::reader(Some(path))?;
+    let header = reader
+        .byte_headers()
+        .map_err(|e| csv_io::read_error(&name, e))?
+        .clone();
+    let cols = csv_io::find_columns(&name, &header, ["q1", "q2", "q3", "x", "y", "z"])?;
+    let k = if degrees {
+        std::f64::consts::PI / 180.0
+    } else {
+        1.0
+    };
+    let mut out = Vec::new();
+    let mut record = csv::ByteRecord::new();
+    loop {
+        match reader.read_byte_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(csv_io::read_error(&name, e)),
+        }
+        // a missing or non-numeric field becomes NaN: the library names the row
+        let v = cols.map(|c| {
+            record
+                .get(c)
+                .and_then(csv_io::parse_number)
+                .unwrap_or(f64::NAN)
+        });
+        out.push(Measurement {
+            q: [v[0] * k, v[1] * k, v[2] * k],
+            tcp: [v[3], v[4], v[5]],
+        });
+    }
+    Ok(out)
+}
+
+fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
+    let Some(input) = &args.input else {
+        bail!("the measurements file is missing");
+    };
+    let rows = read_measurements(input, args.degrees)?;
+    let options = Options {
+        fix: args.fix.clone(),
+        outliers: args.outliers,
+        skip_bad_rows: !args.strict,
+        ..Options::default()
+    };
+    let cal = calibration::identify(m, &rows, &options).map_err(|e| {
+        anyhow!(
+            "{}: {e} (rows count from 1 after the header)",
+            input.display()
+        )
+    })?;
+    let text = robot_file::to_toml(&cal.spec);
+    // the file must read back as a valid robot
+    robot_file::parse(&text).map_err(|e| anyhow!("the calibrated robot file is not valid: {e}"))?;
+    std::fs::write(&args.output, &text)
+        .with_context(|| format!("cannot write `{}`", args.output.display()))?;
+    let summary = summary(&cal, rows.len());
+    write!(std::io::stdout(), "{summary}")?;
+    writeln!(
+        std::io::stdout(),
+        "calibrated robot file -> {}",
+        args.output.display()
+    )?;
+    if let Some(path) = &args.report {
+        std::fs::write(path, report(&cal)?)
+            .with_context(|| format!("cannot write `{}`", path.display()))?;
+        writeln!(std::io::stdout(), "report -> {}", path.display())?;
+    }
+    if let Some(dir) = &args.plot {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create `{}`", dir.display()))?;
+        for ext in ["svg", "png"] {
+            let path = dir.join(format!("residuals.{ext}"));
+            plot(&cal, &path)?;
+            writeln!(std::io::stdout(), "plot -> {}", path.display())?;
+        }
+    }
+    let mut err = std::io::stderr();
+    for s in &cal.skipped {
+        let _ = writeln!(err, "warning: row {} skipped: {}", s.row, s.error);
+    }
+    if !cal.dropped.is_empty() {
+        let _ = writeln!(err, "warning: rows dropped as outliers: {:?}", cal.dropped);
+    }
+    Ok(if cal.skipped.is_empty() && cal.dropped.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn summary(cal: &Calibration, total: usize) -> String {
+    let mut s = String::new();
+    let (b, a) = (&cal.before, &cal.after);
+    let _ = writeln!(
+        s,
+        "{} of {total} measurements used, {} iterations",
+        a.rows.len(),
+        cal.iterations
+    );
+    let _ = writeln!(
+        s,
+        "TCP error before: RMS {:.3e} m, largest {:.3e} m (row {})",
+        b.rms, b.max, b.max_row
+    );
+    let _ = writeln!(
+        s,
+        "TCP error after:  RMS {:.3e} m, largest {:.3e} m (row {})",
+        a.rms, a.max, a.max_row
+    );
+    let _ = writeln!(s, "changed parameters (value, change, std dev):");
+    for e in &cal.estimates {
+        let change = e.value - e.nominal;
+        // below a nanometre or a nanoradian: rounding, not a change
+        if !(change.abs() > 1e-9) {
+            continue;
+        }
+        let unit = if e.name.ends_with("theta") || e.name.ends_with("offset") {
+            "rad"
+        } else {
+            "m"
+        };
+        let sd = e.std_dev.map_or("-".to_string(), |v| format!("{v:.2e}"));
+        let _ = writeln!(
+            s,
+            "  {:<18} {:>14.8} {unit}  {:>+10.3e}  ± {sd}",
+            e.name, e.value, change
+        );
+    }
+    let _ = writeln!(
+        s,
+        "unidentifiable directions (kept at their nominal values):"
+    );
+    for g in &cal.gauges {
+        let _ = writeln!(s, "  {}: {}", g.name, g.description);
+    }
+    let o = &cal.observability;
+    let _ = writeln!(
+        s,
+        "observability: {} identifiable, condition {:.3e}, O1 (product) {:.3e}, smallest singular value {:.3e}, noise amplification {:.3e}",
+        o.singular_values.len(),
+        o.condition,
+        o.product,
+        o.smallest,
+        o.noise_amplification
+    );
+    s
+}
+
+fn report(cal: &Calibration) -> Result<String> {
+    use serde_json::json;
+    let residuals = |r: &calibration::Residuals| {
+        json!({
+            "rms": r.rms, "max": r.max, "max_row": r.max_row,
+            "rows": r.rows, "errors": r.errors,
+        })
+    };
+    let o = &cal.observability;
+    let value = json!({
+        "before": residuals(&cal.before),
+        "after": residuals(&cal.after),
+        "sigma": cal.sigma,
+        "iterations": cal.iterations,
+        "parameters": cal.estimates.iter().map(|e| json!({
+            "name": e.name, "nominal": e.nominal, "value": e.value,
+            "change": e.value - e.nominal, "std_dev": e.std_dev, "free": e.free,
+        })).collect::<Vec<_>>(),
+        "gauges": cal.gauges.iter().map(|g| json!({
+            "name": g.name, "description": g.description, "components": g.components,
+        })).collect::<Vec<_>>(),
+        "observability": {
+            "singular_values": o.singular_values,
+            "condition": if o.condition.is_finite() { Some(o.condition) } else { None },
+            "product": o.product, "smallest": o.smallest,
+            "noise_amplification": o.noise_amplification,
+        },
+        "dropped": cal.dropped,
+        "skipped": cal.skipped.iter().map(|s| json!({
+            "row": s.row, "reason": s.error.to_string(),
+        })).collect::<Vec<_>>(),
+    });
+    Ok(serde_json::to_string_pretty(&value)? + "\n")
+}
+
+fn plot(cal: &Calibration, path: &Path) -> Result<()> {
+    // text in the DejaVu Sans subset bundled in `assets/`: no system font
+    super::draw::register_font();
+    let size = (900, 500);
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("png") => {
+            let root = BitMapBackend::new(path, size).into_drawing_area();
+            draw(&root, cal)?;
+            root.present().map_err(|e| anyhow!("{e}"))
+        }
+        _ => {
+            let root = SVGBackend::new(path, size).into_drawing_area();
+            draw(&root, cal)?;
+            root.present().map_err(|e| anyhow!("{e}"))
+        }
+    }
+}
+
+/// Residual |e| per measurement (µm, logarithmic), before and after.
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cal: &Calibration) -> Result<()> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e}");
+    root.fill(&WHITE).map_err(e)?;
+    let series = |r: &calibration::Residuals| -> Vec<(f64, f64)> {
+        r.rows
+            .iter()
+            .zip(r.norms())
+            .map(|(&row, n)| (row as f64, (n * 1e6).max(1e-3)))
+            .collect()
+    };
+    let (before, after) = (series(&cal.before), series(&cal.after));
+    let hi = before.iter().chain(&after).map(|p| p.1).fold(1.0, f64::max) * 2.0;
+    let lo = before.iter().chain(&after).map(|p| p.1).fold(hi, f64::min) / 2.0;
+    let n = before.iter().map(|p| p.0).fold(1.0, f64::max) + 1.0;
+    let mut chart = ChartBuilder::on(root)
+        .caption("TCP error per measurement", ("sans-serif", 22))
+        .margin(16)
+        .x_label_area_size(44)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..n, (lo..hi).log_scale())
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("measurement (row)")
+        .y_desc("|error| (µm)")
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(e)?;
+    for (points, label, color) in [(before, "before", RED), (after, "after", BLUE)] {
+        chart
+            .draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))
+            .map_err(e)?
+            .label(label)
+            .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 16))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}
