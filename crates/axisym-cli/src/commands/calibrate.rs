@@ -372,7 +372,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cal: &Calibration) ->
     chart
         .configure_mesh()
         .x_desc("measurement (row)")
-        .y_desc("|error| (µm)")
+        .y_desc("|error| (micrometres)")
         .label_style(("sans-serif", 15))
         .draw()
         .map_err(e)?;
@@ -385,7 +385,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cal: &Calibration) ->
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(SeriesLabelPosition::MiddleRight)
         .label_font(("sans-serif", 16))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)

@@ -1,0 +1,295 @@
+//! End-to-end tests of `axisym calibrate`: plan, measure (the forward
+//! kinematics of a robot that differs from the nominal one), calibrate, and
+//! the bad inputs.
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+
+use assert_cmd::Command;
+use std::path::Path;
+
+const BIN: &str = env!("CARGO_BIN_EXE_axisym");
+
+/// Runs the command; returns (exit code, stdout, stderr).
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(BIN).args(args).output().unwrap();
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A "real" tau-quadrilateral: encoder offsets and a longer link.
+fn real_robot(dir: &Path) -> std::path::PathBuf {
+    let nominal = axisym::presets::get("tau-quadrilateral").unwrap();
+    // changed through the error model, so the parallelograms stay exact and
+    // home closes
+    let model = axisym::calibration::ErrorModel::new(&nominal);
+    let mut v = model.values(nominal.spec());
+    for (name, change) in [
+        ("arm1.offset", 0.0015),
+        ("arm3.offset", -0.001),
+        ("arm2.link1.l", 4e-4),
+    ] {
+        v[model.index(name).unwrap()] += change;
+    }
+    let spec = model.apply(&nominal, &v).unwrap();
+    let path = dir.join("real.toml");
+    std::fs::write(&path, axisym::robot_file::to_toml(&spec)).unwrap();
+    path
+}
+
+/// Plans `n` poses, measures them on the real robot: the measurement CSV.
+fn measurements(dir: &Path, n: usize) -> String {
+    let real = real_robot(dir);
+    let poses = dir.join("poses.csv");
+    let (code, out, err) = run(&[
+        "calibrate",
+        "--plan",
+        &n.to_string(),
+        "--robot",
+        "tau-quadrilateral",
+        "--candidates",
+        "300",
+        "-o",
+        s(&poses),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("observability"), "{out}");
+    let meas = dir.join("measurements.csv");
+    let (code, _, err) = run(&["fk", "--robot", s(&real), s(&poses), "-o", s(&meas)]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::read_to_string(meas).unwrap()
+}
+
+#[test]
+fn plan_measure_calibrate() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = measurements(dir.path(), 30);
+    assert!(text.starts_with("q1,q2,q3,x,y,z,phi,status"));
+    let meas = dir.path().join("measurements.csv");
+    let cal = dir.path().join("calibrated.toml");
+    let report = dir.path().join("report.json");
+    let plots = dir.path().join("plots");
+    let (code, out, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&meas),
+        "-o",
+        s(&cal),
+        "--report",
+        s(&report),
+        "--plot",
+        s(&plots),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    for needle in [
+        "TCP error before",
+        "TCP error after",
+        "arm1.offset",
+        "platform rotation",
+        "observability",
+        "condition",
+    ] {
+        assert!(out.contains(needle), "{needle}: {out}");
+    }
+    // the calibrated robot reproduces the measurements
+    let fk = dir.path().join("fk.csv");
+    let (code, _, err) = run(&["fk", "--robot", s(&cal), s(&meas), "-o", s(&fk)]);
+    assert_eq!(code, 0, "{err}");
+    let measured: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').take(6).map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let predicted = std::fs::read_to_string(fk).unwrap();
+    for (m, p) in measured.iter().zip(predicted.lines().skip(1)) {
+        let p: Vec<f64> = p.split(',').take(6).map(|v| v.parse().unwrap()).collect();
+        for k in 3..6 {
+            assert!((m[k] - p[k]).abs() < 1e-8, "{m:?} {p:?}");
+        }
+    }
+    let toml = std::fs::read_to_string(&cal).unwrap();
+    assert!(
+        toml.contains("calibrated by `axisym calibrate` from 30 measurements"),
+        "{toml}"
+    );
+    assert!(toml.contains("offset = "));
+    let json = std::fs::read_to_string(&report).unwrap();
+    for key in [
+        "\"before\"",
+        "\"after\"",
+        "\"parameters\"",
+        "\"gauges\"",
+        "\"observability\"",
+        "\"std_dev\"",
+        "\"noise_amplification\"",
+    ] {
+        assert!(json.contains(key), "{key}");
+    }
+    assert!(plots.join("residuals.svg").exists() && plots.join("residuals.png").exists());
+
+    // a fixed parameter stays where it was
+    let (code, out, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&meas),
+        "-o",
+        s(&cal),
+        "--fix",
+        "arm2.*",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let fixed = axisym::robot_file::parse(&std::fs::read_to_string(&cal).unwrap()).unwrap();
+    let nominal = axisym::presets::spec("tau-quadrilateral").unwrap();
+    assert_eq!(fixed.spec().arms[1], nominal.arms[1]);
+}
+
+#[test]
+fn degrees_are_honoured() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = measurements(dir.path(), 12);
+    let deg: String = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                return format!("{l}\n");
+            }
+            let v: Vec<&str> = l.split(',').collect();
+            let q: Vec<String> = v[..3]
+                .iter()
+                .map(|x| x.parse::<f64>().unwrap().to_degrees().to_string())
+                .collect();
+            format!("{},{},{},{}\n", q[0], q[1], q[2], v[3..].join(","))
+        })
+        .collect();
+    let path = dir.path().join("deg.csv");
+    std::fs::write(&path, deg).unwrap();
+    let cal = dir.path().join("cal.toml");
+    let (code, out, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&path),
+        "-o",
+        s(&cal),
+        "--degrees",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let after = out
+        .lines()
+        .find(|l| l.starts_with("TCP error after"))
+        .unwrap();
+    let rms: f64 = after
+        .split("RMS ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(rms < 1e-8, "{after}");
+}
+
+#[test]
+fn bad_rows_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = measurements(dir.path(), 30);
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    // row 3: a missing value; row 5: readings no assembly has
+    let mut v: Vec<String> = lines[3].split(',').map(str::to_string).collect();
+    v[4] = String::new();
+    lines[3] = v.join(",");
+    let mut v: Vec<String> = lines[5].split(',').map(str::to_string).collect();
+    v[1] = "3.0".into();
+    v[2] = "-3.0".into();
+    lines[5] = v.join(",");
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, lines.join("\n") + "\n").unwrap();
+    let cal = dir.path().join("cal.toml");
+    // skipped, the rest suffices: exit 1, both rows named
+    let (code, _, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&bad),
+        "-o",
+        s(&cal),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("row 3 skipped") && err.contains("`y` is not a finite number"),
+        "{err}"
+    );
+    assert!(
+        err.contains("row 5 skipped") && err.contains("cannot be assembled"),
+        "{err}"
+    );
+    // strict: exit 2 naming the first
+    let (code, _, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&bad),
+        "-o",
+        s(&cal),
+        "--strict",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("row 3: `y` is not a finite number"), "{err}");
+    // too few
+    let few = dir.path().join("few.csv");
+    std::fs::write(
+        &few,
+        text.lines().take(6).collect::<Vec<_>>().join("\n") + "\n",
+    )
+    .unwrap();
+    let (code, _, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&few),
+        "-o",
+        s(&cal),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("at least 8 measurements"), "{err}");
+    // a missing column
+    let nocol = dir.path().join("nocol.csv");
+    std::fs::write(&nocol, "q1,q2,q3,x,y\n0,0,0,1,0\n").unwrap();
+    let (code, _, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&nocol),
+        "-o",
+        s(&cal),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("missing column `z`"), "{err}");
+    // a TCP far from every configuration near its readings
+    let mut far: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut v: Vec<String> = far[2].split(',').map(str::to_string).collect();
+    v[3] = "25.0".into();
+    far[2] = v.join(",");
+    let farp = dir.path().join("far.csv");
+    std::fs::write(&farp, far.join("\n") + "\n").unwrap();
+    let (code, _, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&farp),
+        "-o",
+        s(&cal),
+        "--strict",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("row 2: the measured TCP is"), "{err}");
+}
