@@ -357,9 +357,9 @@ fn outliers_are_dropped_and_reported() {
     };
     let cal = calibration::identify(&m, &rows, &o).unwrap();
     assert_eq!(cal.dropped, vec![12]);
-    // a thousandth of the outlier, from millimetres before
+    // exact again without it, from millimetres before
     assert!(cal.before.rms > 1e-4);
-    assert!(cal.after.rms < 1e-5, "{}", cal.after.rms);
+    assert!(cal.after.rms < 1e-9, "{} {}", cal.after.rms, cal.iterations);
 }
 
 #[test]

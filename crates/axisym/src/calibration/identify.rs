@@ -210,6 +210,7 @@ pub fn identify(
                 number: k + 1,
                 meas: *meas,
                 pose,
+                nominal: pose,
             }),
             Err(error) if options.skip_bad_rows => skipped.push(SkippedRow { row: k + 1, error }),
             Err(error) => return Err(error),
@@ -226,6 +227,12 @@ pub fn identify(
     let mut iterations = 0;
     let mut round = 0;
     let (setup, fit) = loop {
+        // every round starts from the nominal model: a round with outliers
+        // may have pulled the parameters far along weakly seen directions
+        values.copy_from_slice(&nominal_values);
+        for row in rows.iter_mut() {
+            row.pose = row.nominal;
+        }
         let setup = Setup::new(&model, &geometry, &rows, &fixed, &nominal_values)?;
         let fit = fit(
             &model,
@@ -338,6 +345,8 @@ struct Row {
     number: usize,
     meas: Measurement,
     pose: [f64; 4],
+    /// Its pose at the nominal parameters.
+    nominal: [f64; 4],
 }
 
 fn norm3(e: [f64; 3]) -> f64 {
@@ -500,8 +509,9 @@ impl Setup {
         comps.retain(|c| c.1.abs() >= 0.1 * biggest);
         Gauge {
             name: format!("unnamed {n}"),
-            description: "a direction these measurements do not excite (measure more varied \
-                          poses): kept at its nominal value"
+            description: "a combination these measurements do not see to first order: a special \
+                          geometry (e.g. the coupled arm's links triangular or parallel) or too \
+                          little variety in the poses; kept at its nominal value"
                 .into(),
             components: comps,
         }
@@ -573,6 +583,8 @@ fn fit(
         let s1 = spec.values.first().copied().unwrap_or(0.0);
         let mut lam = *lambda.get_or_insert(1e-6 * s1 * s1);
         let mut accepted = false;
+        // Nielsen's update: grow the damping geometrically while steps fail
+        let mut nu = 2.0;
         let mut converged = false;
         for _ in 0..12 {
             let mut delta = DVector::zeros(setup.free.len());
@@ -590,7 +602,8 @@ fn fit(
                 .map(|row| gt.pose(row.meas.q, row.pose, scale))
                 .collect();
             let Some(poses) = poses else {
-                lam *= 10.0;
+                lam *= nu;
+                nu *= 2.0;
                 continue;
             };
             let rt = DVector::from_iterator(
@@ -600,20 +613,29 @@ fn fit(
                     .flat_map(|(row, p)| error_of(&row.meas, *p)),
             );
             let ct = rt.norm_squared();
+            // the reduction the linear model predicts
+            let predicted = cost - (&r + &jp * &delta).norm_squared();
             if ct <= cost {
                 let small_step = delta.norm() <= 1e-12 * (1.0 + values.len() as f64);
-                converged = cost - ct <= 1e-14 * cost || small_step;
+                converged = cost - ct <= 1e-12 * cost || small_step;
+                let cost_before = cost;
                 values.copy_from_slice(&trial);
                 for (row, p) in rows.iter_mut().zip(poses) {
                     row.pose = p;
                 }
                 r = rt;
                 cost = ct;
-                lam *= 0.3;
+                let rho = if predicted > 0.0 {
+                    (cost_before - ct) / predicted
+                } else {
+                    1.0
+                };
+                lam *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
                 accepted = true;
                 break;
             }
-            lam *= 10.0;
+            lam *= nu;
+            nu *= 2.0;
         }
         lambda = Some(lam);
         iterations += 1;
