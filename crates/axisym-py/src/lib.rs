@@ -11,6 +11,7 @@
 //! Batches release the GIL and run on all cores (see [`batch`]).
 
 pub mod batch;
+mod calibration;
 
 use axisym::ik::Method;
 use axisym::{presets, robot_file, Manipulator};
@@ -720,6 +721,7 @@ fn _axisym(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STATUS", PyTuple::new(m.py(), STATUS_NAMES)?)?;
     m.add("METHODS", PyTuple::new(m.py(), batch::method_names())?)?;
     m.add("CHUNK", batch::CHUNK)?;
+    calibration::register(m)?;
     // Keep the codes and the names in step.
     debug_assert_eq!(STATUS_NAMES[Status::Invalid as usize], "invalid");
     Ok(())

@@ -18,7 +18,7 @@ each row has a status (``r.status``, codes into ``axisym.STATUS``, and the
 See ``help(axisym.Manipulator.ik)``.
 """
 
-from ._axisym import CHUNK, METHODS, Manipulator
+from ._axisym import CHUNK, METHODS, Manipulator, calibrate, plan_measurements
 from ._types import (
     STATUS,
     STATUS_CODES,
@@ -52,4 +52,6 @@ __all__ = [
     "Link",
     "Manipulator",
     "RobotFileError",
+    "calibrate",
+    "plan_measurements",
 ]

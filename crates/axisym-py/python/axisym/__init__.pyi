@@ -3,6 +3,8 @@
 from ._axisym import CHUNK as CHUNK
 from ._axisym import METHODS as METHODS
 from ._axisym import Manipulator as Manipulator
+from ._axisym import calibrate as calibrate
+from ._axisym import plan_measurements as plan_measurements
 from ._types import STATUS as STATUS
 from ._types import STATUS_CODES as STATUS_CODES
 from ._types import Arm as Arm
@@ -34,4 +36,6 @@ __all__ = [
     "Link",
     "Manipulator",
     "RobotFileError",
+    "calibrate",
+    "plan_measurements",
 ]

@@ -82,3 +82,28 @@ class Manipulator:
     def max_closure_error(
         self, q: npt.ArrayLike, xyz: npt.ArrayLike, phi: npt.ArrayLike
     ) -> Union[npt.NDArray[np.float64], float]: ...
+
+def calibrate(
+    robot: Manipulator,
+    q: npt.ArrayLike,
+    tcp: npt.ArrayLike,
+    fix: Optional[Sequence[str]] = None,
+    outliers: Optional[float] = None,
+    skip_bad_rows: bool = False,
+) -> Dict[str, Any]:
+    """Identify the geometry and encoder offsets from (N, 3) joint readings and measured TCPs.
+
+    Returns a dict with ``manipulator`` (calibrated), ``toml``, ``rows``,
+    ``before``/``after`` (``rms``, ``max``, ``max_row``, ``errors``),
+    ``parameters``, ``gauges``, ``observability``, ``sigma``, ``dropped``,
+    ``skipped``. ValueError naming the row for bad input.
+    """
+
+def plan_measurements(
+    robot: Manipulator,
+    n: int,
+    candidates: int = 10000,
+    region: Optional[Dict[str, Tuple[float, float]]] = None,
+    fix: Optional[Sequence[str]] = None,
+) -> Dict[str, Any]:
+    """Choose n joint configurations to measure: ``q``, ``tcp`` (n, 3), ``phi``, ``observability``, ``candidates``."""

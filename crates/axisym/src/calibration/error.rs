@@ -79,6 +79,15 @@ pub enum CalibrationError {
         /// The number asked for.
         needed: usize,
     },
+    /// A parameter vector of the wrong length, or an error model applied to
+    /// a manipulator it was not made from.
+    #[error("the parameter vector has {found} values, the error model {expected}, or the model is not this manipulator's")]
+    Mismatch {
+        /// Values the model needs.
+        expected: usize,
+        /// Values given.
+        found: usize,
+    },
     /// An option is out of range.
     #[error("option `{option}`: {rule}")]
     InvalidOption {

@@ -17,7 +17,8 @@ use nalgebra::DMatrix;
 
 /// The 3 × [`ErrorModel::len`] identification Jacobian `∂(x, y, z)/∂p` of
 /// one measurement with readings `q`, at the pose `pose = (x, y, z, φ)`
-/// that the parameters `values` give them. `None` at a direct singularity.
+/// that the parameters `values` give them. `None` at a direct singularity,
+/// for non-finite input, or for a vector of the wrong length.
 ///
 /// ```
 /// use axisym::calibration::{jacobian, ErrorModel};
@@ -37,6 +38,9 @@ pub fn identification(
     q: [f64; 3],
     pose: [f64; 4],
 ) -> Option<DMatrix<f64>> {
+    if values.len() != model.len() || model.classes.len() != 4 {
+        return None;
+    }
     tcp_jacobian(&Geometry::new(model, values), q, pose)
 }
 
@@ -126,5 +130,45 @@ mod tests {
             assert!((x[k] - fk.tcp[k]).abs() < 1e-10);
         }
         assert!(shifted.max_closure_error(h.q, h.tcp, h.phi) < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod gauges {
+    use super::*;
+
+    /// Every named gauge direction is in the null space of the
+    /// identification Jacobian of any configuration, on every preset.
+    #[test]
+    fn gauge_templates_are_invisible() {
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap_or_else(|| panic!("{name}"));
+            let model = ErrorModel::new(&m);
+            let v = model.values(m.spec());
+            let h = m.home();
+            let s = 0.05 * m.scale();
+            let tcp = [h.tcp[0] - s, h.tcp[1] + s, h.tcp[2] - 0.5 * s];
+            let Ok(ik) = crate::ik::solve(&m, tcp) else {
+                panic!("{name}")
+            };
+            let Some(j) = identification(&model, &v, ik.q, [tcp[0], tcp[1], tcp[2], ik.phi]) else {
+                panic!("{name}")
+            };
+            let templates = model.gauge_templates(&v);
+            assert_eq!(templates.len(), 8);
+            for (gauge, _, t) in templates {
+                let t = nalgebra::DVector::from_vec(t);
+                let moved = &j * &t;
+                assert!(
+                    moved.amax() < 1e-12 * j.amax() * t.amax(),
+                    "{name}: {gauge} moves the TCP by {}",
+                    moved.amax()
+                );
+                // and a direction that is not a gauge does move it
+            }
+            let mut a = nalgebra::DVector::zeros(model.len());
+            a[0] = 1.0;
+            assert!((&j * &a).amax() > 1e-3);
+        }
     }
 }

@@ -239,13 +239,27 @@ impl ErrorModel {
     /// # Errors
     ///
     /// [`CalibrationError::NotAssembled`] (row 0: home) when home's
-    /// readings do not assemble with the new geometry.
+    /// readings do not assemble with the new geometry;
+    /// [`CalibrationError::Mismatch`] for a vector of the wrong length or a
+    /// manipulator the model was not made from.
     pub fn apply(
         &self,
         nominal: &Manipulator,
         values: &[f64],
     ) -> Result<ManipulatorSpec, CalibrationError> {
         let mut spec = nominal.spec().clone();
+        let fits = spec.arms.len() == 3
+            && self.classes.iter().all(|c| {
+                c.links
+                    .iter()
+                    .all(|&l| spec.arms.get(c.arm).is_some_and(|a| l < a.links.len()))
+            });
+        if values.len() != self.len() || !fits {
+            return Err(CalibrationError::Mismatch {
+                expected: self.len(),
+                found: values.len(),
+            });
+        }
         let before = self.values(&spec);
         for (c, class) in self.classes.iter().enumerate() {
             let v = &values[7 * c..7 * c + 7];

@@ -1,0 +1,67 @@
+"""Calibration from Python: plan, measure a robot that differs from the nominal one, calibrate."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import axisym
+
+
+def _real_robot(nominal: axisym.Manipulator) -> axisym.Manipulator:
+    """The nominal robot with encoder offsets (written into its robot file)."""
+    text = nominal.to_toml()
+    parts = text.split('[[arm]]\nmode = "')
+    # arm 1 and arm 3 get an offset after their mode line
+    out = parts[0]
+    for i, part in enumerate(parts[1:]):
+        mode, rest = part.split("\n", 1)
+        offset = {0: 0.0015, 2: -0.001}.get(i)
+        extra = f"offset = {offset}\n" if offset is not None else ""
+        out += '[[arm]]\nmode = "' + mode + "\n" + extra + rest
+    return axisym.Manipulator.from_toml(out)
+
+
+def test_plan_measure_calibrate_recovers_the_offsets():
+    nominal = axisym.Manipulator.preset("tau-quadrilateral")
+    real = _real_robot(nominal)
+    plan = axisym.plan_measurements(nominal, 30, candidates=300)
+    q = plan["q"]
+    assert q.shape == (30, 3) and plan["tcp"].shape == (30, 3)
+    assert plan["observability"]["smallest"] > 0.0
+    measured = real.fk(q)
+    assert measured.ok.all()
+    result = axisym.calibrate(nominal, q, measured.xyz)
+    assert result["before"]["rms"] > 1e-4
+    assert result["after"]["rms"] < 1e-9
+    assert result["after"]["errors"].shape == (30, 3)
+    names = [g["name"] for g in result["gauges"]]
+    assert "platform rotation" in names
+    calibrated = result["manipulator"]
+    again = calibrated.fk(q)
+    assert np.allclose(again.xyz, measured.xyz, atol=1e-9, rtol=0)
+    # the calibrated robot file reads back
+    assert axisym.Manipulator.from_toml(result["toml"]).name == "tau-quadrilateral"
+    params = {p["name"]: p for p in result["parameters"]}
+    assert params["arm1.offset"]["free"]
+
+
+def test_fixed_and_bad_input():
+    nominal = axisym.Manipulator.preset("tau-quadrilateral")
+    plan = axisym.plan_measurements(nominal, 20, candidates=300)
+    q, tcp = plan["q"], plan["tcp"].copy()
+    result = axisym.calibrate(nominal, q, tcp, fix=["arm2.*"])
+    for p in result["parameters"]:
+        if p["name"].startswith("arm2."):
+            assert p["value"] == p["nominal"] and not p["free"]
+    tcp[4, 1] = np.nan
+    with pytest.raises(ValueError, match=r"row 5: `y` is not a finite number"):
+        axisym.calibrate(nominal, q, tcp)
+    skipped = axisym.calibrate(nominal, q, tcp, skip_bad_rows=True)
+    assert skipped["skipped"][0][0] == 5
+    with pytest.raises(ValueError, match="at least 8 measurements"):
+        axisym.calibrate(nominal, q[:5], plan["tcp"][:5])
+    with pytest.raises(ValueError, match=r"\(N, 3\)"):
+        axisym.calibrate(nominal, q[:, :2], tcp)
+    with pytest.raises(ValueError, match="not a parameter"):
+        axisym.calibrate(nominal, q, plan["tcp"], fix=["arm7.a"])
