@@ -11,6 +11,7 @@
 //! Batches release the GIL and run on all cores (see [`batch`]).
 
 pub mod batch;
+mod calibration;
 pub mod fk_all;
 
 use axisym::ik::Method;
@@ -767,6 +768,7 @@ fn _axisym(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STATUS", PyTuple::new(m.py(), STATUS_NAMES)?)?;
     m.add("METHODS", PyTuple::new(m.py(), batch::method_names())?)?;
     m.add("CHUNK", batch::CHUNK)?;
+    calibration::register(m)?;
     // Keep the codes and the names in step.
     debug_assert_eq!(STATUS_NAMES[Status::Invalid as usize], "invalid");
     Ok(())

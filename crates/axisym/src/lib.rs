@@ -15,7 +15,7 @@
 //! | 3 | `manipulator/` | the validated, immutable [`Manipulator`] type and its seed table | 0–2 |
 //! | 4 | `solvers/` | every [IK method](ik) and the [forward kinematics](fk), with the helpers they share below them | 0–3 |
 //! | 5 | `construction/` | [`Manipulator::new`] (validation, home, branch, applicability, seed table), [`presets`], [`robot_file`] | 0–4 |
-//! | 6 | `analysis/`, `batch.rs` | [`analysis`] (Jacobians, singularities, figures of merit, workspace), [`batch`] | 0–5 |
+//! | 6 | `analysis/`, `batch.rs`, `calibration/` | [`analysis`] (Jacobians, singularities, figures of merit, workspace), [`batch`], [`calibration`] | 0–5 |
 //!
 //! # Features
 //!
@@ -43,6 +43,8 @@ mod construction;
 pub mod analysis;
 #[cfg(feature = "std")]
 pub mod batch;
+#[cfg(feature = "std")]
+pub mod calibration;
 
 pub use construction::presets;
 #[cfg(feature = "std")]

@@ -31,6 +31,10 @@ impl Manipulator {
     /// A [`ModelError`] naming the arm, link and rule that fails.
     pub fn new(spec: ManipulatorSpec) -> Result<Self, ModelError> {
         check_values(&spec)?;
+        let file = spec;
+        // The geometry the solvers see: each arm's encoder offset folded into
+        // its links' θ, so that every solver speaks in readings.
+        let spec = folded(&file);
         let scale = spec
             .arms
             .iter()
@@ -45,7 +49,8 @@ impl Manipulator {
         let yaw_offset = home.phi - home.tcp[1].atan2(home.tcp[0]);
         let applicability = Applicability::new(&constraints, &home, scale);
         let mut m = Manipulator {
-            spec,
+            spec: file,
+            arms: spec.arms,
             structure,
             constraints,
             scale,
@@ -72,6 +77,21 @@ impl Manipulator {
     }
 }
 
+/// The description with each arm's encoder offset folded into its links' θ
+/// (bit-identical when every offset is 0).
+fn folded(spec: &ManipulatorSpec) -> ManipulatorSpec {
+    let mut out = spec.clone();
+    for arm in &mut out.arms {
+        if arm.offset != 0.0 {
+            for link in &mut arm.links {
+                link.theta += arm.offset;
+            }
+            arm.offset = 0.0;
+        }
+    }
+    out
+}
+
 fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
     if spec.arms.len() != 3 {
         return Err(ModelError::ArmCount {
@@ -81,6 +101,9 @@ fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
     for (i, arm) in spec.arms.iter().enumerate() {
         if arm.links.is_empty() {
             return Err(ModelError::EmptyArm { arm: i + 1 });
+        }
+        if !arm.offset.is_finite() {
+            return Err(ModelError::NonFiniteOffset { arm: i + 1 });
         }
         for (j, link) in arm.links.iter().enumerate() {
             let fields = [

@@ -32,6 +32,8 @@ use seed_table::SeedTable;
 #[derive(Debug, Clone)]
 pub struct Manipulator {
     pub(crate) spec: ManipulatorSpec,
+    /// The arms with each encoder offset folded into the links' θ (offsets 0).
+    pub(crate) arms: Vec<Arm>,
     pub(crate) structure: Structure,
     /// Constraints 0 and 1: the coupled arm's two links; 2 and 3: one link of
     /// each other arm.
@@ -65,9 +67,21 @@ impl Manipulator {
         &self.spec.name
     }
 
-    /// The arms.
+    /// The arms as the kinematics sees them: each arm's encoder
+    /// [`Arm::offset`] is folded into its links' `θ` (and the offsets are
+    /// 0), so that a link's upper-arm joint is at angle `q + θ` for the
+    /// reading `q`. [`Manipulator::spec`] keeps the file's values.
+    ///
+    /// ```
+    /// let mut spec = axisym::presets::spec("tau-triangular").unwrap();
+    /// spec.arms[1].offset = 0.01;
+    /// let m = axisym::Manipulator::new(spec.clone()).unwrap();
+    /// assert_eq!(m.spec().arms[1].offset, 0.01);
+    /// assert_eq!(m.arms()[1].offset, 0.0);
+    /// assert_eq!(m.arms()[1].links[0].theta, spec.arms[1].links[0].theta + 0.01);
+    /// ```
     pub fn arms(&self) -> &[Arm] {
-        &self.spec.arms
+        &self.arms
     }
 
     /// Parallelograms, clustering and the coupled arm.
@@ -122,14 +136,14 @@ impl Manipulator {
     /// }
     /// ```
     pub fn closure(&self, q: [f64; 3], tcp: [f64; 3], phi: f64) -> Vec<Vec<f64>> {
-        closure(&self.spec.arms, q, tcp, phi)
+        closure(&self.arms, q, tcp, phi)
     }
 
     /// The largest |length error| (m) over all links, see [`Manipulator::closure`].
     pub fn max_closure_error(&self, q: [f64; 3], tcp: [f64; 3], phi: f64) -> f64 {
         let (s, c) = phi.sin_cos();
         let mut worst = 0.0_f64;
-        for (i, arm) in self.spec.arms.iter().enumerate() {
+        for (i, arm) in self.arms.iter().enumerate() {
             for link in &arm.links {
                 worst = worst.max(link_error(link, q[i], tcp, c, s).abs());
             }

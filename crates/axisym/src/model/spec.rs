@@ -14,6 +14,17 @@ pub struct Arm {
     /// The links, in any order.
     #[serde(rename = "link")]
     pub links: Vec<Link>,
+    /// Encoder offset (rad): the model's arm angle is the reading plus this,
+    /// `q_model = q + offset`. Every solver speaks in readings `q`; the
+    /// offset is folded into each link's `θ` when the
+    /// [`Manipulator`](crate::Manipulator) is built (see
+    /// [`Manipulator::arms`](crate::Manipulator::arms)). Default 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub offset: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// One assembled configuration, in the intended assembly mode.
