@@ -5,6 +5,7 @@ pub mod analysis;
 mod applicability;
 pub mod arm;
 pub mod batch;
+pub mod design;
 mod error;
 pub mod fk;
 mod home;
