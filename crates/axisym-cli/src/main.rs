@@ -87,6 +87,8 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
     },
+    /// Chooses the joint layout for least parasitic yaw over a task region; writes the robot file.
+    Design(Box<commands::design::Args>),
     /// Reproduces the paper's §VI: the radial sweep of three presets by the
     /// semi-numerical and the analytical method (and numerical, polynomial);
     /// prints the largest differences, writes Fig. 5 (PNG, SVG).
@@ -146,6 +148,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             let m = robot::resolve(&common.robot)?;
             commands::fk::run(&m, common.io())
         }
+        Command::Design(args) => commands::design::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Analyze { common } => {
             let m = robot::resolve(&common.robot)?;

@@ -1,6 +1,7 @@
 //! The subcommands.
 
 pub mod analyze;
+pub mod design;
 pub mod draw;
 pub mod fk;
 pub mod ik;
