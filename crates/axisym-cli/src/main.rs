@@ -94,6 +94,8 @@ enum Command {
     /// Calibration: identify the geometry and encoder offsets from measured
     /// TCP positions (q1,q2,q3,x,y,z), or plan the poses to measure (--plan N).
     Calibrate(commands::calibrate::Args),
+    /// Chooses the joint layout for least parasitic yaw over a task region; writes the robot file.
+    Design(Box<commands::design::Args>),
     /// Reproduces the paper's §VI: the radial sweep of three presets by the
     /// semi-numerical and the analytical method (and numerical, polynomial);
     /// prints the largest differences, writes Fig. 5 (PNG, SVG).
@@ -157,6 +159,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 commands::fk::run(&m, common.io())
             }
         }
+        Command::Design(args) => commands::design::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Analyze { common } => {

@@ -15,12 +15,13 @@
 //! | 3 | `manipulator/` | the validated, immutable [`Manipulator`] type and its seed table | 0–2 |
 //! | 4 | `solvers/` | every [IK method](ik) and the [forward kinematics](fk), with the helpers they share below them | 0–3 |
 //! | 5 | `construction/` | [`Manipulator::new`] (validation, home, branch, applicability, seed table), [`presets`], [`robot_file`] | 0–4 |
-//! | 6 | `analysis/`, `batch.rs`, `calibration/` | [`analysis`] (Jacobians, singularities, figures of merit, workspace), [`batch`], [`calibration`] | 0–5 |
+//! | 6 | `analysis/`, `batch.rs`, `calibration/`, `design/` | [`analysis`] (Jacobians, singularities, figures of merit, workspace), [`batch`], [`calibration`], [`design`] | 0–5 |
 //!
 //! # Features
 //!
-//! * `std` (default): the robot file (TOML), the rayon batches and the
-//!   workspace scan, and the platform's libm. Without it the crate is
+//! * `std` (default): the robot file (TOML), the rayon batches, the
+//!   workspace scan, calibration and design synthesis, and the platform's
+//!   libm. Without it the crate is
 //!   `#![no_std]` with `alloc`: every solver, the presets, the analysis of
 //!   one pose, with its math from the [`libm`] crate.
 #![cfg_attr(not(feature = "std"), no_std)]
@@ -45,6 +46,8 @@ pub mod analysis;
 pub mod batch;
 #[cfg(feature = "std")]
 pub mod calibration;
+#[cfg(feature = "std")]
+pub mod design;
 
 pub use construction::presets;
 #[cfg(feature = "std")]

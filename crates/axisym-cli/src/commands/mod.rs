@@ -2,6 +2,7 @@
 
 pub mod analyze;
 pub mod calibrate;
+pub mod design;
 pub mod draw;
 pub mod fk;
 pub mod fk_all;
