@@ -308,8 +308,9 @@ pub unsafe extern "C" fn axisym_free(m: *mut axisym_manipulator) {
 /// `seed_phi` NULL: a cold solve (the yaw tabulated on home's branch at
 /// build time). `seed_phi` the yaw of the previous pose's *ok* result: the
 /// path continuation of `axisym ik` (`YawSeed::Near`); after a failed pose
-/// pass NULL, as the command line restarts from the reference seed. (A NaN
-/// seed is the paper's seed, eq. 13, as in the library.)
+/// pass NULL, as the command line restarts from the reference seed. The
+/// seed is read before anything is written, so `seed_phi` may be `phi`. (A
+/// NaN seed is the paper's seed, eq. 13, as in the library.)
 ///
 /// Returns `AXISYM_OK`, a pose status (1–4), or `AXISYM_E_ARGUMENT` for
 /// a NULL or misaligned `m`, `tcp`, `q` or `phi`. `q` and `*phi` are
@@ -377,6 +378,7 @@ pub unsafe extern "C" fn axisym_ik(
 /// row. The library follows the assembly from the seed along the straight
 /// joint-space line from `seed_q` to `q`, so `seed_pose` must be the
 /// assembly at `seed_q` (a seed with a NaN is ignored, as in the library).
+/// The seed is read before anything is written, so it may be the outputs.
 ///
 /// Returns `AXISYM_OK`, a pose status (2–5), or `AXISYM_E_ARGUMENT` for
 /// a NULL or misaligned `m`, `q`, `tcp` or `phi`, or exactly one seed
