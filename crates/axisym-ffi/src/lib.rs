@@ -596,6 +596,13 @@ fn method_name(method: Method) -> &'static CStr {
 /// ```
 #[no_mangle]
 pub extern "C" fn axisym_status_name(status: c_int) -> *const c_char {
+    catch_unwind(|| status_name(status))
+        .unwrap_or(c"unknown")
+        .as_ptr()
+}
+
+/// The name of a status code (see [`axisym_status_name`]).
+fn status_name(status: c_int) -> &'static CStr {
     let name = if status >= 0 {
         usize::try_from(status)
             .ok()
@@ -605,7 +612,7 @@ pub extern "C" fn axisym_status_name(status: c_int) -> *const c_char {
             .ok()
             .and_then(|i| ERROR_NAMES.get(i))
     };
-    name.copied().unwrap_or(c"unknown").as_ptr()
+    name.copied().unwrap_or(c"unknown")
 }
 
 #[cfg(test)]
