@@ -47,6 +47,19 @@ fn verify_reproduces_section_vi_within_the_bound() {
     );
     assert_eq!(code, 0, "{stdout}{stderr}");
     assert!(stdout.contains("151 poses"), "{stdout}");
+    // the yaw spans beside the paper's statement, and its ordering
+    assert!(
+        stdout.contains("yaw ordering of Fig. 5: as the paper says"),
+        "{stdout}"
+    );
+    for name in ["tau-quadrilateral", "tau-parallel"] {
+        assert!(
+            stdout
+                .lines()
+                .any(|l| l.starts_with(name) && l.contains('°')),
+            "{stdout}"
+        );
+    }
     // one row per manipulator and method, the four differences in degrees
     let rows: Vec<Vec<&str>> = stdout
         .lines()

@@ -14,6 +14,18 @@
 //! yaw-root slope |df/dφ| and the forward Jacobian's determinant. So no
 //! preset meets a singularity on the paper's sweep.
 //!
+//! The two Quadrilateral presets were then re-derived with
+//! [`crate::design`]: from that layout, the joints of the links outside the
+//! parallelograms (`symmetric-quadrilateral`: arm 3, keeping the TCP above
+//! P31; `tau-quadrilateral`: the third link of arm 1 and the link of arm 3)
+//! were moved for the least span of the parasitic yaw on the sweep
+//! x = 0.5..2.0 m at y = z = 0, with the condition number at most 80 there.
+//! So the presets tell the paper's story (§VI, Fig. 5): the Parallel
+//! variants have the largest yaw variation, the Quadrilateral ones the
+//! least. `cargo run --release -p axisym --example derive_presets`
+//! regenerates those joint lines (rounded to 0.1 mm and 1e-4 rad) and checks
+//! the ordering.
+//!
 //! Each preset is designed from an assembled home configuration: the upper-arm
 //! joints (`a`, `h`, `θ`), the platform joints (`Mp`), the home TCP, yaw and
 //! arm angles are chosen, and every link length is the distance between its
@@ -47,6 +59,18 @@ const fn j(a: f64, h: f64, x: f64, y: f64) -> Joint {
         a,
         h,
         theta: 0.0,
+        p: [x, y, h - DROP],
+        parallel_to: None,
+    }
+}
+
+/// A link from the upper-arm joint at (a, h, θ) to the platform joint
+/// (x, y) at height `h − DROP` in M: the layouts found by the design module.
+const fn jt(a: f64, h: f64, theta: f64, x: f64, y: f64) -> Joint {
+    Joint {
+        a,
+        h,
+        theta,
         p: [x, y, h - DROP],
         parallel_to: None,
     }
@@ -95,15 +119,16 @@ static DESIGNS: &[Design] = &[
     Design {
         name: "tau-quadrilateral",
         description: "Quadrilateral SCARA-Tau (3/2/1, paper Fig. 1b): the third link of the cluster of \
-                      three has its upper-arm joint closer to the axis, so the cluster projects to a \
-                      quadrilateral. Dimensions are axisym's own.",
+                      three has its upper-arm joint elsewhere, so the cluster projects to a quadrilateral; \
+                      its joints were chosen by axisym's design module for the least yaw span on the \
+                      radial sweep 0.5-2.0 m. Dimensions are axisym's own.",
         tcp: HOME,
         yaw: 0.0,
         q: [-71.2, 94.3, 68.9],
         arms: [
-            (Right, &[j(1.0, 0.0, 0.0, -0.123), j(1.0, 0.2, 0.0, -0.123), j(0.65, 0.1, -0.127, 0.254)]),
+            (Right, &[j(1.0, 0.0, 0.0, -0.123), j(1.0, 0.2, 0.0, -0.123), jt(0.9462, 0.1, -0.0909, -0.2390, 0.1819)]),
             (Left, &[j(1.0, 0.3, 0.0, 0.123), j(1.0, 0.5, 0.0, 0.123)]),
-            (Left, &[j(1.0, 0.6, -0.131, 0.184)]),
+            (Left, &[jt(1.0917, 0.6, -0.2431, -0.3275, 0.0252)]),
         ],
     },
     Design {
@@ -136,14 +161,16 @@ static DESIGNS: &[Design] = &[
         name: "symmetric-quadrilateral",
         description: "Quadrilateral Symmetric SCARA (2/2/2, paper Fig. 1d): the links of the arm without \
                       a parallelogram project to a quadrilateral, and the TCP has the horizontal \
-                      position of the joint P31 (paper Fig. 5b). Dimensions are axisym's own.",
+                      position of the joint P31 (paper Fig. 5b); the joints of arm 3 were chosen by axisym's \
+                      design module for the least yaw span on the radial sweep 0.5-2.0 m. Dimensions are \
+                      axisym's own.",
         tcp: HOME,
         yaw: 0.0,
         q: [-74.1, 76.3, -75.3],
         arms: [
             (Right, &[j(1.0, 0.0, 0.0, -0.121), j(1.0, 0.2, 0.0, -0.121)]),
             (Left, &[j(1.0, 0.3, 0.0, 0.121), j(1.0, 0.5, 0.0, 0.121)]),
-            (Right, &[j(1.0, 0.6, 0.0, 0.0), j(0.71, 0.8, 0.257, -0.266)]),
+            (Right, &[jt(1.0074, 0.6, 0.2478, 0.0, 0.0), jt(1.2531, 0.8, 0.1197, 0.0682, -0.6163)]),
         ],
     },
     Design {

@@ -104,6 +104,7 @@ pub fn run(out: &Path, step: f64) -> Result<ExitCode> {
     )?;
     let mut ok = true;
     let mut written = Vec::new();
+    let mut spans = Vec::new();
     for case in &CASES {
         let m = presets::get(case.preset)
             .ok_or_else(|| anyhow!("the preset `{}` is missing", case.preset))?;
@@ -129,13 +130,17 @@ pub fn run(out: &Path, step: f64) -> Result<ExitCode> {
             );
             writeln!(stdout, "{}", line.trim_end())?;
         }
+        let span = yaw_span(&semi);
+        spans.push(span);
+        let title = format!("{}: yaw span {span:.1}°", case.title);
         for ext in ["png", "svg"] {
             let path = out.join(format!("{}-{}.{ext}", case.figure, case.preset));
-            plot(&path, case.title, &xs, &semi)
+            plot(&path, &title, &xs, &semi)
                 .with_context(|| format!("cannot write `{}`", path.display()))?;
             written.push(path);
         }
     }
+    ok &= yaw_ordering(&mut stdout, &xs, &spans)?;
     let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     writeln!(stdout, "plots: {}", names.join(", "))?;
     writeln!(
@@ -153,6 +158,84 @@ pub fn run(out: &Path, step: f64) -> Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The span (max − min, degrees) of the yaw along a sweep, continued along
+/// it; infinite when a pose failed.
+fn yaw_span(sols: &[Option<IkSolution>]) -> f64 {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut previous: Option<f64> = None;
+    for sol in sols {
+        let Some(s) = sol else {
+            return f64::INFINITY;
+        };
+        let phi = previous.map_or(s.phi, |p| p + axisym::arm::wrap(s.phi - p));
+        previous = Some(phi);
+        lo = lo.min(phi);
+        hi = hi.max(phi);
+    }
+    (hi - lo).to_degrees()
+}
+
+/// Prints the yaw span of each manipulator beside the paper's statement
+/// (§VI) and checks the ordering: the Parallel Symmetric SCARA has the
+/// largest of Fig. 5's three, the Quadrilateral variants less than the
+/// Parallel ones. `spans` are those of [`CASES`], in order.
+fn yaw_ordering(out: &mut impl Write, xs: &[f64], spans: &[f64]) -> Result<bool> {
+    let tau = |name: &str| -> Result<f64> {
+        let m = presets::get(name).ok_or_else(|| anyhow!("the preset `{name}` is missing"))?;
+        let mut path = ik::PathIk::new(&m);
+        let sols: Vec<Option<IkSolution>> =
+            xs.iter().map(|&x| path.solve([x, 0.0, 0.0]).ok()).collect();
+        Ok(yaw_span(&sols))
+    };
+    let (sp, sq, tt) = (spans[0], spans[1], spans[2]);
+    let (tq, tp) = (tau("tau-quadrilateral")?, tau("tau-parallel")?);
+    let yes = |b: bool| if b { "yes" } else { "NO" };
+    let largest = sp > sq && sp > tt;
+    let tau_less = tq < tp;
+    writeln!(
+        out,
+        "Parasitic yaw on the sweep (span of φ, degrees). The paper (§VI): \"the largest variation for \
+         the Parallel Symmetric SCARA\"; \"the Quadrilateral variants minimise this variation\""
+    )?;
+    writeln!(out, "{:<24} {:>8}", "manipulator", "span")?;
+    writeln!(
+        out,
+        "{:<24} {sp:>7.2}°  largest of Fig. 5's three: {}",
+        "symmetric-parallel",
+        yes(largest)
+    )?;
+    writeln!(
+        out,
+        "{:<24} {sq:>7.2}°  below symmetric-parallel: {}",
+        "symmetric-quadrilateral",
+        yes(sq < sp)
+    )?;
+    writeln!(
+        out,
+        "{:<24} {tt:>7.2}°  below symmetric-parallel: {}",
+        "tau-triangular",
+        yes(tt < sp)
+    )?;
+    writeln!(
+        out,
+        "{:<24} {tq:>7.2}°  below tau-parallel: {}",
+        "tau-quadrilateral",
+        yes(tau_less)
+    )?;
+    writeln!(out, "{:<24} {tp:>7.2}°", "tau-parallel")?;
+    let holds = largest && sq < sp && tau_less;
+    writeln!(
+        out,
+        "yaw ordering of Fig. 5: {}",
+        if holds {
+            "as the paper says"
+        } else {
+            "NOT as the paper says"
+        }
+    )?;
+    Ok(holds)
 }
 
 /// Solves the sweep with semi-numerical (continuation) and, from the same
