@@ -11,6 +11,7 @@
 //! Batches release the GIL and run on all cores (see [`batch`]).
 
 pub mod batch;
+mod design;
 
 use axisym::ik::Method;
 use axisym::{presets, robot_file, Manipulator};
@@ -717,6 +718,7 @@ impl PyManipulator {
 #[pymodule]
 fn _axisym(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyManipulator>()?;
+    m.add_function(wrap_pyfunction!(design::design, m)?)?;
     m.add("STATUS", PyTuple::new(m.py(), STATUS_NAMES)?)?;
     m.add("METHODS", PyTuple::new(m.py(), batch::method_names())?)?;
     m.add("CHUNK", batch::CHUNK)?;

@@ -18,7 +18,7 @@ each row has a status (``r.status``, codes into ``axisym.STATUS``, and the
 See ``help(axisym.Manipulator.ik)``.
 """
 
-from ._axisym import CHUNK, METHODS, Manipulator
+from ._axisym import CHUNK, METHODS, Manipulator, design
 from ._types import (
     STATUS,
     STATUS_CODES,
@@ -38,6 +38,7 @@ from ._types import (
 __all__ = [
     "CHUNK",
     "METHODS",
+    "design",
     "STATUS",
     "STATUS_CODES",
     "Arm",

@@ -3,6 +3,7 @@
 from ._axisym import CHUNK as CHUNK
 from ._axisym import METHODS as METHODS
 from ._axisym import Manipulator as Manipulator
+from ._axisym import design as design
 from ._types import STATUS as STATUS
 from ._types import STATUS_CODES as STATUS_CODES
 from ._types import Arm as Arm
@@ -20,6 +21,7 @@ from ._types import RobotFileError as RobotFileError
 __all__ = [
     "CHUNK",
     "METHODS",
+    "design",
     "STATUS",
     "STATUS_CODES",
     "Arm",

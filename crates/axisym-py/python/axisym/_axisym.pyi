@@ -82,3 +82,23 @@ class Manipulator:
     def max_closure_error(
         self, q: npt.ArrayLike, xyz: npt.ArrayLike, phi: npt.ArrayLike
     ) -> Union[npt.NDArray[np.float64], float]: ...
+
+
+def design(
+    robot: Manipulator,
+    region: Union[Sequence[float], npt.ArrayLike],
+    *,
+    objective: Literal["yaw-span", "yaw-rms", "condition", "gci", "reachable"] = "yaw-span",
+    max_condition: float = 100.0,
+    keep: Sequence[Literal["tcp-at-joint", "parallel", "triangular"]] = (),
+    free: Optional[Sequence[str]] = None,
+    evaluations: int = 2000,
+    seed: int = 1,
+    starts: Optional[int] = None,
+    samples: int = 151,
+    rows: int = 5,
+) -> Dict[str, Any]:
+    """Chooses the joint layout for least parasitic yaw over a region (``region``: (r0, r1) or
+    (r0, r1, z0, z1), metres). Returns a dict: robot, toml, feasible, parameters, start and values
+    (NumPy arrays), before and after (figures, violations), evaluations. ValueError for a problem
+    that cannot be run."""
