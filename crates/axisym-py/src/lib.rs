@@ -12,6 +12,7 @@
 
 pub mod batch;
 mod calibration;
+mod design;
 pub mod fk_all;
 
 use axisym::ik::Method;
@@ -477,7 +478,7 @@ impl PyManipulator {
     ///
     /// >>> m = axisym.Manipulator.preset("tau-triangular")
     /// >>> r = m.fk_all(m.home.q)
-    /// >>> r.assembly[0], r.status_names().tolist()
+    /// >>> r.assembly.tolist()[0], r.status_names().tolist()
     /// ('home', ['ok'])
     fn fk_all<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let q = match triples(py, q, "q")? {
@@ -765,6 +766,7 @@ impl PyManipulator {
 #[pymodule]
 fn _axisym(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyManipulator>()?;
+    m.add_function(wrap_pyfunction!(design::design, m)?)?;
     m.add("STATUS", PyTuple::new(m.py(), STATUS_NAMES)?)?;
     m.add("METHODS", PyTuple::new(m.py(), batch::method_names())?)?;
     m.add("CHUNK", batch::CHUNK)?;

@@ -232,6 +232,74 @@ fn fk_bench(c: &mut Criterion) {
     });
 }
 
+/// SCARA-Tau with its sphere centres at four heights (home re-closed), so
+/// that FK's eliminated equation is the general one of degree 4 (every
+/// preset has level centres: degree 2).
+fn tilted() -> Manipulator {
+    let m0 = presets::get("tau-triangular").unwrap();
+    let h = m0.home();
+    let mut spec = m0.spec().clone();
+    spec.name = "tau-triangular-tilted".into();
+    for (i, arm) in spec.arms.iter_mut().enumerate() {
+        for link in arm.links.iter_mut() {
+            let dh = 0.05 * (i as f64 + 1.0);
+            link.h += dh;
+            link.p[2] += 0.3 * dh;
+            let (s, c) = h.phi.sin_cos();
+            let p = [
+                h.tcp[0] + c * link.p[0] - s * link.p[1],
+                h.tcp[1] + s * link.p[0] + c * link.p[1],
+                h.tcp[2] + link.p[2],
+            ];
+            let psi = h.q[i] + link.theta;
+            let u = [link.a * psi.cos(), link.a * psi.sin(), link.h];
+            link.l = ((p[0] - u[0]).powi(2) + (p[1] - u[1]).powi(2) + (p[2] - u[2]).powi(2)).sqrt();
+        }
+    }
+    spec.home.tcp = h.tcp;
+    spec.home.yaw = h.phi;
+    Manipulator::new(spec).unwrap()
+}
+
+/// All assemblies (`fk::solve_all`) on the presets and on the tilted
+/// SCARA-Tau, and the cold single-solution FK on the tilted one.
+fn fk_all_bench(c: &mut Criterion) {
+    let cold: Vec<(Manipulator, Poses)> = BENCH_PRESETS
+        .iter()
+        .map(|n| {
+            let m = presets::get(n).unwrap();
+            let p = poses(&m, N);
+            (m, p)
+        })
+        .collect();
+    let mut k = 0;
+    per_pose(c, "fk/all", N, |_| {
+        let (m, p) = &cold[k];
+        k += 1;
+        move |i| {
+            black_box(fk::solve_all(m, black_box(p.q[i])).unwrap());
+        }
+    });
+    let m = tilted();
+    let p = poses(&m, N);
+    let mut g = c.benchmark_group("fk/general-degree-4");
+    g.throughput(Throughput::Elements(1));
+    let mut i = 0usize;
+    g.bench_function(BenchmarkId::new("all", m.name()), |b| {
+        b.iter(|| {
+            black_box(fk::solve_all(&m, black_box(p.q[i % N])).unwrap());
+            i += 1;
+        })
+    });
+    g.bench_function(BenchmarkId::new("cold", m.name()), |b| {
+        b.iter(|| {
+            black_box(fk::solve(&m, black_box(p.q[i % N]), FkSeed::Home).unwrap());
+            i += 1;
+        })
+    });
+    g.finish();
+}
+
 /// Every method on the presets it applies to (cold, reference seed), the
 /// numerical baseline among them.
 fn ik_methods(c: &mut Criterion) {
@@ -311,6 +379,7 @@ criterion_group!(
     ik_semi_numerical_cold,
     ik_semi_numerical_warm,
     ik_polynomial_all,
-    fk_bench
+    fk_bench,
+    fk_all_bench
 );
 criterion_main!(benches);

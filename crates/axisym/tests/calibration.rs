@@ -331,7 +331,7 @@ fn bad_input_names_the_row() {
     match calibration::identify(&m, &bad, &o) {
         Err(CalibrationError::NotAssembled {
             row: 10,
-            error: FkError::NoAssembly { .. } | FkError::Singular(_),
+            error: FkError::Unreachable | FkError::NoAssembly { .. } | FkError::Singular(_),
         }) => {}
         other => panic!("{other:?}"),
     }

@@ -5,6 +5,8 @@
 //! elimination, Jacobians or classification is used). Its level solutions
 //! (platform z axis vertical) are the assemblies `fk::solve_all` must find.
 
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
 mod common;
 
 use axisym::arm::wrap;
@@ -317,7 +319,9 @@ fn q_zero_on_tau_quadrilateral_is_unreachable() {
     assert_eq!(fk::solve(&m, q, FkSeed::Home), Err(FkError::Unreachable));
     assert_eq!(FkError::Unreachable.status(), "unreachable");
     let (refs, best) = reference(&m, q, 300, 7);
-    assert!(refs.is_empty() && best > 0.1, "{refs:?} {best}");
+    // the best of 300 six-DOF starts leaves centimetres (5 cm on the
+    // re-derived preset), nowhere near closure
+    assert!(refs.is_empty() && best > 0.01, "{refs:?} {best}");
 }
 
 /// Whether every link is in its arm's declared working mode, from the
@@ -354,13 +358,13 @@ fn declared_modes(m: &Manipulator, q: [f64; 3], tcp: [f64; 3], phi: f64) -> Opti
 /// reported `other-assembly`.
 fn crossings(m: &Manipulator, walks: usize, rng: &mut Rng) -> (usize, usize) {
     let h = m.home();
-    let home_sign = det_sign(m, h.q, h.tcp, h.phi).signum();
+    let home_sign = det_sign(m, h.q, h.tcp, h.phi) > 0.0;
     // home's yaw branch: the sign of df/dφ of eq. (14)/(15) at the TCP
     let slope = |tcp: [f64; 3], phi: f64| -> Option<f64> {
         let e = 1e-6;
         Some((common::paper_f(m, tcp, phi + e)? - common::paper_f(m, tcp, phi - e)?) / (2.0 * e))
     };
-    let home_slope = slope(h.tcp, h.phi).unwrap().signum();
+    let home_slope = slope(h.tcp, h.phi).unwrap() > 0.0;
     let (mut crossed, mut other_assembly) = (0, 0);
     for _ in 0..walks {
         let mut dir = [0.0; 3].map(|_: f64| rng.range(-1.0, 1.0));
@@ -408,7 +412,7 @@ fn crossings(m: &Manipulator, walks: usize, rng: &mut Rng) -> (usize, usize) {
                 let Some(df) = slope(tcp, phi).filter(|df| df.abs() > 1e-3) else {
                     continue;
                 };
-                det.signum() == home_sign && df.signum() == home_slope
+                (det > 0.0) == home_sign && (df > 0.0) == home_slope
             } else {
                 false
             };
@@ -482,7 +486,7 @@ fn every_ok_is_on_homes_assembly() {
     for clustering in CLUSTERINGS {
         for m in manipulators(clustering, 4) {
             let h = m.home();
-            let home_sign = det_sign(&m, h.q, h.tcp, h.phi).signum();
+            let home_sign = det_sign(&m, h.q, h.tcp, h.phi) > 0.0;
             let mut path = fk::PathFk::new(&m);
             for n in 0..200 {
                 let spread = if n < 100 { 0.6 } else { 3.1 };
@@ -490,7 +494,7 @@ fn every_ok_is_on_homes_assembly() {
                 for result in [fk::solve(&m, q, FkSeed::Home), path.solve(q)] {
                     let Ok(pose) = result else { continue };
                     assert!(m.max_closure_error(q, pose.tcp, pose.phi) <= 1e-9 * m.scale());
-                    assert_eq!(det_sign(&m, q, pose.tcp, pose.phi).signum(), home_sign);
+                    assert_eq!(det_sign(&m, q, pose.tcp, pose.phi) > 0.0, home_sign);
                     let all = fk::solve_all(&m, q).unwrap();
                     assert!(all.iter().any(|s| s.assembly == Assembly::Home
                         && close(s.tcp, s.phi, pose.tcp, pose.phi, 1e-9)));

@@ -35,6 +35,12 @@ proptest! {
     ) {
         let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
         let m = &g.manipulator;
+        // Next to a direct singularity at home, home's assembly can meet
+        // another one and vanish within the perturbation: the configuration
+        // generated is then not near home's (see round_trips_along_a_path).
+        if axisym::analysis::analyze(m, g.tcp).map_or(true, |a| a.singularity.nearest() < 1e-2) {
+            return Ok(());
+        }
         let q = [g.q[0] + dq[0], g.q[1] + dq[1], g.q[2] + dq[2]];
         let Ok(pose) = fk::solve(m, q, FkSeed::Home) else { return Ok(()) };
         let closure = m.max_closure_error(q, pose.tcp, pose.phi);

@@ -18,7 +18,7 @@ each row has a status (``r.status``, codes into ``axisym.STATUS``, and the
 See ``help(axisym.Manipulator.ik)``.
 """
 
-from ._axisym import CHUNK, METHODS, Manipulator, calibrate, plan_measurements
+from ._axisym import CHUNK, METHODS, Manipulator, calibrate, design, plan_measurements
 from ._types import (
     STATUS,
     STATUS_CODES,
@@ -40,6 +40,7 @@ from ._types import (
 __all__ = [
     "CHUNK",
     "METHODS",
+    "design",
     "STATUS",
     "STATUS_CODES",
     "Arm",

@@ -34,11 +34,16 @@ pub struct FkSolution {
 /// Where the forward-kinematics search starts.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum FkSeed {
-    /// The home configuration.
+    /// No seed (a cold call): every assembly by elimination
+    /// (`fk::solve_all`), and home's; among several on home's assembly, the
+    /// one that joint-space continuation reaches from the configuration
+    /// tabulated on home's branch nearest in joint space.
     #[default]
     Home,
     /// A nearby known configuration, e.g. the previous one on a path: its
-    /// arm angles and pose.
+    /// arm angles and pose. Newton from it is kept when it settles on home's
+    /// assembly; otherwise every assembly by elimination and, among several
+    /// on home's, the one nearest this pose.
     Near {
         /// The arm angles of the known configuration.
         q: [f64; 3],

@@ -14,9 +14,12 @@
 //!   settles on home's assembly;
 //! * otherwise (a cold call, [`FkSeed::Home`], or a Newton that does not
 //!   settle there) [`solve_all`], and of its solutions on home's assembly
-//!   the one nearest the seed pose — for a cold call the configuration
-//!   tabulated on home's branch nearest in joint space, up to a rotation
-//!   about the axis. There is usually exactly one.
+//!   the one nearest the seed pose — for a cold call the one that
+//!   joint-space continuation reaches from the configuration tabulated on
+//!   home's branch nearest in joint space (up to a rotation about the
+//!   axis). There is usually exactly one: the invariants that define home's
+//!   assembly are local, so a region separated from home by two
+//!   singularities of one kind can satisfy them too.
 //!
 //! Statuses ([`FkError::status`]): `ok`; `unreachable` when no assembly
 //! exists ([`FkError::Unreachable`], proven); `other-assembly` when
@@ -120,7 +123,17 @@ fn pick(
         }
     }
     if homes > 1 {
-        let near = reference.or_else(|| nearest_anchor(m, q));
+        // Without a reference: the sheet that joint-space continuation from
+        // the nearest tabulated configuration of home's branch reaches, or
+        // failing that the tabulated pose itself.
+        let near = reference.or_else(|| {
+            let (q0, start) = nearest_anchor(m, q)?;
+            let mut worst = f64::INFINITY;
+            match follow(m, q, q0, start, &mut worst) {
+                Some(Ok(reached)) => Some(reached),
+                _ => Some(start),
+            }
+        });
         let distance = |s: &all::Solution| match near {
             Some(r) => {
                 let dt = (0..3).map(|k| (s.tcp[k] - r.tcp[k]).powi(2)).sum::<f64>();
@@ -155,8 +168,8 @@ fn pick(
 
 /// The configuration tabulated on home's branch nearest `q` in joint space,
 /// up to a rotation about the axis (under which the manipulator is
-/// symmetric), rotated onto `q`.
-fn nearest_anchor(m: &Manipulator, q: [f64; 3]) -> Option<FkSolution> {
+/// symmetric), rotated onto `q`: its arm angles and pose.
+fn nearest_anchor(m: &Manipulator, q: [f64; 3]) -> Option<([f64; 3], FkSolution)> {
     let mut nearest: Option<(f64, Anchor, f64)> = None;
     for anchor in m.table.anchors() {
         let d = [
@@ -176,14 +189,18 @@ fn nearest_anchor(m: &Manipulator, q: [f64; 3]) -> Option<FkSolution> {
     }
     let (_, anchor, alpha) = nearest?;
     let (sa, ca) = alpha.sin_cos();
-    Some(FkSolution {
-        tcp: [
-            ca * anchor.tcp[0] - sa * anchor.tcp[1],
-            sa * anchor.tcp[0] + ca * anchor.tcp[1],
-            anchor.tcp[2],
-        ],
-        phi: anchor.phi + alpha,
-    })
+    let rotated = anchor.q.map(|qi| qi + alpha);
+    Some((
+        rotated,
+        FkSolution {
+            tcp: [
+                ca * anchor.tcp[0] - sa * anchor.tcp[1],
+                sa * anchor.tcp[0] + ca * anchor.tcp[1],
+                anchor.tcp[2],
+            ],
+            phi: anchor.phi + alpha,
+        },
+    ))
 }
 
 /// Continuation along the straight joint-space line from a start
