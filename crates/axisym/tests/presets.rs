@@ -90,6 +90,10 @@ fn round_trips_over_the_workspace() {
         let m = presets::get(name).unwrap();
         let mut rng = Rng(0x5eed ^ name.len() as u64);
         let (mut solved, mut tried) = (0, 0);
+        // the same configurations as one path of large jumps: Newton from
+        // the previous pose does not settle, and the elimination must still
+        // pick home's assembly (not the solution nearest the previous pose)
+        let mut jumps = fk::PathFk::new(&m);
         while tried < 600 {
             tried += 1;
             let r = rng.range(0.3, 2.3);
@@ -107,6 +111,16 @@ fn round_trips_over_the_workspace() {
                 .map(|i| (back.tcp[i] - tcp[i]).abs())
                 .fold(0.0, f64::max);
             assert!(d <= 1e-9, "{name} {tcp:?}: FK∘IK error {d} m");
+            let along = jumps
+                .solve(sol.q)
+                .unwrap_or_else(|e| panic!("{name} path FK at {tcp:?} q {:?}: {e}", sol.q));
+            let d = (0..3)
+                .map(|i| (along.tcp[i] - tcp[i]).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                d <= 1e-9,
+                "{name} {tcp:?}: FK∘IK error {d} m along the path"
+            );
             let again = ik::solve(&m, back.tcp).unwrap();
             let dq = config_diff(again.q, again.phi, sol.q, sol.phi);
             assert!(dq <= 1e-9, "{name} {tcp:?}: IK∘FK error {dq} rad");

@@ -14,10 +14,9 @@
 //!   settles on home's assembly;
 //! * otherwise (a cold call, [`FkSeed::Home`], or a Newton that does not
 //!   settle there) [`solve_all`], and of its solutions on home's assembly
-//!   the one nearest the seed pose — for a cold call the one that
-//!   joint-space continuation reaches from the configuration tabulated on
-//!   home's branch nearest in joint space (up to a rotation about the
-//!   axis). There is usually exactly one: the invariants that define home's
+//!   the one that joint-space continuation reaches from the configuration
+//!   tabulated on home's branch nearest in joint space (up to a rotation
+//!   about the axis). There is usually exactly one: the invariants that define home's
 //!   assembly are local, so a region separated from home by two
 //!   singularities of one kind can satisfy them too.
 //!
@@ -90,29 +89,25 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
         }
     }
     // The seed first, when given: kept if Newton settles on home's assembly.
-    let mut reference = None;
     if let FkSeed::Near { q: q0, pose } = seed {
         if pose.tcp.iter().chain(&q0).all(|v| v.is_finite()) && pose.phi.is_finite() {
             let mut worst = f64::INFINITY;
             if let Some(Ok(sol)) = follow(m, q, q0, pose, &mut worst) {
                 return Ok(sol);
             }
-            reference = Some(pose);
         }
     }
     let all = solve_all(m, q)?;
-    pick(m, q, &all, reference)
+    pick(m, q, &all)
 }
 
-/// Home's assembly among all solutions: the one nearest `reference` (or,
-/// without one, nearest the tabulated configuration closest in joint space)
-/// when there are several; the status otherwise.
-fn pick(
-    m: &Manipulator,
-    q: [f64; 3],
-    all: &FkSolutions,
-    reference: Option<FkSolution>,
-) -> Result<FkSolution, FkError> {
+/// Home's assembly among all solutions: when there are several, the one
+/// that joint-space continuation from the configuration tabulated on home's
+/// branch nearest `q` reaches (or, if it reaches none, the one nearest that
+/// configuration). A seed pose is not used here: Newton from it did not
+/// settle on home's assembly, so it says nothing about which one is home's.
+/// The status when there is none.
+fn pick(m: &Manipulator, q: [f64; 3], all: &FkSolutions) -> Result<FkSolution, FkError> {
     let homes = all
         .iter()
         .filter(|s| s.assembly == all::Assembly::Home)
@@ -123,15 +118,14 @@ fn pick(
         }
     }
     if homes > 1 {
-        // Without a reference: the sheet that joint-space continuation from
-        // the nearest tabulated configuration of home's branch reaches, or
-        // failing that the tabulated pose itself.
-        let near = reference.or_else(|| {
-            let (q0, start) = nearest_anchor(m, q)?;
+        // The sheet that joint-space continuation from the nearest
+        // tabulated configuration of home's branch reaches, or failing that
+        // the tabulated pose itself.
+        let near = nearest_anchor(m, q).map(|(q0, start)| {
             let mut worst = f64::INFINITY;
             match follow(m, q, q0, start, &mut worst) {
-                Some(Ok(reached)) => Some(reached),
-                _ => Some(start),
+                Some(Ok(reached)) => reached,
+                _ => start,
             }
         });
         let distance = |s: &all::Solution| match near {
