@@ -15,19 +15,23 @@
 //! The roots are isolated on the circle itself, so no root hides at
 //! infinity (the half-angle substitution of `yaw_roots` needs a rotation for
 //! that) and no polynomial of twice the degree is formed. `P` and `P′` are
-//! evaluated on a grid of 16 points per degree (cosines from a table, no trigonometric
-//! call). On each grid interval `[u, v]`, Taylor's theorem with
-//! `|P″| ≤ M_2 = Σ k² hypot(a_k, b_k)` bounds `P` from below,
+//! evaluated on a grid of 8 points per degree, at least 16 (cosines from a
+//! table, no trigonometric call). On each interval `[u, v]` of width `w`,
+//! the cubic Hermite interpolant `H` of `P` (the values and slopes at both
+//! ends) is within
 //!
 //! ```text
-//! |P(u + δ)| ≥ |P(u)| − δ |P′(u)| − δ² M_2 / 2,   0 ≤ δ ≤ (v − u)/2     (R2)
+//! |P − H| ≤ w⁴ M_4 / 384,   |P′ − H′| ≤ (√3/216) w³ M_4,
+//! M_4 = Σ k⁴ hypot(a_k, b_k) ≥ |P⁗|,                                    (R2)
 //! ```
 //!
-//! (and alike from `v`), and `|P′| ≥ |P′(u)| − δ M_2` bounds its slope. An
-//! interval is either *excluded* (the bound (R2) exceeds the rounding level
-//! of `P` from both ends: no root), or *monotone* (the slope bound keeps
-//! `P′` away from zero with one sign: at most one root, present exactly when
-//! the ends differ in sign; it is refined by Newton's method kept inside the
+//! and in Bernstein form its control values
+//! `P(u), P(u) + w P′(u)/3, P(v) − w P′(v)/3, P(v)` bound it (and
+//! `P′(u), 3(b_2 − b_1)/w, P′(v)` bound `H′`) (R3). An interval is either
+//! *excluded* (all control values beyond the error (R2) and the rounding
+//! level of `P`, on one side of zero: no root), or *monotone* (likewise for
+//! `P′`: at most one root, present exactly when the
+//! ends differ in sign; it is refined by Newton's method kept inside the
 //! bracket), or it is halved. Halving stops at a width of about 1e-13 rad;
 //! such an interval is a touching (double) root when `|P|` there is within
 //! the rounding level. So every real root is found, and no root is reported
@@ -55,8 +59,8 @@ const SIMPLE_MERGE: f64 = 1e-12;
 /// A touching root closer than this (rad) to another root is that root.
 const TOUCHING_MERGE: f64 = 1e-7;
 
-/// Grid intervals per period: 16 per degree (64 for degree 4; the
-/// exclusion test (R2) weakens with the degree through `M_2`).
+/// Points of the finest grid table (the grid used takes every
+/// `64 / (8 · degree)`-th).
 const GRID_POINTS: usize = 64;
 
 /// Halving stops below this width (rad).
@@ -225,10 +229,47 @@ fn small_sin_cos(d: f64) -> (f64, f64) {
 /// Bounds of the isolation, fixed per polynomial.
 #[derive(Debug, Clone, Copy)]
 struct Bounds {
-    /// `M_2 = Σ k² hypot(a_k, b_k) ≥ |P″|`.
-    m2: f64,
+    /// `M_4 = Σ k⁴ hypot(a_k, b_k) ≥ |P⁗|`.
+    m4: f64,
     /// Rounding level of a value of `P`.
     noise: f64,
+    /// Rounding level of a value of `P′`.
+    noise_d: f64,
+}
+
+/// What the bounds (R2)–(R3) say about an interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Verdict {
+    /// No root.
+    Excluded,
+    /// `P′` keeps one sign: one root if the ends differ in sign, else none.
+    Monotone,
+    /// Neither: halve.
+    Unknown,
+}
+
+/// The cubic Hermite interpolant `H` of `P` on `[u, v]` (width `w`), in
+/// Bernstein form, bounds `P` and `P′` (R2)–(R3).
+#[inline]
+fn verdict(u: &End, v: &End, w: f64, b: &Bounds) -> Verdict {
+    let w2 = w * w;
+    let err = w2 * w2 / 384.0 * b.m4 + b.noise;
+    let b1 = u.f + w * u.d / 3.0;
+    let b2 = v.f - w * v.d / 3.0;
+    let lo = u.f.min(v.f).min(b1.min(b2));
+    let hi = u.f.max(v.f).max(b1.max(b2));
+    if lo > err || hi < -err {
+        return Verdict::Excluded;
+    }
+    let err_d = 0.0081 * w2 * w * b.m4 + b.noise_d;
+    let c1 = 3.0 * (b2 - b1) / w;
+    let lo = u.d.min(v.d).min(c1);
+    let hi = u.d.max(v.d).max(c1);
+    if lo > err_d || hi < -err_d {
+        Verdict::Monotone
+    } else {
+        Verdict::Unknown
+    }
 }
 
 impl TrigPoly {
@@ -316,34 +357,36 @@ impl TrigPoly {
             len: 0,
             phi: [0.0; ROOT_CAPACITY],
         };
-        let mut m2 = 0.0;
+        let (mut m1, mut m4) = (0.0, 0.0);
         let mut size = self.a[0].abs();
         for k in 1..=self.degree {
             let r = self.a[k].hypot(self.b[k]);
-            m2 += (k * k) as f64 * r;
+            let kf = k as f64;
+            m1 += kf * r;
+            m4 += kf * kf * kf * kf * r;
             size += r;
         }
         // rounding of the evaluation itself, on top of the samples'
         let noise = self.noise + 16.0 * f64::EPSILON * size;
-        if !(noise.is_finite() && m2.is_finite()) || size <= noise {
+        if !(noise.is_finite() && m4.is_finite()) || size <= noise {
             // identically zero at rounding level, or not finite: no isolated root
             return out;
         }
-        let bounds = Bounds { m2, noise };
-        let points = (16 * self.degree).clamp(16, GRID_POINTS);
+        let bounds = Bounds {
+            m4,
+            noise,
+            noise_d: 16.0 * f64::EPSILON * m1 + self.degree as f64 * self.noise,
+        };
+        let points = (8 * self.degree).clamp(16, GRID_POINTS);
         let stride = GRID_POINTS / points;
         let step = core::f64::consts::TAU / points as f64;
-        // the exclusion test (R2) of a whole grid interval, inline
-        let (h, curvature) = (0.5 * step, 0.125 * step * step * m2);
         let mut left = self.eval_grid(0, stride);
         for i in 0..points {
             let mut right = self.eval_grid(i + 1, stride);
             if i + 1 == points {
                 right.phi = core::f64::consts::TAU;
             }
-            let excluded = left.f.abs() - h * left.d.abs() - curvature > noise
-                && right.f.abs() - h * right.d.abs() - curvature > noise;
-            if !excluded {
+            if left.f == 0.0 || verdict(&left, &right, step, &bounds) != Verdict::Excluded {
                 self.isolate(left, right, step, &bounds, &mut out);
             }
             left = right;
@@ -362,18 +405,15 @@ impl TrigPoly {
             out.push(u.phi, SIMPLE_MERGE);
         }
         let h = 0.5 * width;
-        let low_u = u.f.abs() - h * u.d.abs() - 0.5 * h * h * b.m2;
-        let low_v = v.f.abs() - h * v.d.abs() - 0.5 * h * h * b.m2;
-        if low_u > b.noise && low_v > b.noise {
-            return; // excluded
-        }
-        let monotone =
-            u.d.abs() - h * b.m2 > 0.0 && v.d.abs() - h * b.m2 > 0.0 && (u.d > 0.0) == (v.d > 0.0);
-        if monotone {
-            if u.f != 0.0 && v.f != 0.0 && (u.f < 0.0) != (v.f < 0.0) {
-                out.push(self.refine(u, v, b.noise), SIMPLE_MERGE);
+        match verdict(&u, &v, width, b) {
+            Verdict::Excluded => return,
+            Verdict::Monotone => {
+                if u.f != 0.0 && v.f != 0.0 && (u.f < 0.0) != (v.f < 0.0) {
+                    out.push(self.refine(u, v, b.noise), SIMPLE_MERGE);
+                }
+                return;
             }
-            return;
+            Verdict::Unknown => {}
         }
         if u.f.abs() <= b.noise && v.f.abs() <= b.noise {
             // P at rounding level across the interval: a touching root
