@@ -413,3 +413,44 @@ fn a_plan_is_within_the_region_and_identifies_the_model() {
         Err(CalibrationError::TooFewMeasurements { needed: 8, .. })
     ));
 }
+
+/// The planned configurations must be ones the *real* robot can be sent to:
+/// on robots perturbed as in the synthetic tests (σ = 0.5 mm, 0.05°, 0.1°),
+/// the forward kinematics from the nominal pose assembles at (nearly) every
+/// planned reading. Without the build-tolerance check of the plan, 20 of 60
+/// tau-quadrilateral and 18 of 60 triangular-411-b plans failed so.
+#[test]
+fn planned_configurations_assemble_on_a_perturbed_robot() {
+    let mut rng = Rng(0xCA11);
+    for name in [
+        "tau-quadrilateral",
+        "symmetric-quadrilateral",
+        "triangular-411-b",
+    ] {
+        let m = axisym::presets::get(name).unwrap();
+        let options = calibration::PlanOptions {
+            candidates: 500,
+            ..Default::default()
+        };
+        let plan = calibration::plan(&m, 60, &options).unwrap();
+        assert_eq!(plan.configurations.len(), 60);
+        for _ in 0..2 {
+            let (_, real) = perturbed(&m, &mut rng);
+            let failed = plan
+                .configurations
+                .iter()
+                .filter(|c| {
+                    let pose = fk::FkSolution {
+                        tcp: c.tcp,
+                        phi: c.phi,
+                    };
+                    fk::solve(&real, c.q, FkSeed::Near { q: c.q, pose }).is_err()
+                })
+                .count();
+            assert!(
+                failed <= 4,
+                "{name}: {failed} of 60 planned readings do not assemble"
+            );
+        }
+    }
+}

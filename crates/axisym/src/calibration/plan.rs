@@ -79,14 +79,24 @@ pub struct PlanOptions {
     pub region: Option<Region>,
     /// Candidate configurations to choose from.
     pub candidates: usize,
-    /// Smallest scaled distance to a singularity
-    /// ([`singularities::SingularityReport::nearest`]) of a candidate.
+    /// Smallest scaled distance of a candidate to an inverse and to a
+    /// direct singularity ([`singularities::SingularityReport::inverse`],
+    /// [`singularities::SingularityReport::direct`]), as a fraction of
+    /// home's. The most informative poses lie near the edges of the
+    /// workspace; too close to a direct singularity, the real robot's
+    /// readings may belong to no nearby assembly of the nominal model.
     pub min_singular_distance: f64,
     /// Parameters the calibration will keep fixed (see
     /// [`super::Options::fix`]).
     pub fix: Vec<String>,
     /// Largest number of DETMAX exchanges.
     pub max_exchanges: usize,
+    /// Build tolerance (m): a candidate must also assemble, near its
+    /// nominal pose, on four robots that differ from the nominal one by
+    /// ±this in every length and ±3·this/scale rad in every angle and
+    /// offset (deterministic sign patterns), so that the real robot can be
+    /// sent there. 0 turns the check off.
+    pub build_tolerance: f64,
 }
 
 impl Default for PlanOptions {
@@ -94,9 +104,10 @@ impl Default for PlanOptions {
         PlanOptions {
             region: None,
             candidates: 10_000,
-            min_singular_distance: 0.005,
+            min_singular_distance: 0.3,
             fix: Vec::new(),
             max_exchanges: 500,
+            build_tolerance: 1e-3,
         }
     }
 }
@@ -134,12 +145,19 @@ pub struct Plan {
 pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, CalibrationError> {
     let region = options.region.unwrap_or_else(|| Region::of(m));
     region.check()?;
-    if !(options.min_singular_distance >= 0.0 && options.min_singular_distance < 1.0) {
+    if !(options.min_singular_distance >= 0.0 && options.min_singular_distance <= 1.0) {
         return Err(CalibrationError::InvalidOption {
             option: "min_singular_distance",
-            rule: "a scaled distance in [0, 1)",
+            rule: "a fraction of home's distance in [0, 1]",
         });
     }
+    let (min_inverse, min_direct) = match singularities::report(m, &Configuration::from(m.home())) {
+        Ok(r) => (
+            options.min_singular_distance * r.inverse,
+            options.min_singular_distance * r.direct,
+        ),
+        Err(_) => (0.0, 0.0),
+    };
     let model = ErrorModel::new(m);
     let fixed = model.select(&options.fix)?;
     let values = model.values(m.spec());
@@ -152,6 +170,36 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
         });
     }
     let g = Geometry::new(&model, &values);
+    if !(options.build_tolerance >= 0.0 && options.build_tolerance < 0.1 * m.scale()) {
+        return Err(CalibrationError::InvalidOption {
+            option: "build_tolerance",
+            rule: "a length in [0, scale/10)",
+        });
+    }
+    let perturbed: Vec<Geometry> = if options.build_tolerance > 0.0 {
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        (0..4)
+            .map(|_| {
+                let mut v = values.clone();
+                for (i, p) in model.parameters().iter().enumerate() {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    let sign = if state & 1 == 0 { 1.0 } else { -1.0 };
+                    let t = options.build_tolerance;
+                    v[i] += sign
+                        * if p.kind.is_angle() {
+                            3.0 * t / m.scale()
+                        } else {
+                            t
+                        };
+                }
+                Geometry::new(&model, &v)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     let limits = m.spec().limits;
     let mut configs = Vec::new();
     let mut blocks = Vec::new();
@@ -175,10 +223,20 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
             continue;
         }
         match singularities::report(m, &c) {
-            Ok(rep) if rep.kind().is_none() && rep.nearest() >= options.min_singular_distance => {}
+            Ok(rep)
+                if rep.kind().is_none()
+                    && rep.inverse >= min_inverse
+                    && rep.direct >= min_direct => {}
             _ => continue,
         }
-        let Some(j) = tcp_jacobian(&g, c.q, [tcp[0], tcp[1], tcp[2], c.phi]) else {
+        let pose = [tcp[0], tcp[1], tcp[2], c.phi];
+        if !perturbed
+            .iter()
+            .all(|p| p.pose(c.q, pose, m.scale()).is_some())
+        {
+            continue;
+        }
+        let Some(j) = tcp_jacobian(&g, c.q, pose) else {
             continue;
         };
         configs.push(c);
