@@ -36,7 +36,7 @@ fn measurements(m: &Manipulator) -> Vec<Measurement> {
     let real = Manipulator::new(model.apply(m, &v).unwrap()).unwrap();
     let plan = calibration::plan(
         m,
-        80,
+        120,
         &PlanOptions {
             candidates: 2000,
             ..Default::default()
@@ -54,6 +54,12 @@ fn measurements(m: &Manipulator) -> Vec<Measurement> {
                 },
             };
             let x = fk::solve(&real, c.q, seed).ok()?.tcp;
+            // within the nominal model's reach of the reading (identify
+            // rejects a row further away): near direct singularities the
+            // build errors move this robot's TCP by centimetres
+            if (0..3).any(|k| (x[k] - c.tcp[k]).abs() > 0.05 * m.scale()) {
+                return None;
+            }
             Some(Measurement {
                 q: c.q,
                 tcp: x.map(|xi| xi + 10e-6 * 3f64.sqrt() * (2.0 * lcg(&mut s) - 1.0)),

@@ -42,7 +42,10 @@ pub enum FkSeed {
     Home,
     /// A nearby known configuration, e.g. the previous one on a path: its
     /// arm angles and pose. Newton from it is kept when it settles on home's
-    /// assembly; otherwise as [`FkSeed::Home`].
+    /// assembly; otherwise every assembly by elimination and, among several
+    /// on home's, the one nearest this pose if its arm angles are within one
+    /// continuation step (`fk::MAX_JOINT_STEP`) of the target's, else as
+    /// [`FkSeed::Home`].
     Near {
         /// The arm angles of the known configuration.
         q: [f64; 3],

@@ -14,7 +14,8 @@
 //!   settles on home's assembly;
 //! * otherwise (a cold call, [`FkSeed::Home`], or a Newton that does not
 //!   settle there) [`solve_all`], and of its solutions on home's assembly
-//!   the one that joint-space continuation reaches from the configuration
+//!   the one nearest the seed pose if the seed is within one step of `q`,
+//!   else the one that joint-space continuation reaches from the configuration
 //!   tabulated on home's branch nearest in joint space (up to a rotation
 //!   about the axis). There is usually exactly one: the invariants that define home's
 //!   assembly are local, so a region separated from home by two
@@ -89,25 +90,37 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
         }
     }
     // The seed first, when given: kept if Newton settles on home's assembly.
+    let mut reference = None;
     if let FkSeed::Near { q: q0, pose } = seed {
         if pose.tcp.iter().chain(&q0).all(|v| v.is_finite()) && pose.phi.is_finite() {
             let mut worst = f64::INFINITY;
             if let Some(Ok(sol)) = follow(m, q, q0, pose, &mut worst) {
                 return Ok(sol);
             }
+            // A seed within one continuation step of `q` says which of
+            // several solutions is meant; one further away does not (after
+            // a jump, the solution nearest the previous pose can be any).
+            let jump = (0..3).map(|i| wrap(q[i] - q0[i]).abs()).fold(0.0, f64::max);
+            if jump <= MAX_JOINT_STEP {
+                reference = Some(pose);
+            }
         }
     }
     let all = solve_all(m, q)?;
-    pick(m, q, &all)
+    pick(m, q, &all, reference)
 }
 
 /// Home's assembly among all solutions: when there are several, the one
-/// that joint-space continuation from the configuration tabulated on home's
-/// branch nearest `q` reaches (or, if it reaches none, the one nearest that
-/// configuration). A seed pose is not used here: Newton from it did not
-/// settle on home's assembly, so it says nothing about which one is home's.
-/// The status when there is none.
-fn pick(m: &Manipulator, q: [f64; 3], all: &FkSolutions) -> Result<FkSolution, FkError> {
+/// nearest `reference` (a seed pose within one continuation step of `q`),
+/// else the one that joint-space continuation from the configuration
+/// tabulated on home's branch nearest `q` reaches (or, if it reaches none,
+/// the one nearest that configuration). The status when there is none.
+fn pick(
+    m: &Manipulator,
+    q: [f64; 3],
+    all: &FkSolutions,
+    reference: Option<FkSolution>,
+) -> Result<FkSolution, FkError> {
     let homes = all
         .iter()
         .filter(|s| s.assembly == all::Assembly::Home)
@@ -121,12 +134,14 @@ fn pick(m: &Manipulator, q: [f64; 3], all: &FkSolutions) -> Result<FkSolution, F
         // The sheet that joint-space continuation from the nearest
         // tabulated configuration of home's branch reaches, or failing that
         // the tabulated pose itself.
-        let near = nearest_anchor(m, q).map(|(q0, start)| {
-            let mut worst = f64::INFINITY;
-            match follow(m, q, q0, start, &mut worst) {
-                Some(Ok(reached)) => reached,
-                _ => start,
-            }
+        let near = reference.or_else(|| {
+            nearest_anchor(m, q).map(|(q0, start)| {
+                let mut worst = f64::INFINITY;
+                match follow(m, q, q0, start, &mut worst) {
+                    Some(Ok(reached)) => reached,
+                    _ => start,
+                }
+            })
         });
         let distance = |s: &all::Solution| match near {
             Some(r) => {
