@@ -106,6 +106,12 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
             }
         }
     }
+    // Only the solutions that can be home's are classified; without one,
+    // every assembly, for the status (other-assembly, singular, unreachable).
+    let candidates = all::solve_home_candidates(m, q)?;
+    if candidates.home().is_some() {
+        return pick(m, q, &candidates, reference);
+    }
     let all = solve_all(m, q)?;
     pick(m, q, &all, reference)
 }

@@ -212,6 +212,23 @@ impl<'a> IntoIterator for &'a FkSolutions {
 /// with `det` 0 when the eliminated equation vanishes identically (the
 /// platform moves with the arms locked: a continuum of assemblies).
 pub fn solve_all(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
+    eliminate(m, q, false)
+}
+
+/// The solutions of [`solve_all`] that can be on home's assembly: the same
+/// elimination, but a solution whose forward Jacobian's determinant has
+/// the other sign (or is singular), or whose other arms are not in their
+/// declared working modes, is dropped before its closure check and
+/// classification. So the `Home` solutions are exactly those of
+/// [`solve_all`]; anything else in the set may be missing (the single
+/// solution FK falls back to [`solve_all`] when there is no `Home` one, for
+/// the status).
+pub(crate) fn solve_home_candidates(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
+    eliminate(m, q, true)
+}
+
+/// [`solve_all`], or with `home_only` [`solve_home_candidates`].
+fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolutions, FkError> {
     for (i, v) in q.iter().enumerate() {
         if !v.is_finite() {
             return Err(FkError::NonFinite { arm: i + 1 });
@@ -234,6 +251,9 @@ pub fn solve_all(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
             let Some((tcp, phi, (c, s), rows)) = polish(m, &spheres, tcp, phi, (c, s)) else {
                 continue;
             };
+            if home_only && !may_be_home(m, &arms, tcp, c, s, &rows) {
+                continue;
+            }
             if out.as_slice().iter().any(|o| {
                 wrap(o.phi - phi).abs() <= 1e-9
                     && (0..3).all(|k| (o.tcp[k] - tcp[k]).abs() <= 1e-7 * m.scale)
@@ -339,6 +359,34 @@ fn polish(
     }
     let (s, c) = v[3].sin_cos();
     Some(([v[0], v[1], v[2]], wrap(v[3]), (c, s), rows))
+}
+
+/// Whether [`classify`] can find home's assembly here: the determinant
+/// has home's sign and is not singular, and the arms other than the
+/// coupled one are in their declared working modes (the same tests, in the
+/// same arithmetic, as [`classify`]).
+fn may_be_home(
+    m: &Manipulator,
+    arms: &[(f64, f64); 3],
+    tcp: [f64; 3],
+    c: f64,
+    s: f64,
+    rows: &[[f64; 4]; 4],
+) -> bool {
+    let det = det4(rows);
+    if !(det.abs() >= DIRECT_SINGULAR) || (det > 0.0) != m.assembly {
+        return false;
+    }
+    m.constraints[2..].iter().all(|constraint| {
+        let eq = constraint.equation(tcp).at(c, s);
+        let (sq, cq) = arms[constraint.arm];
+        let mode = if eq.g_q(sq, cq) < 0.0 {
+            WorkingMode::Right
+        } else {
+            WorkingMode::Left
+        };
+        mode == constraint.mode
+    })
 }
 
 /// Tags a closed assembly (`rows`: the scaled forward Jacobian there).
