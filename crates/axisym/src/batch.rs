@@ -17,7 +17,7 @@ use crate::manipulator::Manipulator;
 use crate::model::error::{FkError, IkError};
 use crate::model::solution::{FkSeed, FkSolution, IkSolution, YawSeed};
 use crate::solvers::fk::{self, PathFk};
-use crate::solvers::ik::{semi_numerical, PathIk};
+use crate::solvers::ik::{lanes, semi_numerical, PathIk};
 use rayon::prelude::*;
 
 /// Poses per chunk.
@@ -52,7 +52,11 @@ fn chunked<I: Sync, O: Send>(
     Ok(())
 }
 
-/// IK of independent poses, in parallel.
+/// IK of independent poses, in parallel, four at a time in SIMD lanes
+/// ([`crate::ik::lanes`]); a pose the lanes cannot finish (an error, a
+/// singularity, the fallback of the search) runs on the scalar path, so the
+/// statuses are exactly [`semi_numerical::solve`]'s from the reference seed
+/// and q, φ agree with it to rounding (≤ 1e-12 rad, `tests/simd.rs`).
 ///
 /// ```
 /// let m = axisym::presets::get("tau-triangular").unwrap();
@@ -66,6 +70,33 @@ fn chunked<I: Sync, O: Send>(
 ///
 /// [`LengthMismatch`] when `out` is not as long as `tcps`.
 pub fn ik(
+    m: &Manipulator,
+    tcps: &[[f64; 3]],
+    out: &mut [Result<IkSolution, IkError>],
+) -> Result<(), LengthMismatch> {
+    chunked(tcps, out, |t, o| lanes::solve_slice(m, t, o))
+}
+
+/// [`ik()`] on the scalar path only: every pose through
+/// [`semi_numerical::solve`] from the reference seed (the reference the
+/// SIMD path is measured and tested against).
+///
+/// ```
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let tcps = vec![[1.0, 0.2, 0.1]; 9];
+/// let mut a = vec![Err(axisym::IkError::NoYaw { arm: 1 }); tcps.len()];
+/// let mut b = a.clone();
+/// axisym::batch::ik(&m, &tcps, &mut a).unwrap();
+/// axisym::batch::ik_scalar(&m, &tcps, &mut b).unwrap();
+/// for (a, b) in a.iter().zip(&b) {
+///     assert!((a.as_ref().unwrap().phi - b.as_ref().unwrap().phi).abs() < 1e-12);
+/// }
+/// ```
+///
+/// # Errors
+///
+/// [`LengthMismatch`] when `out` is not as long as `tcps`.
+pub fn ik_scalar(
     m: &Manipulator,
     tcps: &[[f64; 3]],
     out: &mut [Result<IkSolution, IkError>],

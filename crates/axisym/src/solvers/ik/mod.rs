@@ -12,6 +12,7 @@
 
 mod analytical;
 mod dispatch;
+pub mod lanes;
 pub mod numerical;
 pub mod parallel;
 pub mod polynomial;

@@ -1,0 +1,196 @@
+//! The SIMD batch path (`axisym::ik::lanes`, `axisym::batch::ik`) against
+//! the scalar semi-numerical solver from the reference seed: every lane's q
+//! and φ within 1e-12 rad, identical statuses, on every preset, on random
+//! manipulators, and with hostile lanes (NaN, ±∞, ±1e300) mixed with good
+//! ones; bit-identical across runs and thread counts.
+
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+mod common;
+
+use axisym::ik::{lanes, semi_numerical, IkSolution, YawSeed};
+use axisym::{IkError, Manipulator};
+use common::{config_diff, random_manipulator, Rng, CLUSTERINGS};
+use proptest::prelude::*;
+
+/// Largest difference (rad) allowed between a lane and the scalar solver.
+const AGREE: f64 = 1e-12;
+
+/// Compares the lanes (through `solve_slice`) with the scalar solver pose by
+/// pose; returns how many poses the lanes themselves solved.
+fn compare(m: &Manipulator, tcps: &[[f64; 3]]) -> Result<usize, TestCaseError> {
+    let mut out = vec![Err(IkError::NoYaw { arm: 0 }); tcps.len()];
+    lanes::solve_slice(m, tcps, &mut out);
+    for (tcp, got) in tcps.iter().zip(&out) {
+        let want = semi_numerical::solve(m, *tcp, YawSeed::Reference);
+        match (got, &want) {
+            (Ok(a), Ok(b)) => {
+                let d = config_diff(a.q, a.phi, b.q, b.phi);
+                prop_assert!(d <= AGREE, "{tcp:?}: {a:?} vs {b:?} ({d:e})");
+            }
+            (Err(a), Err(b)) => prop_assert_eq!(a, b, "{:?}", tcp),
+            _ => prop_assert!(false, "{tcp:?}: status {got:?} vs scalar {want:?}"),
+        }
+    }
+    let mut in_lanes = 0;
+    for group in tcps.chunks_exact(lanes::LANES) {
+        let four: [[f64; 3]; lanes::LANES] = group.try_into().unwrap();
+        for (tcp, lane) in group.iter().zip(lanes::try4(m, &four)) {
+            if let Some(a) = lane {
+                let b = semi_numerical::solve(m, *tcp, YawSeed::Reference);
+                let Ok(b) = b else {
+                    return Err(TestCaseError::fail(format!(
+                        "{tcp:?}: lane solved, scalar {b:?}"
+                    )));
+                };
+                prop_assert!(config_diff(a.q, a.phi, b.q, b.phi) <= AGREE);
+                in_lanes += 1;
+            }
+        }
+    }
+    Ok(in_lanes)
+}
+
+/// Poses around home: mostly reachable, some out of reach.
+fn poses(m: &Manipulator, rng: &mut Rng, n: usize, spread: f64) -> Vec<[f64; 3]> {
+    let h = m.home().tcp;
+    let s = m.scale() * spread;
+    (0..n)
+        .map(|_| {
+            [
+                h[0] + rng.range(-s, s),
+                h[1] + rng.range(-s, s),
+                h[2] + rng.range(-0.3 * s, 0.3 * s),
+            ]
+        })
+        .collect()
+}
+
+const HOSTILE: [f64; 7] = [
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    1e300,
+    -1e300,
+    f64::MAX,
+    1e-300,
+];
+
+/// Replaces a random coordinate of every `every`-th pose with a hostile
+/// number.
+fn poison(tcps: &mut [[f64; 3]], rng: &mut Rng, every: usize) {
+    for tcp in tcps.iter_mut().step_by(every) {
+        tcp[rng.below(3)] = HOSTILE[rng.below(HOSTILE.len())];
+    }
+}
+
+#[test]
+fn presets_agree_with_the_scalar_solver() {
+    let mut rng = Rng(7);
+    for name in axisym::presets::names() {
+        let m = axisym::presets::get(name).unwrap();
+        let mut tcps = poses(&m, &mut rng, 2000, 0.4);
+        let in_lanes = compare(&m, &tcps).unwrap();
+        let solved = tcps
+            .iter()
+            .filter(|t| semi_numerical::solve(&m, **t, YawSeed::Reference).is_ok())
+            .count();
+        // the lanes do the bulk of the work (the fallback is the exception)
+        assert!(
+            in_lanes * 10 >= solved * 9,
+            "{name}: {in_lanes} of {solved} in lanes"
+        );
+        poison(&mut tcps, &mut rng, 3);
+        compare(&m, &tcps).unwrap();
+    }
+}
+
+#[test]
+fn hostile_lanes_mixed_with_good_ones() {
+    let m = axisym::presets::get("tau-quadrilateral").unwrap();
+    let h = m.home().tcp;
+    for (i, bad) in HOSTILE.iter().enumerate() {
+        for coordinate in 0..3 {
+            let mut b = h;
+            b[coordinate] = *bad;
+            let mut four = [h; 4];
+            four[i % 4] = b;
+            let lane = lanes::try4(&m, &four);
+            assert!(lane[i % 4].is_none() || bad.abs() < 1.0);
+            let out = lanes::solve4(&m, &four);
+            for (tcp, r) in four.iter().zip(&out) {
+                assert_eq!(
+                    r.as_ref().err(),
+                    semi_numerical::solve(&m, *tcp, YawSeed::Reference)
+                        .as_ref()
+                        .err()
+                );
+            }
+        }
+    }
+}
+
+fn bits(r: &[Result<IkSolution, IkError>]) -> Vec<Result<[u64; 4], IkError>> {
+    r.iter()
+        .map(|r| {
+            r.as_ref()
+                .map(|s| {
+                    [
+                        s.q[0].to_bits(),
+                        s.q[1].to_bits(),
+                        s.q[2].to_bits(),
+                        s.phi.to_bits(),
+                    ]
+                })
+                .map_err(|e| e.clone())
+        })
+        .collect()
+}
+
+#[test]
+fn bit_identical_across_runs_and_thread_counts() {
+    let m = axisym::presets::get("symmetric-quadrilateral").unwrap();
+    let mut rng = Rng(11);
+    let mut tcps = poses(&m, &mut rng, 5 * axisym::batch::CHUNK + 7, 0.4);
+    poison(&mut tcps, &mut rng, 17);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut out = vec![Err(IkError::NoYaw { arm: 0 }); tcps.len()];
+        pool.install(|| axisym::batch::ik(&m, &tcps, &mut out).unwrap());
+        bits(&out)
+    };
+    let one = run(1);
+    assert_eq!(one, run(1));
+    for threads in [2, 3] {
+        assert_eq!(one, run(threads));
+    }
+    // and the same as the lanes on the whole slice at once
+    let mut out = vec![Err(IkError::NoYaw { arm: 0 }); tcps.len()];
+    lanes::solve_slice(&m, &tcps, &mut out);
+    assert_eq!(one, bits(&out));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Random manipulators of every clustering and size: the lanes agree
+    /// with the scalar solver, good and hostile lanes mixed.
+    #[test]
+    fn random_manipulators_agree_with_the_scalar_solver(
+        seed in any::<u64>(),
+        c in 0..3usize,
+        scale in prop_oneof![Just(1.0), Just(1e-3), Just(1e3)],
+        spread in prop_oneof![Just(0.05), Just(0.3), Just(1.0)],
+    ) {
+        let Some(g) = random_manipulator(seed, CLUSTERINGS[c], scale) else { return Ok(()) };
+        let m = &g.manipulator;
+        let mut rng = Rng(seed ^ 0x5eed);
+        let mut tcps = poses(m, &mut rng, 64, spread);
+        compare(m, &tcps)?;
+        poison(&mut tcps, &mut rng, 5);
+        compare(m, &tcps)?;
+    }
+}
