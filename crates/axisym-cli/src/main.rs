@@ -42,6 +42,13 @@ enum Command {
         /// x,y,z,solution,q1,q2,q3,phi,modes,status (the polynomial solver).
         #[arg(long, conflicts_with = "method")]
         all: bool,
+        /// The rows are independent poses, not a path: each one starts from
+        /// the reference seed instead of the previous row's yaw. With the
+        /// semi-numerical method (and `--method auto`), blocks of rows run on
+        /// all cores, four poses at a time in SIMD lanes
+        /// (`axisym::batch::ik`).
+        #[arg(long, conflicts_with = "all")]
+        independent: bool,
     },
     /// Forward kinematics: reads columns q1,q2,q3; writes q1,q2,q3,x,y,z,phi,status.
     Fk {
@@ -134,10 +141,13 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             common,
             method,
             all,
+            independent,
         } => {
             let m = robot::resolve(&common.robot)?;
             if all {
                 commands::ik_all::run(&m, common.io())
+            } else if independent {
+                commands::ik::run_independent(&m, method, common.io())
             } else {
                 commands::ik::run(&m, method, common.io())
             }

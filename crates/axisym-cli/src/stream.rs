@@ -89,7 +89,25 @@ pub fn run<F>(io: &Io<'_>, columns: &Columns, mut solve: F) -> Result<ExitCode>
 where
     F: FnMut([f64; 3]) -> Result<[f64; 4], &'static str>,
 {
-    type Row = ([Option<f64>; 3], Result<[f64; 4], &'static str>);
+    run_blocks(io, columns, |inputs, results| {
+        for (result, &input) in results.iter_mut().zip(inputs) {
+            *result = solve(input);
+        }
+    })
+}
+
+/// The result of a row, as `solve` gives it.
+pub type RowResult = Result<[f64; 4], &'static str>;
+
+/// [`run`] with a solver of whole blocks of rows at once (up to 4096, in
+/// input order): `solve` fills the results of a block's inputs (rows whose
+/// results do not depend on each other can be solved together, e.g. by
+/// `axisym::batch::ik`).
+pub fn run_blocks<F>(io: &Io<'_>, columns: &Columns, mut solve: F) -> Result<ExitCode>
+where
+    F: FnMut(&[[f64; 3]], &mut [RowResult]),
+{
+    type Row = ([Option<f64>; 3], RowResult);
     const BLOCK: usize = 4096;
     let in_name = csv_io::input_name(io.input);
     let out_name = csv_io::output_name(io.output);
@@ -121,6 +139,28 @@ where
         let read = (|| -> Result<()> {
             let mut record = ByteRecord::new();
             let mut block = empty_rx.recv().unwrap_or_default();
+            // the block's inputs, results and line numbers, solved together
+            let mut inputs: Vec<[f64; 3]> = Vec::with_capacity(BLOCK);
+            let mut results: Vec<RowResult> = Vec::with_capacity(BLOCK);
+            let mut lines: Vec<u64> = Vec::with_capacity(BLOCK);
+            let mut flush = |block: &mut Vec<Row>,
+                             inputs: &mut Vec<[f64; 3]>,
+                             results: &mut Vec<RowResult>,
+                             lines: &mut Vec<u64>| {
+                results.clear();
+                results.resize(inputs.len(), Err("not-solved"));
+                solve(inputs, results);
+                for ((row, result), &line) in block.iter_mut().zip(results.iter()).zip(lines.iter())
+                {
+                    row.1 = *result;
+                    stats.rows += 1;
+                    if let Err(status) = result {
+                        stats.fail(status, line);
+                    }
+                }
+                inputs.clear();
+                lines.clear();
+            };
             loop {
                 let more = reader
                     .read_byte_record(&mut record)
@@ -129,6 +169,7 @@ where
                     Ok(more) => more,
                     Err(e) => {
                         // keep the rows solved so far
+                        flush(&mut block, &mut inputs, &mut results, &mut lines);
                         let _ = full_tx.send(block);
                         return Err(e);
                     }
@@ -136,18 +177,17 @@ where
                 if more {
                     let line = record.position().map_or(0, csv::Position::line);
                     if std::str::from_utf8(record.as_slice()).is_err() {
+                        flush(&mut block, &mut inputs, &mut results, &mut lines);
                         let _ = full_tx.send(block);
                         bail!("{in_name}, line {line}: the row is not valid UTF-8");
                     }
                     let fields = index.map(|i| record.get(i).and_then(csv_io::parse_number));
-                    let result = solve(fields.map(|v| v.unwrap_or(f64::NAN)));
-                    stats.rows += 1;
-                    if let Err(status) = result {
-                        stats.fail(status, line);
-                    }
-                    block.push((fields, result));
+                    inputs.push(fields.map(|v| v.unwrap_or(f64::NAN)));
+                    lines.push(line);
+                    block.push((fields, Err("not-solved")));
                 }
                 if block.len() == BLOCK || (!more && !block.is_empty()) {
+                    flush(&mut block, &mut inputs, &mut results, &mut lines);
                     if full_tx.send(block).is_err() {
                         // the writer stopped on an error: it reports it
                         return Ok(());

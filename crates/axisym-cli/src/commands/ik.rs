@@ -59,23 +59,71 @@ impl Solver<'_> {
     }
 }
 
+const COLUMNS: Columns = Columns {
+    input: ["x", "y", "z"],
+    output: ["q1", "q2", "q3", "phi"],
+};
+
+/// The method, resolved for the robot (an error if it does not apply).
+fn resolve(m: &Manipulator, method: Method) -> Result<Method> {
+    match method.resolve(m) {
+        Ok(method) => Ok(method),
+        Err(e) => bail!("robot `{}`: {e}", m.name()),
+    }
+}
+
+/// Degrees or radians on output.
+fn unit(io: &Io<'_>) -> fn(f64) -> f64 {
+    if io.degrees {
+        f64::to_degrees
+    } else {
+        std::convert::identity
+    }
+}
+
+/// `--independent`: every row from the reference seed, as a single-pose
+/// call would. The semi-numerical method (also for `--method auto`) solves
+/// each block of rows with `axisym::batch::ik` (all cores, SIMD lanes); the
+/// other methods row by row.
+pub fn run_independent(m: &Manipulator, method: Method, io: Io<'_>) -> Result<ExitCode> {
+    // `auto` picks the batch path: it agrees with every applicable method
+    // to rounding, and is the fastest on many independent poses
+    let method = if method == Method::Auto {
+        Method::SemiNumerical
+    } else {
+        resolve(m, method)?
+    };
+    let unit = unit(&io);
+    let row = move |r: &Result<IkSolution, IkError>| -> stream::RowResult {
+        let sol = r.as_ref().map_err(IkError::status)?;
+        let [q1, q2, q3] = sol.q;
+        Ok([unit(q1), unit(q2), unit(q3), unit(sol.phi)])
+    };
+    let mut solved: Vec<Result<IkSolution, IkError>> = Vec::new();
+    stream::run_blocks(&io, &COLUMNS, |inputs, results| {
+        if method == Method::SemiNumerical {
+            solved.clear();
+            solved.resize(inputs.len(), Err(IkError::NoYaw { arm: 1 }));
+            if axisym::batch::ik(m, inputs, &mut solved).is_ok() {
+                for (result, r) in results.iter_mut().zip(&solved) {
+                    *result = row(r);
+                }
+                return;
+            }
+        }
+        for (result, &tcp) in results.iter_mut().zip(inputs) {
+            *result = row(&ik::solve_with(m, tcp, method, YawSeed::Reference));
+        }
+    })
+}
+
 /// Runs the inverse kinematics on every row of the input (DESIGN §4). A
 /// method that does not apply to the robot is an error (exit 2) before any
 /// row is read.
 pub fn run(m: &Manipulator, method: Method, io: Io<'_>) -> Result<ExitCode> {
-    let method = match method.resolve(m) {
-        Ok(method) => method,
-        Err(e) => bail!("robot `{}`: {e}", m.name()),
-    };
-    let columns = Columns {
-        input: ["x", "y", "z"],
-        output: ["q1", "q2", "q3", "phi"],
-    };
-    let unit = if io.degrees {
-        f64::to_degrees
-    } else {
-        std::convert::identity
-    };
+    let method = resolve(m, method)?;
+    let columns = COLUMNS;
+    let unit = unit(&io);
     let mut solver = Solver {
         manipulator: m,
         method,
