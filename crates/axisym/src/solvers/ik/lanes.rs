@@ -97,6 +97,40 @@ fn splat(v: f64) -> V {
     V::from(v)
 }
 
+/// `atan2` lane by lane.
+#[inline]
+fn atan2(y: V, x: V) -> V {
+    if ATAN2_IN_LANES {
+        y.atan2(x)
+    } else {
+        let (y, x) = (y.to_array(), x.to_array());
+        V::new(core::array::from_fn(|i| y[i].atan2(x[i])))
+    }
+}
+
+/// `sin_cos` lane by lane.
+#[inline]
+fn sin_cos(phi: V) -> (V, V) {
+    if SIN_COS_IN_LANES {
+        phi.sin_cos()
+    } else {
+        let phi = phi.to_array();
+        let sc: [(f64, f64); LANES] = core::array::from_fn(|i| phi[i].sin_cos());
+        (
+            V::new(core::array::from_fn(|i| sc[i].0)),
+            V::new(core::array::from_fn(|i| sc[i].1)),
+        )
+    }
+}
+
+/// Profiling switches: `false` computes `atan2` (resp. `sin_cos`) with the
+/// scalar libm lane by lane instead of `wide`'s vector polynomials, to see
+/// what the vector versions save (`examples/lanes_profile.rs`). Both `true`
+/// in every build; the property tests cover that setting only.
+const ATAN2_IN_LANES: bool = true;
+/// See [`ATAN2_IN_LANES`].
+const SIN_COS_IN_LANES: bool = true;
+
 /// All-ones lanes where `m` is true (as a bit mask of the lanes).
 #[inline]
 fn bits(m: V) -> u32 {
@@ -243,7 +277,7 @@ fn wrap(angle: V) -> V {
 /// for the four TCPs: radius and azimuth in the lanes, cells per lane.
 #[inline]
 fn seeds(m: &Manipulator, x: V, y: V, z: V) -> V {
-    let azimuth = y.atan2(x);
+    let azimuth = atan2(y, x);
     let t = &m.table;
     let reference = wrap(azimuth + splat(m.yaw_offset));
     if t.nr == 0 {
@@ -286,7 +320,7 @@ fn seeds(m: &Manipulator, x: V, y: V, z: V) -> V {
 /// and φ, cos φ, sin φ.
 #[inline]
 fn newton(ej: &EquationV, ek: &EquationV, mut phi: V, mut active: u32) -> (u32, V, V, V) {
-    let (mut s, mut c) = phi.sin_cos();
+    let (mut s, mut c) = sin_cos(phi);
     let mut previous = splat(f64::INFINITY);
     // lanes still iterating / settled on a root
     let mut settled = 0u32;
@@ -318,7 +352,7 @@ fn newton(ej: &EquationV, ek: &EquationV, mut phi: V, mut active: u32) -> (u32, 
             c = on.blend(c1, c);
             s = on.blend(s1, s);
         } else {
-            let (s2, c2) = phi.sin_cos();
+            let (s2, c2) = sin_cos(phi);
             c = on.blend(small.blend(c1, c2), c);
             s = on.blend(small.blend(s1, s2), s);
         }
@@ -500,7 +534,7 @@ fn lanes(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneSolutions {
         } else {
             let (cp, sp, regular) = arm_direction(k, p, vertical, m.scale);
             ok &= regular;
-            q[k.arm] = wrap((sp * ct - cp * st).atan2(cp * ct + sp * st));
+            q[k.arm] = wrap(atan2(sp * ct - cp * st, cp * ct + sp * st));
             (cp, sp)
         };
         let d = [p[0] - splat(k.a) * cp, p[1] - splat(k.a) * sp, vertical];
@@ -513,7 +547,7 @@ fn lanes(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneSolutions {
             (d[1] * rx - d[0] * ry) * inv_l / splat(m.scale),
         ];
     }
-    q[cj.arm] = wrap(sin_q.atan2(cos_q));
+    q[cj.arm] = wrap(atan2(sin_q, cos_q));
     let det = det4(&rows);
     ok &= det.abs().cmp_ge(splat(DIRECT_SINGULAR * (1.0 + MARGIN)));
     ok &= if m.assembly {
