@@ -299,6 +299,9 @@ fn batch(c: &mut Criterion) {
         g.bench_function(BenchmarkId::new("ik-independent", threads), |b| {
             b.iter(|| pool.install(|| axisym::batch::ik(&m, &tcps, &mut out).unwrap()))
         });
+        g.bench_function(BenchmarkId::new("ik-independent-scalar", threads), |b| {
+            b.iter(|| pool.install(|| axisym::batch::ik_scalar(&m, &tcps, &mut out).unwrap()))
+        });
     }
     g.finish();
 }
