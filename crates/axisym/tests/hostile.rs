@@ -2,7 +2,9 @@
 //! the README's "Guarantees"): arbitrary robot-file text, arbitrary
 //! manipulator descriptions and arbitrary poses, including zero, negative,
 //! huge, tiny, NaN and infinite numbers. Nothing may panic; every `Ok` is
-//! finite and closes all six links.
+//! finite and closes all six links. The SIMD batch path (`ik::lanes`,
+//! `batch::ik`) gets every hostile pose in each lane next to good ones: the
+//! same statuses as the scalar path, the same angles within 1e-12 rad.
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
@@ -10,9 +12,9 @@ mod common;
 
 use axisym::analysis::{self, Configuration};
 use axisym::fk::{self, FkSeed, FkSolution};
-use axisym::ik::{self, polynomial, Method, YawSeed};
-use axisym::{Arm, Home, Link, Manipulator, ManipulatorSpec, WorkingMode};
-use common::{random_manipulator, CLUSTERINGS};
+use axisym::ik::{self, lanes, polynomial, semi_numerical, IkSolution, Method, YawSeed};
+use axisym::{Arm, Home, IkError, Link, Manipulator, ManipulatorSpec, WorkingMode};
+use common::{config_diff, random_manipulator, CLUSTERINGS};
 use proptest::prelude::*;
 
 /// Closure an `Ok` result must reach, times the manipulator's scale.
@@ -193,6 +195,66 @@ fn exercise(m: &Manipulator, tcp: [f64; 3], seed_phi: f64) {
         let c = a.configuration;
         check_ok(m, "analyze", c.tcp, c.q, c.phi);
         assert!(a.singularity.nearest().is_finite() || a.singularity.nearest().is_infinite());
+    }
+    simd_path(m, tcp);
+}
+
+/// Largest difference (rad) between a SIMD lane and the scalar solver.
+const AGREE: f64 = 1e-12;
+
+/// The SIMD result of `tcp` against the scalar solver's: the same status,
+/// angles within [`AGREE`], and an `Ok` closes.
+fn same_as_scalar(m: &Manipulator, what: &str, tcp: [f64; 3], got: &Result<IkSolution, IkError>) {
+    let want = semi_numerical::solve(m, tcp, YawSeed::Reference);
+    match (got, &want) {
+        (Ok(a), Ok(b)) => {
+            check_ok(m, what, tcp, a.q, a.phi);
+            let d = config_diff(a.q, a.phi, b.q, b.phi);
+            assert!(
+                d <= AGREE,
+                "{what} on {}: tcp {tcp:?}: {a:?} vs scalar {b:?} ({d:e} rad)",
+                m.name()
+            );
+        }
+        (Err(a), Err(b)) => assert_eq!(a, b, "{what} on {}: tcp {tcp:?}", m.name()),
+        _ => panic!(
+            "{what} on {}: tcp {tcp:?}: {got:?} vs scalar {want:?}",
+            m.name()
+        ),
+    }
+}
+
+/// The hostile pose in each of the four lanes, the others good (home and
+/// poses near it) or hostile too; and a batch of such groups plus a tail.
+fn simd_path(m: &Manipulator, tcp: [f64; 3]) {
+    let h = m.home().tcp;
+    let s = 0.05 * m.scale();
+    let good = [h, [h[0] + s, h[1], h[2]], [h[0], h[1] - s, h[2] + s], h];
+    for lane in 0..lanes::LANES {
+        let mut four = good;
+        four[lane] = tcp;
+        let out = lanes::solve4(m, &four);
+        for (t, r) in four.iter().zip(&out) {
+            same_as_scalar(m, "lanes::solve4", *t, r);
+        }
+        // a lane the SIMD code solved itself is the scalar solver's solution
+        for (t, r) in four.iter().zip(lanes::try4(m, &four)) {
+            if let Some(sol) = r {
+                same_as_scalar(m, "lanes::try4", *t, &Ok(sol));
+            }
+        }
+    }
+    // every lane hostile
+    let out = lanes::solve4(m, &[tcp; lanes::LANES]);
+    for r in &out {
+        same_as_scalar(m, "lanes::solve4", tcp, r);
+    }
+    // through the batch: groups of four and a tail of three
+    let tcps = [tcp, good[1], tcp, good[2], good[0], tcp, tcp];
+    let mut out = vec![Err(IkError::OtherAssembly); tcps.len()];
+    axisym::batch::ik(m, &tcps, &mut out).unwrap();
+    for (t, r) in tcps.iter().zip(&out) {
+        same_as_scalar(m, "batch::ik", *t, r);
     }
 }
 
