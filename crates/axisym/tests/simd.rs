@@ -130,6 +130,24 @@ fn hostile_lanes_mixed_with_good_ones() {
     }
 }
 
+/// A root φ that is ill-conditioned against the rounding of `E(φ)`: before
+/// the lanes checked `YAW_NOISE`, their φ here was 1.25e-12 rad from the
+/// scalar solver's (found by a sweep of 1.4 M poses on 3,600 random
+/// manipulators); now the pose runs on the scalar path.
+#[test]
+fn ill_conditioned_yaw_goes_to_the_scalar_path() {
+    let g = random_manipulator(200, CLUSTERINGS[0], 1e-3).unwrap();
+    let m = &g.manipulator;
+    let tcp = [
+        0.000_609_256_662_778_078_5,
+        -0.001_050_653_576_737_458_5,
+        -0.000_145_468_134_561_128_65,
+    ];
+    assert!(semi_numerical::solve(m, tcp, YawSeed::Reference).is_ok());
+    let h = m.home().tcp;
+    compare(m, &[tcp, h, tcp, h]).unwrap();
+}
+
 fn bits(r: &[Result<IkSolution, IkError>]) -> Vec<Result<[u64; 4], IkError>> {
     r.iter()
         .map(|r| {

@@ -17,8 +17,10 @@
 //!
 //! A lane is finished on the scalar path ([`semi_numerical::solve`], from the
 //! start) whenever it needs anything else: a non-finite or unreachable TCP,
-//! a Newton iteration that does not settle, a verdict other than valid, a
-//! singular or out-of-reach arm, another assembly mode. So every error, and
+//! a Newton iteration that does not settle, an ill-conditioned root φ
+//! ([`YAW_NOISE`]) or arm angle ([`CONDITIONED`], [`CRAMER_CONDITIONED`]), a
+//! verdict other than valid, a singular or out-of-reach arm, another
+//! assembly mode. So every error, and
 //! every branch rule, is the scalar solver's own.
 //!
 //! # Accuracy
@@ -89,6 +91,14 @@ pub const CONDITIONED: f64 = 1e-2;
 /// the arm angle then carries a rounding error of about `ε / ratio`, and
 /// such poses run on the scalar path (which is the reference there).
 pub const CRAMER_CONDITIONED: f64 = 1e-3;
+
+/// Largest rounding error of φ, in units of ε (the bound of `yaw_noise`),
+/// the lanes accept. Where the eliminated equation `E(φ)` is flat against
+/// the rounding of its terms (near a double root, or with large cancelling
+/// terms), the root is ill-conditioned: an ulp of difference in `sin_cos`
+/// moves it by `ε · noise`, and the lanes could land further than 1e-12 rad
+/// from the scalar solver's root. Such poses run on the scalar path.
+pub const YAW_NOISE: f64 = 1e3;
 
 type V = f64x4;
 
@@ -172,6 +182,13 @@ fn affine(x: &[V; 3], c: V, s: V) -> V {
     x[0] + x[1] * c + x[2] * s
 }
 
+/// `|x0| + |x1 c| + |x2 s|`: the size of the terms of [`affine`], to which
+/// its rounding error is proportional.
+#[inline]
+fn affine_magnitude(x: &[V; 3], c: V, s: V) -> V {
+    x[0].abs() + (x[1] * c).abs() + (x[2] * s).abs()
+}
+
 #[inline]
 fn affine_derivative(x: &[V; 3], c: V, s: V) -> V {
     -x[1] * s + x[2] * c
@@ -204,6 +221,16 @@ impl EquationV {
             a: affine(&self.a, c, s),
             b: affine(&self.b, c, s),
             c: affine(&self.c, c, s),
+        }
+    }
+
+    /// The sizes of the terms of [`EquationV::at`] (see [`affine_magnitude`]).
+    #[inline]
+    fn magnitude_at(&self, c: V, s: V) -> AbcV {
+        AbcV {
+            a: affine_magnitude(&self.a, c, s),
+            b: affine_magnitude(&self.b, c, s),
+            c: affine_magnitude(&self.c, c, s),
         }
     }
 
@@ -254,6 +281,21 @@ fn value(ej: &EquationV, ek: &EquationV, c: V, s: V) -> ValueV {
         dj,
         dk,
     }
+}
+
+/// A first-order bound, in units of ε, of the rounding error of φ at a root
+/// `v` of `E` at (cos φ, sin φ) = (`c`, `s`): the rounding error of `E`
+/// (from the sizes of the terms of `A`, `B`, `C` of both links, through the
+/// Cramer numerators and the determinant) over `|dE/dφ|`.
+#[inline]
+fn yaw_noise(ej: &EquationV, ek: &EquationV, v: &ValueV, c: V, s: V) -> V {
+    let j = ej.magnitude_at(c, s);
+    let k = ek.magnitude_at(c, s);
+    let ns = k.a * j.c + j.a * k.c;
+    let nc = j.a * k.b + k.a * j.b;
+    let d = j.b * k.c + k.b * j.c;
+    let e = v.ns.abs() * ns + v.nc.abs() * nc + v.d.abs() * d;
+    splat(2.0) * e / v.de.abs()
 }
 
 /// `arm::wrap`, lane by lane: the angle in (−π, π].
@@ -483,6 +525,7 @@ fn lanes(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneSolutions {
         & n.cmp_gt(splat(0.0))
         & !v.d.cmp_eq(splat(0.0))
         & n.cmp_ge(splat(CRAMER_CONDITIONED) * magnitude);
+    ok &= yaw_noise(&ej, &ek, &v, cos_phi, sin_phi).cmp_le(splat(YAW_NOISE));
     let sign = splat(1.0).copysign(v.d);
     let sin_q = sign * v.ns / n;
     let cos_q = sign * v.nc / n;
