@@ -639,6 +639,41 @@ fn workspace_contains_home_and_respects_the_limits() {
     assert_eq!(scan(&limited, 40, None).summary(), w_summary(&m, column));
 }
 
+/// The scan solves its rows in SIMD lanes: every cell of every preset has
+/// the status the scalar solver gives its centre, and the same angles
+/// within 1e-12 rad.
+#[test]
+fn workspace_cells_agree_with_the_scalar_solver() {
+    for name in presets::names() {
+        let m = presets::get(name).unwrap();
+        let w = scan(&m, 41, None);
+        let n = w.resolution();
+        let mut solved = 0;
+        for (k, cell) in w.cells().iter().enumerate() {
+            let tcp = [w.r(k % n), 0.0, w.z(k / n)];
+            match (ik::solve(&m, tcp), cell.figures) {
+                (Ok(sol), Some(f)) => {
+                    let d = common::config_diff(sol.q, sol.phi, f.q, f.phi);
+                    assert!(d <= 1e-12, "{name}: cell {k}: {d:e} rad");
+                    solved += 1;
+                }
+                (Err(e), None) => {
+                    let want = if e.status() == "singular" {
+                        CellStatus::Singular
+                    } else {
+                        CellStatus::Unreachable
+                    };
+                    assert_eq!(cell.status, want, "{name}: cell {k}: {e}");
+                }
+                // solved, but the analysis finds it singular
+                (Ok(_), None) => assert_eq!(cell.status, CellStatus::Singular, "{name}: {k}"),
+                (Err(e), Some(_)) => panic!("{name}: cell {k}: scalar {e}, scan solved it"),
+            }
+        }
+        assert!(solved > n * n / 10, "{name}: {solved} cells solved");
+    }
+}
+
 fn w_summary(m: &Manipulator, limits: Limits) -> axisym::analysis::workspace::Summary {
     scan(m, 40, Some(limits)).summary()
 }
