@@ -165,8 +165,10 @@ fn triples(flat: &[f64]) -> Vec<[f64; 3]> {
 /// Inverse kinematics of `xyz` (3 numbers per row): `values` are q1, q2, q3.
 ///
 /// The semi-numerical method in the chunked and independent modes runs the
-/// library's batch API (`axisym::batch::ik_path`, `axisym::batch::ik`);
-/// other methods the same chunking with `ik::solve_with`.
+/// library's batch API (`axisym::batch::ik_path`, `axisym::batch::ik`: SIMD
+/// lanes, within 1e-12 rad of the single-pose solver, the same statuses);
+/// independent rows with `auto` too; other methods the same chunking with
+/// `ik::solve_with`.
 pub fn ik(m: &Manipulator, method: Method, xyz: &[f64], seeding: Seeding) -> Rows {
     let tcps = triples(xyz);
     let mut out: Vec<Result<IkSolution, IkError>> = vec![Err(IkError::OtherAssembly); tcps.len()];
@@ -182,7 +184,10 @@ pub fn ik(m: &Manipulator, method: Method, xyz: &[f64], seeding: Seeding) -> Row
             // lengths are equal by construction
             let _ = axisym::batch::ik_path(m, &tcps, &mut out);
         }
-        Seeding::Independent if semi => {
+        // independent rows with `auto`: the SIMD batch too (as `axisym ik
+        // --independent`), which agrees with every applicable method to
+        // 1e-12 rad and is the fastest on many independent poses
+        Seeding::Independent if semi || method == Method::Auto => {
             let _ = axisym::batch::ik(m, &tcps, &mut out);
         }
         Seeding::Chunks | Seeding::Independent => {

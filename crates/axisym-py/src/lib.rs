@@ -342,9 +342,12 @@ impl PyManipulator {
     ///     results equal the command line's bit for bit. Either way, after a
     ///     failed row the next starts again from the paper's seed.
     /// independent : bool, default False, keyword only
-    ///     True: every row from the paper's seed, in parallel
-    ///     (``axisym::batch::ik``), as single-pose calls would; for scattered
-    ///     poses that have nothing to do with each other. Not with ``path``.
+    ///     True: every row from the paper's seed, in parallel, as single-pose
+    ///     calls would; for scattered poses that have nothing to do with each
+    ///     other. Not with ``path``. With 'semi-numerical' or 'auto' the rows
+    ///     run four at a time in SIMD lanes (``axisym::batch::ik``): the same
+    ///     statuses as single-pose calls, q and phi within 1e-12 rad of them
+    ///     (not bit for bit).
     ///
     /// Returns
     /// -------

@@ -249,16 +249,22 @@ def test_every_method_that_applies_agrees_with_semi_numerical(preset):
 
 
 def test_independent_rows_equal_single_pose_calls():
+    # semi-numerical and auto run in SIMD lanes: the single-pose statuses, the
+    # angles within 1e-12 rad; a method named otherwise is bit for bit
     for name in ("tau-triangular", "symmetric-parallel"):
         m = axisym.Manipulator.preset(name)
         xyz = random_poses(17, 150)
-        for method in ("semi-numerical", "auto"):
+        for method in ("semi-numerical", "auto", "polynomial"):
             r = m.ik(xyz, method, independent=True)
             for i, tcp in enumerate(xyz):
                 one = m.ik(tuple(tcp), method)
-                assert one.status == axisym.STATUS[r.status[i]]
-                if one.ok:
+                assert one.status == axisym.STATUS[r.status[i]], (name, method, tcp)
+                if not one.ok:
+                    continue
+                if method == "polynomial":
                     assert one.q == tuple(r.q[i]) and one.phi == r.phi[i]
+                else:
+                    assert config_diff(np.array(one.q), one.phi, r.q[i], r.phi[i]) <= 1e-12
         f = m.fk(r.q, independent=True)
         for i in range(0, len(xyz), 10):
             one = m.fk(tuple(r.q[i]))
