@@ -1,5 +1,6 @@
-//! Zero heap allocation in every single-pose IK and FK call: a counting
-//! global allocator counts this thread's allocations around the calls.
+//! Zero heap allocation in every single-pose IK and FK call and in the SIMD
+//! lanes: a counting global allocator counts this thread's allocations
+//! around the calls.
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
@@ -86,6 +87,19 @@ fn single_pose_calls_do_not_allocate() {
             let _ = std::hint::black_box(fk::solve(&m, [3.0, -3.0, 0.1], FkSeed::Home));
         });
         assert_eq!(n, 0, "{name}: {n} heap allocations in single-pose calls");
+        // the SIMD lanes, four poses at a time and over a slice (on this
+        // thread: `batch::ik` adds only rayon's scheduling)
+        let mut out = vec![Err(axisym::IkError::OtherAssembly); poses.len()];
+        let n = allocations_in(|| {
+            for four in poses.chunks_exact(ik::lanes::LANES) {
+                let four: [[f64; 3]; 4] = core::array::from_fn(|i| four[i]);
+                let _ = std::hint::black_box(ik::lanes::solve4(&m, &four));
+                let _ = std::hint::black_box(ik::lanes::try4(&m, &four));
+            }
+            ik::lanes::solve_slice(&m, &poses, &mut out);
+        });
+        assert_eq!(n, 0, "{name}: {n} heap allocations in the SIMD lanes");
+        assert!(out.iter().filter(|r| r.is_ok()).count() > 100, "{name}");
     }
 }
 
