@@ -639,9 +639,9 @@ fn workspace_contains_home_and_respects_the_limits() {
     assert_eq!(scan(&limited, 40, None).summary(), w_summary(&m, column));
 }
 
-/// The scan solves its rows in SIMD lanes: every cell of every preset has
-/// the status the scalar solver gives its centre, and the same angles
-/// within 1e-12 rad.
+/// Every cell of every preset has the status the scalar solver gives its
+/// centre, and the same angles within 1e-12 rad (the bound a scan in SIMD
+/// lanes has to keep).
 #[test]
 fn workspace_cells_agree_with_the_scalar_solver() {
     for name in presets::names() {

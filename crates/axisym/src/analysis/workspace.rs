@@ -18,19 +18,15 @@
 //!    otherwise). If home's own cell is not reachable by 1–2 (a robot file
 //!    whose limits exclude home), this step is skipped.
 //!
-//! The rows of the grid are evaluated in parallel (rayon); the IK of a row's
-//! cells runs four at a time in SIMD lanes ([`lanes::solve_slice`]: the
-//! scalar solver's statuses, its angles within 1e-12 rad).
+//! The rows of the grid are evaluated in parallel (rayon).
 
 use super::configuration::Configuration;
 use super::merit::{yaw_offset, ParasiticYaw};
 use super::pose::analyze_configuration;
 use crate::formulas::arm::wrap;
 use crate::manipulator::Manipulator;
-use crate::model::error::IkError;
-use crate::model::solution::IkSolution;
 use crate::model::spec::Limits;
-use crate::solvers::ik::lanes;
+use crate::solvers::ik;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -380,14 +376,8 @@ impl Workspace {
             .into_par_iter()
             .map(|j| {
                 let z = w.z(j);
-                // the row's IK four cells at a time in SIMD lanes
-                let tcps: Vec<[f64; 3]> = (0..n).map(|i| [w.r(i), 0.0, z]).collect();
-                let mut solved = vec![Err(IkError::OtherAssembly); n];
-                lanes::solve_slice(m, &tcps, &mut solved);
-                let row = tcps
-                    .iter()
-                    .zip(solved)
-                    .map(|(&tcp, sol)| evaluate(m, tcp, sol, &limits))
+                let row = (0..n)
+                    .map(|i| evaluate(m, [w.r(i), 0.0, z], &limits))
                     .collect();
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1);
                 row
@@ -531,19 +521,13 @@ impl Workspace {
     }
 }
 
-/// One cell from the IK at its centre (cold, from the reference seed, as
-/// [`crate::ik::solve`]): the figures, the limits.
-fn evaluate(
-    m: &Manipulator,
-    tcp: [f64; 3],
-    sol: Result<IkSolution, IkError>,
-    limits: &Limits,
-) -> Cell {
+/// One cell: IK at its centre, the figures, the limits.
+fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> Cell {
     let unreachable = |status| Cell {
         status,
         figures: None,
     };
-    let sol = match sol {
+    let sol = match ik::solve(m, tcp) {
         Ok(sol) => sol,
         Err(e) if e.status() == "singular" => return unreachable(CellStatus::Singular),
         Err(_) => return unreachable(CellStatus::Unreachable),
