@@ -12,6 +12,10 @@ use axisym::{arm, presets, Manipulator};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 
+#[path = "common/tilted.rs"]
+mod tilted;
+use tilted::tilted;
+
 /// A fixed pseudo-random set of reachable poses of a preset, with their
 /// solutions.
 struct Poses {
@@ -230,35 +234,6 @@ fn fk_bench(c: &mut Criterion) {
             black_box(fk::solve(m, black_box(p.q[i]), FkSeed::Home).unwrap());
         }
     });
-}
-
-/// SCARA-Tau with its sphere centres at four heights (home re-closed), so
-/// that FK's eliminated equation is the general one of degree 4 (every
-/// preset has level centres: degree 2).
-fn tilted() -> Manipulator {
-    let m0 = presets::get("tau-triangular").unwrap();
-    let h = m0.home();
-    let mut spec = m0.spec().clone();
-    spec.name = "tau-triangular-tilted".into();
-    for (i, arm) in spec.arms.iter_mut().enumerate() {
-        for link in arm.links.iter_mut() {
-            let dh = 0.05 * (i as f64 + 1.0);
-            link.h += dh;
-            link.p[2] += 0.3 * dh;
-            let (s, c) = h.phi.sin_cos();
-            let p = [
-                h.tcp[0] + c * link.p[0] - s * link.p[1],
-                h.tcp[1] + s * link.p[0] + c * link.p[1],
-                h.tcp[2] + link.p[2],
-            ];
-            let psi = h.q[i] + link.theta;
-            let u = [link.a * psi.cos(), link.a * psi.sin(), link.h];
-            link.l = ((p[0] - u[0]).powi(2) + (p[1] - u[1]).powi(2) + (p[2] - u[2]).powi(2)).sqrt();
-        }
-    }
-    spec.home.tcp = h.tcp;
-    spec.home.yaw = h.phi;
-    Manipulator::new(spec).unwrap()
 }
 
 /// All assemblies (`fk::solve_all`) on the presets and on the tilted

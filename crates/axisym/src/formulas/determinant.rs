@@ -1,10 +1,16 @@
 //! The determinant of the 4×4 forward Jacobian, the sign of which tells the
 //! assembly mode (DESIGN §3).
 
+use core::ops::{Add, Mul, Sub};
+
 /// Determinant of a 4×4 matrix by 2×2 minors of its first two and last
-/// two columns.
+/// two columns; for `f64`, and for the SIMD lanes' vectors (the same
+/// minors in the same order, so each lane rounds as the scalar call does).
 #[inline]
-pub(crate) fn det4(a: &[[f64; 4]; 4]) -> f64 {
+pub(crate) fn det4<T>(a: &[[T; 4]; 4]) -> T
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T>,
+{
     let s0 = a[0][0] * a[1][1] - a[1][0] * a[0][1];
     let s1 = a[0][0] * a[2][1] - a[2][0] * a[0][1];
     let s2 = a[0][0] * a[3][1] - a[3][0] * a[0][1];

@@ -15,24 +15,12 @@
 //! Fixed-size arrays throughout: no heap allocation.
 
 use crate::formulas::coupled::Coupled;
+use crate::formulas::trig_roots::NINTHS;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
 
 /// Largest number of real roots of E.
 pub const MAX_ROOTS: usize = 8;
-
-/// `(cos, sin)` of `2πn/9`.
-const NINTHS: [(f64, f64); 9] = [
-    (1.0, 0.0),
-    (0.766044443118978, 0.6427876096865393),
-    (0.17364817766693041, 0.984807753012208),
-    (-0.4999999999999998, 0.8660254037844387),
-    (-0.9396926207859083, 0.3420201433256689),
-    (-0.9396926207859084, -0.34202014332566866),
-    (-0.5000000000000004, -0.8660254037844384),
-    (0.17364817766692997, -0.9848077530122081),
-    (0.7660444431189778, -0.6427876096865396),
-];
 
 /// Polynomial coefficients (lowest degree first) of `(1 + t²)^(4−k)·Re((1 + i t)^(2k))`
 /// (row `2k`) and of `…·Im(…)` (row `2k + 1`), k = 0..4: the half-angle images

@@ -251,7 +251,8 @@ fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolution
             let Some((tcp, phi, (c, s), rows)) = polish(m, &spheres, tcp, phi, (c, s)) else {
                 continue;
             };
-            if home_only && !may_be_home(m, &arms, tcp, c, s, &rows) {
+            let signs = Signs::at(m, &arms, tcp, c, s, &rows);
+            if home_only && !signs.may_be_home(m) {
                 continue;
             }
             if out.as_slice().iter().any(|o| {
@@ -263,7 +264,7 @@ fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolution
             if !(links.max_error(m, q, tcp, c, s) <= tol) {
                 continue;
             }
-            let solution = classify(m, &arms, tcp, phi, c, s, &rows);
+            let solution = classify(m, &arms, tcp, phi, c, s, signs);
             if out.len < MAX_SOLUTIONS {
                 out.items[out.len] = solution;
                 out.len += 1;
@@ -361,35 +362,57 @@ fn polish(
     Some(([v[0], v[1], v[2]], wrap(v[3]), (c, s), rows))
 }
 
-/// Whether [`classify`] can find home's assembly here: the determinant
-/// has home's sign and is not singular, and the arms other than the
-/// coupled one are in their declared working modes (the same tests, in the
-/// same arithmetic, as [`classify`]).
-fn may_be_home(
-    m: &Manipulator,
-    arms: &[(f64, f64); 3],
-    tcp: [f64; 3],
-    c: f64,
-    s: f64,
-    rows: &[[f64; 4]; 4],
-) -> bool {
-    let det = det4(rows);
-    if !(det.abs() >= DIRECT_SINGULAR) || (det > 0.0) != m.assembly {
-        return false;
-    }
-    m.constraints[2..].iter().all(|constraint| {
-        let eq = constraint.equation(tcp).at(c, s);
-        let (sq, cq) = arms[constraint.arm];
-        let mode = if eq.g_q(sq, cq) < 0.0 {
-            WorkingMode::Right
-        } else {
-            WorkingMode::Left
-        };
-        mode == constraint.mode
-    })
+/// The cheap part of the classification: the forward Jacobian's
+/// determinant and the working modes of the arms other than the coupled one.
+#[derive(Debug, Clone, Copy)]
+struct Signs {
+    /// The scaled forward Jacobian's determinant.
+    det: f64,
+    /// The other arms' modes (the coupled arm's entry is filled by
+    /// [`classify`]).
+    modes: [ArmMode; 3],
+    /// Whether every other arm is in its declared working mode.
+    others_declared: bool,
 }
 
-/// Tags a closed assembly (`rows`: the scaled forward Jacobian there).
+impl Signs {
+    fn at(
+        m: &Manipulator,
+        arms: &[(f64, f64); 3],
+        tcp: [f64; 3],
+        c: f64,
+        s: f64,
+        rows: &[[f64; 4]; 4],
+    ) -> Signs {
+        let mut modes = [ArmMode::Right; 3];
+        let mut others_declared = true;
+        for constraint in &m.constraints[2..] {
+            let eq = constraint.equation(tcp).at(c, s);
+            let (sq, cq) = arms[constraint.arm];
+            let mode = if eq.g_q(sq, cq) < 0.0 {
+                WorkingMode::Right
+            } else {
+                WorkingMode::Left
+            };
+            modes[constraint.arm] = ArmMode::from(mode);
+            others_declared &= mode == constraint.mode;
+        }
+        Signs {
+            det: det4(rows),
+            modes,
+            others_declared,
+        }
+    }
+
+    /// Whether [`classify`] can find home's assembly: the determinant has
+    /// home's sign and is not singular, and the other arms are in their
+    /// declared modes.
+    fn may_be_home(&self, m: &Manipulator) -> bool {
+        self.det.abs() >= DIRECT_SINGULAR && (self.det > 0.0) == m.assembly && self.others_declared
+    }
+}
+
+/// Tags a closed assembly, from its [`Signs`].
 fn classify(
     m: &Manipulator,
     arms: &[(f64, f64); 3],
@@ -397,22 +420,13 @@ fn classify(
     phi: f64,
     c: f64,
     s: f64,
-    rows: &[[f64; 4]; 4],
+    signs: Signs,
 ) -> Solution {
-    let det = det4(rows);
-    let mut modes = [ArmMode::Right; 3];
-    let mut others_declared = true;
-    for constraint in &m.constraints[2..] {
-        let eq = constraint.equation(tcp).at(c, s);
-        let (sq, cq) = arms[constraint.arm];
-        let mode = if eq.g_q(sq, cq) < 0.0 {
-            WorkingMode::Right
-        } else {
-            WorkingMode::Left
-        };
-        modes[constraint.arm] = ArmMode::from(mode);
-        others_declared &= mode == constraint.mode;
-    }
+    let Signs {
+        det,
+        mut modes,
+        others_declared,
+    } = signs;
     let coupled = Coupled::new(&m.constraints, tcp);
     let arm = m.constraints[0].arm;
     let (sq, cq) = arms[arm];

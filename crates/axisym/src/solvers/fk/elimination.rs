@@ -329,21 +329,13 @@ mod tests {
                 link.p[2] += 0.3 * dh;
             }
         }
-        // keep the lengths: re-close home by moving the link lengths
+        // keep home: re-close it by the link lengths
         let m0 = crate::presets::get("tau-triangular").unwrap();
         let h = m0.home();
+        let (s, c) = h.phi.sin_cos();
         for (i, arm) in spec.arms.iter_mut().enumerate() {
             for link in arm.links.iter_mut() {
-                let (s, c) = h.phi.sin_cos();
-                let p = [
-                    h.tcp[0] + c * link.p[0] - s * link.p[1],
-                    h.tcp[1] + s * link.p[0] + c * link.p[1],
-                    h.tcp[2] + link.p[2],
-                ];
-                let psi = h.q[i] + link.theta;
-                let u = [link.a * psi.cos(), link.a * psi.sin(), link.h];
-                link.l =
-                    ((p[0] - u[0]).powi(2) + (p[1] - u[1]).powi(2) + (p[2] - u[2]).powi(2)).sqrt();
+                link.l += crate::formulas::closure::link_error(link, h.q[i], h.tcp, c, s);
             }
         }
         spec.home.tcp = h.tcp;

@@ -60,6 +60,7 @@
 use super::semi_numerical;
 use crate::formulas::arm::ACOS_ROUNDING;
 use crate::formulas::coupled::{MAX_STEP, NEWTON_ITERATIONS};
+use crate::formulas::determinant::det4;
 use crate::formulas::length_equation::LinkConstants;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
@@ -458,24 +459,6 @@ fn arm_direction(k: &LinkConstants, p: [V; 3], vertical: V, scale: f64) -> (V, V
         WorkingMode::Left => (cm * cos_qd - sm * sin_qd, sm * cos_qd + cm * sin_qd),
     };
     (cp, sp, ok)
-}
-
-/// `det4` in the lanes (same minors, same order).
-#[inline]
-fn det4(a: &[[V; 4]; 4]) -> V {
-    let s0 = a[0][0] * a[1][1] - a[1][0] * a[0][1];
-    let s1 = a[0][0] * a[2][1] - a[2][0] * a[0][1];
-    let s2 = a[0][0] * a[3][1] - a[3][0] * a[0][1];
-    let s3 = a[1][0] * a[2][1] - a[2][0] * a[1][1];
-    let s4 = a[1][0] * a[3][1] - a[3][0] * a[1][1];
-    let s5 = a[2][0] * a[3][1] - a[3][0] * a[2][1];
-    let c5 = a[2][2] * a[3][3] - a[3][2] * a[2][3];
-    let c4 = a[1][2] * a[3][3] - a[3][2] * a[1][3];
-    let c3 = a[1][2] * a[2][3] - a[2][2] * a[1][3];
-    let c2 = a[0][2] * a[3][3] - a[3][2] * a[0][3];
-    let c1 = a[0][2] * a[2][3] - a[2][2] * a[0][3];
-    let c0 = a[0][2] * a[1][3] - a[1][2] * a[0][3];
-    s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0
 }
 
 /// The lanes' solutions (valid where the returned mask is set).
