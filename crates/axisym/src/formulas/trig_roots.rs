@@ -176,15 +176,34 @@ pub(crate) struct TrigPoly {
 pub(crate) struct TrigRoots {
     pub len: usize,
     pub phi: [f64; ROOT_CAPACITY],
+    /// `(cos φ, sin φ)` of each root, to rounding.
+    pub cs: [(f64, f64); ROOT_CAPACITY],
 }
 
 impl TrigRoots {
+    const EMPTY: TrigRoots = TrigRoots {
+        len: 0,
+        phi: [0.0; ROOT_CAPACITY],
+        cs: [(1.0, 0.0); ROOT_CAPACITY],
+    };
+
+    #[cfg(test)]
     pub(crate) fn as_slice(&self) -> &[f64] {
         &self.phi[..self.len]
     }
 
-    /// Adds a root unless one is within `merge` (rad) of it.
-    fn push(&mut self, phi: f64, merge: f64) {
+    /// The roots with their `(cos φ, sin φ)`, in the order of
+    /// [`Self::as_slice`].
+    pub(crate) fn with_cos_sin(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {
+        self.phi[..self.len]
+            .iter()
+            .zip(&self.cs[..self.len])
+            .map(|(&phi, &(c, s))| (phi, c, s))
+    }
+
+    /// Adds a root with its `(cos φ, sin φ)` unless one is within `merge`
+    /// (rad) of it.
+    fn push(&mut self, phi: f64, cs: (f64, f64), merge: f64) {
         let apart = |p: f64| {
             let d = (p - phi).abs();
             d.min(core::f64::consts::TAU - d)
@@ -194,8 +213,37 @@ impl TrigRoots {
         }
         if self.len < ROOT_CAPACITY {
             self.phi[self.len] = phi;
+            self.cs[self.len] = cs;
             self.len += 1;
         }
+    }
+
+    /// Sorts the roots by φ (insertion sort: at most [`ROOT_CAPACITY`]).
+    fn sort(&mut self) {
+        for i in 1..self.len {
+            let mut j = i;
+            while j > 0 && self.phi[j - 1].total_cmp(&self.phi[j]).is_gt() {
+                self.phi.swap(j - 1, j);
+                self.cs.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+}
+
+/// `(cos φ, sin φ)` at an angle `phi` near `from` whose cosine and sine are
+/// `(c, s)`: turned by the difference when it is small, else computed.
+#[inline]
+fn turned(from: f64, c: f64, s: f64, phi: f64) -> (f64, f64) {
+    let d = phi - from;
+    if d == 0.0 {
+        (c, s)
+    } else if d.abs() <= 0.25 {
+        let (sd, cd) = small_sin_cos(d);
+        (c * cd - s * sd, s * cd + c * sd)
+    } else {
+        let (s, c) = phi.sin_cos();
+        (c, s)
     }
 }
 
@@ -214,15 +262,26 @@ struct End {
 /// iterate instead of calling `sin_cos`.
 #[inline]
 fn small_sin_cos(d: f64) -> (f64, f64) {
+    // Horner in x = δ², the reciprocals of the factorial ratios as
+    // constants (a multiplication instead of a division each)
     let x = d * d;
     let s = d
         * (1.0
-            - x / 6.0 * (1.0 - x / 20.0 * (1.0 - x / 42.0 * (1.0 - x / 72.0 * (1.0 - x / 110.0)))));
+            - x * (1.0 / 6.0)
+                * (1.0
+                    - x * (1.0 / 20.0)
+                        * (1.0
+                            - x * (1.0 / 42.0)
+                                * (1.0 - x * (1.0 / 72.0) * (1.0 - x * (1.0 / 110.0))))));
     let c = 1.0
-        - x / 2.0
+        - x * 0.5
             * (1.0
-                - x / 12.0
-                    * (1.0 - x / 30.0 * (1.0 - x / 56.0 * (1.0 - x / 90.0 * (1.0 - x / 132.0)))));
+                - x * (1.0 / 12.0)
+                    * (1.0
+                        - x * (1.0 / 30.0)
+                            * (1.0
+                                - x * (1.0 / 56.0)
+                                    * (1.0 - x * (1.0 / 90.0) * (1.0 - x * (1.0 / 132.0))))));
     (s, c)
 }
 
@@ -311,11 +370,24 @@ impl TrigPoly {
     }
 
     /// `P(φ)` and `P′(φ)` from `(cos φ, sin φ)`.
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn eval_cs(&self, c: f64, s: f64) -> (f64, f64) {
+        match self.degree {
+            0 => (self.a[0], 0.0),
+            1 => self.eval_cs_n::<1>(c, s),
+            2 => self.eval_cs_n::<2>(c, s),
+            3 => self.eval_cs_n::<3>(c, s),
+            _ => self.eval_cs_n::<4>(c, s),
+        }
+    }
+
+    /// [`Self::eval_cs`] for degree `N` (≥ the polynomial's): the loop
+    /// unrolled.
+    #[inline(always)]
+    fn eval_cs_n<const N: usize>(&self, c: f64, s: f64) -> (f64, f64) {
         let (mut ck, mut sk) = (1.0, 0.0);
         let (mut value, mut slope) = (self.a[0], 0.0);
-        for k in 1..=self.degree {
+        for k in 1..=N {
             let next = (ck * c - sk * s, sk * c + ck * s);
             ck = next.0;
             sk = next.1;
@@ -333,10 +405,10 @@ impl TrigPoly {
     }
 
     /// `P` and `P′` at point `i` of the grid of `stride` (φ = 2π i·stride/64).
-    #[inline]
-    fn eval_grid(&self, i: usize, stride: usize) -> End {
+    #[inline(always)]
+    fn eval_grid<const N: usize>(&self, i: usize, stride: usize) -> End {
         let (mut value, mut slope) = (self.a[0], 0.0);
-        for k in 1..=self.degree {
+        for k in 1..=N {
             let (ck, sk) = GRID[(k * i * stride) % GRID_POINTS];
             value += self.a[k] * ck + self.b[k] * sk;
             slope += k as f64 * (self.b[k] * ck - self.a[k] * sk);
@@ -353,10 +425,18 @@ impl TrigPoly {
 
     /// Every real root in one period (R2), ascending in [0, 2π).
     pub(crate) fn roots(&self) -> TrigRoots {
-        let mut out = TrigRoots {
-            len: 0,
-            phi: [0.0; ROOT_CAPACITY],
-        };
+        match self.degree {
+            0 => TrigRoots::EMPTY,
+            1 => self.roots_n::<1>(),
+            2 => self.roots_n::<2>(),
+            3 => self.roots_n::<3>(),
+            _ => self.roots_n::<4>(),
+        }
+    }
+
+    /// [`Self::roots`] for degree `N` (≥ the polynomial's).
+    fn roots_n<const N: usize>(&self) -> TrigRoots {
+        let mut out = TrigRoots::EMPTY;
         let (mut m1, mut m4) = (0.0, 0.0);
         let mut size = self.a[0].abs();
         for k in 1..=self.degree {
@@ -380,36 +460,36 @@ impl TrigPoly {
         let points = (8 * self.degree).clamp(16, GRID_POINTS);
         let stride = GRID_POINTS / points;
         let step = core::f64::consts::TAU / points as f64;
-        let mut left = self.eval_grid(0, stride);
+        let mut left = self.eval_grid::<N>(0, stride);
         for i in 0..points {
-            let mut right = self.eval_grid(i + 1, stride);
+            let mut right = self.eval_grid::<N>(i + 1, stride);
             if i + 1 == points {
                 right.phi = core::f64::consts::TAU;
             }
             if left.f == 0.0 || verdict(&left, &right, step, &bounds) != Verdict::Excluded {
-                self.isolate(left, right, step, &bounds, &mut out);
+                self.isolate::<N>(left, right, step, &bounds, &mut out);
             }
             left = right;
         }
         // intervals are visited left to right, but a refined root may
         // precede a touching one found in an earlier sub-interval: sort
-        let roots = &mut out.phi[..out.len];
-        roots.sort_unstable_by(f64::total_cmp);
+        out.sort();
         out
     }
 
     /// The roots in `[u.phi, v.phi)` (width `width`): excluded, monotone,
     /// touching, or halved (R2).
-    fn isolate(&self, u: End, v: End, width: f64, b: &Bounds, out: &mut TrigRoots) {
+    fn isolate<const N: usize>(&self, u: End, v: End, width: f64, b: &Bounds, out: &mut TrigRoots) {
         if u.f == 0.0 {
-            out.push(u.phi, SIMPLE_MERGE);
+            out.push(u.phi, (u.c, u.s), SIMPLE_MERGE);
         }
         let h = 0.5 * width;
         match verdict(&u, &v, width, b) {
             Verdict::Excluded => return,
             Verdict::Monotone => {
                 if u.f != 0.0 && v.f != 0.0 && (u.f < 0.0) != (v.f < 0.0) {
-                    out.push(self.refine(u, v, b.noise), SIMPLE_MERGE);
+                    let (phi, cs) = self.refine::<N>(u, v, b.noise);
+                    out.push(phi, cs, SIMPLE_MERGE);
                 }
                 return;
             }
@@ -418,19 +498,19 @@ impl TrigPoly {
         if u.f.abs() <= b.noise && v.f.abs() <= b.noise {
             // P at rounding level across the interval: a touching root
             // (halving would not tell more)
-            out.push(u.phi + h, TOUCHING_MERGE);
+            out.push(
+                u.phi + h,
+                turned(u.phi, u.c, u.s, u.phi + h),
+                TOUCHING_MERGE,
+            );
             return;
         }
         if width <= FINEST {
-            let (phi, f) = if u.f.abs() <= v.f.abs() {
-                (u.phi, u.f)
-            } else {
-                (v.phi, v.f)
-            };
-            if f.abs() <= b.noise {
-                out.push(phi, TOUCHING_MERGE);
+            let nearer = if u.f.abs() <= v.f.abs() { u } else { v };
+            if nearer.f.abs() <= b.noise {
+                out.push(nearer.phi, (nearer.c, nearer.s), TOUCHING_MERGE);
             } else if (u.f < 0.0) != (v.f < 0.0) {
-                out.push(u.phi + h, SIMPLE_MERGE);
+                out.push(u.phi + h, turned(u.phi, u.c, u.s, u.phi + h), SIMPLE_MERGE);
             }
             return;
         }
@@ -438,7 +518,7 @@ impl TrigPoly {
         let (cm, sm) = (u.c + v.c, u.s + v.s);
         let norm = (cm * cm + sm * sm).sqrt();
         let (c, s) = (cm / norm, sm / norm);
-        let (f, d) = self.eval_cs(c, s);
+        let (f, d) = self.eval_cs_n::<N>(c, s);
         let mid = End {
             phi: u.phi + h,
             c,
@@ -446,19 +526,26 @@ impl TrigPoly {
             f,
             d,
         };
-        self.isolate(u, mid, h, b, out);
-        self.isolate(mid, v, h, b, out);
+        self.isolate::<N>(u, mid, h, b, out);
+        self.isolate::<N>(mid, v, h, b, out);
     }
 
     /// The root in a monotone bracket with a sign change: Newton's method
     /// from the secant point, kept inside the bracket (bisection otherwise),
     /// until `|P|` is at its rounding level `noise`; the cosine and sine of
     /// each iterate are turned from the last ones.
-    fn refine(&self, lo: End, hi: End, noise: f64) -> f64 {
+    fn refine<const N: usize>(&self, lo: End, hi: End, noise: f64) -> (f64, (f64, f64)) {
         let (mut u, mut v) = (lo.phi, hi.phi);
         let rising = hi.f > lo.f;
         let (mut phi, mut c, mut s) = (lo.phi, lo.c, lo.s);
         let mut next = u - lo.f * (v - u) / (hi.f - lo.f);
+        // the root and its (cos, sin), turned from the last iterate's and
+        // brought back to the unit circle (the turns round a little each)
+        let done = |phi: f64, c: f64, s: f64, root: f64| {
+            let (c, s) = turned(phi, c, s, root);
+            let norm = 1.5 - 0.5 * (c * c + s * s);
+            (root, (c * norm, s * norm))
+        };
         for _ in 0..60 {
             if !(next > u && next < v) {
                 next = 0.5 * (u + v);
@@ -466,15 +553,15 @@ impl TrigPoly {
             let (sd, cd) = small_sin_cos(next - phi);
             (c, s) = (c * cd - s * sd, s * cd + c * sd);
             phi = next;
-            let (f, d) = self.eval_cs(c, s);
+            let (f, d) = self.eval_cs_n::<N>(c, s);
             if f == 0.0 {
-                return phi;
+                return done(phi, c, s, phi);
             }
             if f.abs() <= noise {
                 // at rounding level: one more Newton step can only add noise
                 // below the polynomial's resolution, `f/P′`
                 let last = if d != 0.0 { phi - f / d } else { phi };
-                return last.clamp(u, v);
+                return done(phi, c, s, last.clamp(u, v));
             }
             if (f > 0.0) == rising {
                 v = phi;
@@ -483,10 +570,10 @@ impl TrigPoly {
             }
             next = if d != 0.0 { phi - f / d } else { 0.5 * (u + v) };
             if (next - phi).abs() <= 4.0 * f64::EPSILON * (1.0 + phi.abs()) || v - u <= FINEST {
-                return next.clamp(u, v);
+                return done(phi, c, s, next.clamp(u, v));
             }
         }
-        phi
+        done(phi, c, s, phi)
     }
 }
 
@@ -516,6 +603,27 @@ mod tests {
                 (s - d.sin()).abs() < 2e-16 && (c - d.cos()).abs() < 2e-16,
                 "{d}"
             );
+        }
+    }
+
+    #[test]
+    fn each_root_carries_its_cosine_and_sine() {
+        let r = [0.1, 0.5, 0.52, 1.9, 3.0, 4.4, 5.0, 6.2];
+        let f4 = |phi: f64| r.iter().map(|rk| ((phi - rk) / 2.0).sin()).product::<f64>();
+        let f2 = |phi: f64| (phi.cos() - 0.3) * (phi.sin() + 0.2 * phi.cos() - 0.1);
+        for p in [
+            from_fn(4, f4),
+            from_fn(2, f2),
+            from_fn(1, |phi: f64| phi.sin() - 0.7),
+        ] {
+            let roots = p.roots();
+            assert!(roots.len >= 2, "{:?}", roots.as_slice());
+            for (phi, c, s) in roots.with_cos_sin() {
+                assert!((c - phi.cos()).abs() < 1e-15 && (s - phi.sin()).abs() < 1e-15);
+                // and it is a root: P there at its rounding level
+                let (value, _) = p.eval_cs(c, s);
+                assert!(value.abs() < 1e-14, "{value} at {phi}");
+            }
         }
     }
 

@@ -215,14 +215,12 @@ pub fn solve_all(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
     eliminate(m, q, false)
 }
 
-/// The solutions of [`solve_all`] that can be on home's assembly: the same
-/// elimination, but a solution whose forward Jacobian's determinant has
-/// the other sign (or is singular), or whose other arms are not in their
-/// declared working modes, is dropped before its closure check and
-/// classification. So the `Home` solutions are exactly those of
-/// [`solve_all`]; anything else in the set may be missing (the single
-/// solution FK falls back to [`solve_all`] when there is no `Home` one, for
-/// the status).
+/// The solutions of [`solve_all`] on home's assembly, and only those: the
+/// same elimination, but a TCP whose forward Jacobian's determinant has
+/// the other sign (or is singular), or whose arms are not in their declared
+/// working modes, is dropped as soon as that is known, before its closure
+/// check (the single-solution FK falls back to [`solve_all`] when there is
+/// none, for the status).
 pub(crate) fn solve_home_candidates(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
     eliminate(m, q, true)
 }
@@ -244,15 +242,21 @@ fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolution
     let links = Links::new(m, q, &arms);
     let mut out = FkSolutions::new();
     let tol = CLOSURE_TOLERANCE * m.scale;
-    for &phi in roots.as_slice() {
-        let (s, c) = phi.sin_cos();
+    for (phi, c, s) in roots.with_cos_sin() {
         let tcps = spheres.tcps_at(c, s);
         for &tcp in &tcps.tcp[..tcps.len] {
             let Some((tcp, phi, (c, s), rows)) = polish(m, &spheres, tcp, phi, (c, s)) else {
                 continue;
             };
-            let signs = Signs::at(m, &arms, tcp, c, s, &rows);
-            if home_only && !signs.may_be_home(m) {
+            // home's assembly is decided by the determinant's sign first,
+            // the other arms' modes next, the coupled arm's last: with
+            // `home_only`, each test that fails ends the work on this TCP
+            let det = det4(&rows);
+            if home_only && !home_sign(m, det) {
+                continue;
+            }
+            let signs = Signs::at(m, &arms, tcp, c, s, det);
+            if home_only && !signs.others_declared {
                 continue;
             }
             if out.as_slice().iter().any(|o| {
@@ -261,10 +265,13 @@ fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolution
             }) {
                 continue;
             }
+            let solution = classify(m, &arms, tcp, phi, c, s, signs);
+            if home_only && solution.assembly != Assembly::Home {
+                continue;
+            }
             if !(links.max_error(m, q, tcp, c, s) <= tol) {
                 continue;
             }
-            let solution = classify(m, &arms, tcp, phi, c, s, signs);
             if out.len < MAX_SOLUTIONS {
                 out.items[out.len] = solution;
                 out.len += 1;
@@ -302,8 +309,8 @@ fn polish(
         if iteration > 0 {
             (s, c) = v[3].sin_cos();
         }
-        let mut r = Vector4::zeros();
-        let mut jac = Matrix4::zeros();
+        let mut r = [0.0; 4];
+        let mut yaw = [0.0; 4];
         let mut residual = 0.0_f64;
         for k in 0..4 {
             let ck = spheres.centre(k, c, s);
@@ -315,21 +322,18 @@ fn polish(
             // R(φ) Mp_k and its φ-derivative (−ry, rx)
             let [px, py] = spheres.p[k];
             let (rx, ry) = (c * px - s * py, s * px + c * py);
-            let yaw = (d[1] * rx - d[0] * ry) * inv_l;
-            rows[k] = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l, yaw / m.scale];
-            for (col, value) in [rows[k][0], rows[k][1], rows[k][2], yaw]
-                .into_iter()
-                .enumerate()
-            {
-                jac[(k, col)] = value;
-            }
+            yaw[k] = (d[1] * rx - d[0] * ry) * inv_l;
+            rows[k] = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l, yaw[k] / m.scale];
         }
         if !residual.is_finite() {
             return None;
         }
         if residual <= 1e-14 * m.scale && iteration == 0 {
+            // closed at rounding level already (the usual case): no step
             return Some(([v[0], v[1], v[2]], wrap(v[3]), (c, s), rows));
         }
+        let jac = Matrix4::from_fn(|k, col| if col < 3 { rows[k][col] } else { yaw[k] });
+        let r = Vector4::from(r);
         let Some(delta) = jac.lu().solve(&(-r)) else {
             break;
         };
@@ -376,13 +380,15 @@ struct Signs {
 }
 
 impl Signs {
+    /// The signs at a closed TCP with its forward Jacobian's determinant
+    /// `det`.
     fn at(
         m: &Manipulator,
         arms: &[(f64, f64); 3],
         tcp: [f64; 3],
         c: f64,
         s: f64,
-        rows: &[[f64; 4]; 4],
+        det: f64,
     ) -> Signs {
         let mut modes = [ArmMode::Right; 3];
         let mut others_declared = true;
@@ -398,18 +404,17 @@ impl Signs {
             others_declared &= mode == constraint.mode;
         }
         Signs {
-            det: det4(rows),
+            det,
             modes,
             others_declared,
         }
     }
+}
 
-    /// Whether [`classify`] can find home's assembly: the determinant has
-    /// home's sign and is not singular, and the other arms are in their
-    /// declared modes.
-    fn may_be_home(&self, m: &Manipulator) -> bool {
-        self.det.abs() >= DIRECT_SINGULAR && (self.det > 0.0) == m.assembly && self.others_declared
-    }
+/// Whether a forward Jacobian's determinant can be home's: not singular,
+/// and of home's sign.
+fn home_sign(m: &Manipulator, det: f64) -> bool {
+    det.abs() >= DIRECT_SINGULAR && (det > 0.0) == m.assembly
 }
 
 /// Tags a closed assembly, from its [`Signs`].
@@ -540,6 +545,44 @@ mod tests {
             assert_eq!(all.as_slice()[0].assembly, Assembly::Home);
             for s in &all {
                 assert!(m.max_closure_error(h.q, s.tcp, s.phi) <= 1e-9 * m.scale());
+            }
+        }
+    }
+
+    #[test]
+    fn home_candidates_are_exactly_the_home_solutions() {
+        // arm angles from random poses and from random readings (some with
+        // no assembly, some on other assemblies only)
+        let mut state = 0x0dd_ba11_u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            for i in 0..200 {
+                let q = if i % 2 == 0 {
+                    let r = 0.4 + 1.7 * next();
+                    let a = core::f64::consts::TAU * next();
+                    match crate::ik::solve(&m, [r * a.cos(), r * a.sin(), 0.6 * next() - 0.3]) {
+                        Ok(s) => s.q,
+                        Err(_) => continue,
+                    }
+                } else {
+                    [0, 1, 2].map(|_| core::f64::consts::TAU * next() - core::f64::consts::PI)
+                };
+                let all = solve_all(&m, q).unwrap();
+                let candidates = solve_home_candidates(&m, q).unwrap();
+                let homes: Vec<_> = all
+                    .iter()
+                    .filter(|s| s.assembly == Assembly::Home)
+                    .collect();
+                assert_eq!(candidates.len(), homes.len(), "{name} {q:?}");
+                for (a, b) in candidates.iter().zip(homes) {
+                    assert_eq!(a, b, "{name} {q:?}");
+                }
             }
         }
     }
