@@ -136,6 +136,7 @@ const GRID: [(f64, f64); 64] = [
     (0.9951847266721969, -0.0980171403295605),
 ];
 /// `(cos, sin)` of `2πj/5`: the sample points of a degree-2 polynomial.
+#[cfg(test)]
 pub(crate) const FIFTHS: [(f64, f64); 5] = [
     (1.0, 0.0),
     (0.30901699437494745, 0.9510565162951535),
@@ -381,6 +382,25 @@ impl TrigPoly {
         }
     }
 
+    /// `P`, `P′` and `P″` from `(cos φ, sin φ)`, for degree `N` (≥ the
+    /// polynomial's).
+    #[inline(always)]
+    fn eval_cs_n2<const N: usize>(&self, c: f64, s: f64) -> (f64, f64, f64) {
+        let (mut ck, mut sk) = (1.0, 0.0);
+        let (mut value, mut slope, mut curvature) = (self.a[0], 0.0, 0.0);
+        for k in 1..=N {
+            let next = (ck * c - sk * s, sk * c + ck * s);
+            ck = next.0;
+            sk = next.1;
+            let kf = k as f64;
+            let even = self.a[k] * ck + self.b[k] * sk;
+            value += even;
+            slope += kf * (self.b[k] * ck - self.a[k] * sk);
+            curvature -= kf * kf * even;
+        }
+        (value, slope, curvature)
+    }
+
     /// [`Self::eval_cs`] for degree `N` (≥ the polynomial's): the loop
     /// unrolled.
     #[inline(always)]
@@ -460,13 +480,23 @@ impl TrigPoly {
         let points = (8 * self.degree).clamp(16, GRID_POINTS);
         let stride = GRID_POINTS / points;
         let step = core::f64::consts::TAU / points as f64;
+        // the exclusion test of `verdict` with the grid's constants hoisted
+        // (one width for all intervals) and plain comparisons
+        let w2 = step * step;
+        let err = w2 * w2 / 384.0 * bounds.m4 + bounds.noise;
+        let third = step / 3.0;
+        let excluded = |u: &End, v: &End| {
+            let (b1, b2) = (u.f + third * u.d, v.f - third * v.d);
+            (u.f > err && v.f > err && b1 > err && b2 > err)
+                || (u.f < -err && v.f < -err && b1 < -err && b2 < -err)
+        };
         let mut left = self.eval_grid::<N>(0, stride);
         for i in 0..points {
             let mut right = self.eval_grid::<N>(i + 1, stride);
             if i + 1 == points {
                 right.phi = core::f64::consts::TAU;
             }
-            if left.f == 0.0 || verdict(&left, &right, step, &bounds) != Verdict::Excluded {
+            if left.f == 0.0 || !excluded(&left, &right) {
                 self.isolate::<N>(left, right, step, &bounds, &mut out);
             }
             left = right;
@@ -530,10 +560,12 @@ impl TrigPoly {
         self.isolate::<N>(mid, v, h, b, out);
     }
 
-    /// The root in a monotone bracket with a sign change: Newton's method
-    /// from the secant point, kept inside the bracket (bisection otherwise),
-    /// until `|P|` is at its rounding level `noise`; the cosine and sine of
-    /// each iterate are turned from the last ones.
+    /// The root in a monotone bracket with a sign change: Halley's method
+    /// (Newton's with the curvature: cubic convergence, two steps from the
+    /// secant point to rounding level as a rule) from the secant point,
+    /// kept inside the bracket (bisection otherwise), until `|P|` is at its
+    /// rounding level `noise`; the cosine and sine of each iterate are
+    /// turned from the last ones.
     fn refine<const N: usize>(&self, lo: End, hi: End, noise: f64) -> (f64, (f64, f64)) {
         let (mut u, mut v) = (lo.phi, hi.phi);
         let rising = hi.f > lo.f;
@@ -553,7 +585,7 @@ impl TrigPoly {
             let (sd, cd) = small_sin_cos(next - phi);
             (c, s) = (c * cd - s * sd, s * cd + c * sd);
             phi = next;
-            let (f, d) = self.eval_cs_n::<N>(c, s);
+            let (f, d, d2) = self.eval_cs_n2::<N>(c, s);
             if f == 0.0 {
                 return done(phi, c, s, phi);
             }
@@ -568,7 +600,15 @@ impl TrigPoly {
             } else {
                 u = phi;
             }
-            next = if d != 0.0 { phi - f / d } else { 0.5 * (u + v) };
+            // Halley: φ − 2 f P′ / (2 P′² − f P″)
+            let denominator = 2.0 * d * d - f * d2;
+            next = if denominator != 0.0 && d != 0.0 {
+                phi - 2.0 * f * d / denominator
+            } else if d != 0.0 {
+                phi - f / d
+            } else {
+                0.5 * (u + v)
+            };
             if (next - phi).abs() <= 4.0 * f64::EPSILON * (1.0 + phi.abs()) || v - u <= FINEST {
                 return done(phi, c, s, next.clamp(u, v));
             }

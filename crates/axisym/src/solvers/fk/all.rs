@@ -43,6 +43,10 @@ pub const CLOSURE_TOLERANCE: f64 = 1e-9;
 /// Newton steps of the polish on the four length equations.
 const POLISH_ITERATIONS: usize = 8;
 
+/// A level-case TCP whose forward Jacobian's |determinant| is at least
+/// this decides its mirror image's sign (the other one).
+const MIRROR_DECIDES: f64 = 1e-3;
+
 /// Links whose upper-arm joints are precomputed per call; links beyond
 /// (a manipulator with more than this many) are checked one by one.
 const LINK_CAPACITY: usize = 12;
@@ -242,9 +246,23 @@ fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolution
     let links = Links::new(m, q, &arms);
     let mut out = FkSolutions::new();
     let tol = CLOSURE_TOLERANCE * m.scale;
+    // Level case: the two heights of a root are mirror images in the plane
+    // of the sphere centres, and the forward Jacobian's determinant is
+    // `(T_z − c_z) K` with `K` the same for both (its z column is
+    // `(T_z − c_z)/l_k`, the other columns do not depend on `T_z`): of the
+    // two, exactly one has home's sign. Home's side of the plane first.
+    let pairs = home_only && spheres.level;
+    let home_above = m.home().tcp[2] > spheres.z[0];
     for (phi, c, s) in roots.with_cos_sin() {
-        let tcps = spheres.tcps_at(c, s);
-        for &tcp in &tcps.tcp[..tcps.len] {
+        let mut tcps = spheres.tcps_at(c, s);
+        if pairs && tcps.len == 2 && (tcps.tcp[1][2] > spheres.z[0]) == home_above {
+            tcps.tcp.swap(0, 1);
+        }
+        let mut mirror_excluded = false;
+        for (index, &tcp) in tcps.tcp[..tcps.len].iter().enumerate() {
+            if index == 1 && mirror_excluded {
+                break;
+            }
             let Some((tcp, phi, (c, s), rows)) = polish(m, &spheres, tcp, phi, (c, s)) else {
                 continue;
             };
@@ -252,6 +270,12 @@ fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolution
             // the other arms' modes next, the coupled arm's last: with
             // `home_only`, each test that fails ends the work on this TCP
             let det = det4(&rows);
+            if pairs && tcps.len == 2 && index == 0 && det.abs() >= MIRROR_DECIDES {
+                // the mirror's determinant has the other sign (the centres'
+                // heights differ by at most LEVEL_CENTRES × scale, which
+                // moves it by far less than MIRROR_DECIDES)
+                mirror_excluded = home_sign(m, det);
+            }
             if home_only && !home_sign(m, det) {
                 continue;
             }

@@ -68,7 +68,7 @@
 //! `T_p = (b_i (r_j × n) + b_j (n × r_i)) / |r_i × r_j|`, and sphere 0 is a
 //! quadratic in λ (F7) — (F6) is its level case with `n = ±e_z`.
 
-use crate::formulas::trig_roots::{TrigPoly, FIFTHS, NINTHS};
+use crate::formulas::trig_roots::{TrigPoly, NINTHS};
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
@@ -216,8 +216,9 @@ impl Spheres {
         (value, size)
     }
 
-    /// `G(φ)` of (F5) and the magnitude of its largest term.
-    #[inline]
+    /// `G(φ)` of (F5) and the magnitude of its largest term, by the
+    /// determinant directly (the tests' reference for the closed form).
+    #[cfg(test)]
     pub(crate) fn level_equation(&self, c: f64, s: f64) -> (f64, f64) {
         let lin = self.linear(c, s);
         let n = lin.crosses();
@@ -229,21 +230,86 @@ impl Spheres {
     }
 
     /// The eliminated equation as a trigonometric polynomial: (F4) from
-    /// nine samples, or in the level case (F5) from five.
+    /// nine samples, or in the level case (F5) from its coefficients in
+    /// closed form ([`Self::level_polynomial`]).
     pub(crate) fn equation(&self) -> TrigPoly {
+        if self.level {
+            return self.level_polynomial();
+        }
         let mut samples = [0.0; 9];
         let mut size = 0.0_f64;
-        let table: &[(f64, f64)] = if self.level { &FIFTHS } else { &NINTHS };
-        for (j, &(c, s)) in table.iter().enumerate() {
-            let (value, magnitude) = if self.level {
-                self.level_equation(c, s)
-            } else {
-                self.general(c, s)
-            };
+        for (j, &(c, s)) in NINTHS.iter().enumerate() {
+            let (value, magnitude) = self.general(c, s);
             samples[j] = value;
             size = size.max(magnitude);
         }
-        TrigPoly::from_samples(&samples[..table.len()], table, SAMPLE_ROUNDING * size)
+        TrigPoly::from_samples(&samples, &NINTHS, SAMPLE_ROUNDING * size)
+    }
+
+    /// (F5) in closed form. With `U'_k = U_k − U_0`, `W_k = Mp_k − Mp_0`
+    /// (horizontal parts), the rows' cross products and the right-hand
+    /// sides are of degree 1 in φ:
+    ///
+    /// ```text
+    /// (r_i × r_j)_z = U'_i × U'_j + W_i × W_j + cos φ (U'_j × W_i − U'_i × W_j)
+    ///                 + sin φ (U'_j · W_i − U'_i · W_j),
+    /// b_k = β_k − cos φ (U_k·Mp_k − U_0·Mp_0) − sin φ (U_k × Mp_k − U_0 × Mp_0)_z',
+    /// ```
+    ///
+    /// (`u × p` written `u_y p_x − u_x p_y` in the second line,
+    /// `β_k = (|U_k|² + |Mp_k|² + c_k,z² − l_k² − (the same for 0))/2`), and
+    /// `G = Σ b_k n_k,z` (F5) their products, with `cos² = (1 + cos 2φ)/2`,
+    /// `sin² = (1 − cos 2φ)/2`, `cos sin = sin 2φ / 2`. Its rounding level is
+    /// taken from `Σ_k (Σ|b_k coefficients|)(Σ|n_k coefficients|)`, a bound
+    /// on the magnitude of its terms at every φ.
+    fn level_polynomial(&self) -> TrigPoly {
+        let (u, p) = (&self.u, &self.p);
+        let crs = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
+        let dot2 = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+        let sub = |a: [f64; 2], b: [f64; 2]| [a[0] - b[0], a[1] - b[1]];
+        let own = |k: usize| {
+            (
+                dot2(u[k], u[k]) + dot2(p[k], p[k]) + self.z[k] * self.z[k] - self.l[k] * self.l[k],
+                dot2(u[k], p[k]),
+                u[k][1] * p[k][0] - u[k][0] * p[k][1],
+            )
+        };
+        let (w0, d0, x0) = own(0);
+        let mut rhs = [[0.0; 3]; 3];
+        for k in 1..4 {
+            let (wk, dk, xk) = own(k);
+            rhs[k - 1] = [0.5 * (wk - w0), -(dk - d0), -(xk - x0)];
+        }
+        let uu = [1, 2, 3].map(|k| sub(u[k], u[0]));
+        let ww = [1, 2, 3].map(|k| sub(p[k], p[0]));
+        let cross_of = |i: usize, j: usize| {
+            [
+                crs(uu[i], uu[j]) + crs(ww[i], ww[j]),
+                crs(uu[j], ww[i]) - crs(uu[i], ww[j]),
+                dot2(uu[j], ww[i]) - dot2(uu[i], ww[j]),
+            ]
+        };
+        // n_0 = r_1 × r_2 … in the rows' 0-based numbering: r_2 × r_3,
+        // r_3 × r_1, r_1 × r_2
+        let n = [cross_of(1, 2), cross_of(2, 0), cross_of(0, 1)];
+        let (mut a, mut b) = ([0.0; 5], [0.0; 5]);
+        let mut size = 0.0;
+        for k in 0..3 {
+            let [b0, b1, b2] = rhs[k];
+            let [c0, c1, c2] = n[k];
+            a[0] += b0 * c0 + 0.5 * (b1 * c1 + b2 * c2);
+            a[1] += b0 * c1 + b1 * c0;
+            b[1] += b0 * c2 + b2 * c0;
+            a[2] += 0.5 * (b1 * c1 - b2 * c2);
+            b[2] += 0.5 * (b1 * c2 + b2 * c1);
+            size += (b0.abs() + b1.abs() + b2.abs()) * (c0.abs() + c1.abs() + c2.abs());
+        }
+        TrigPoly {
+            degree: 2,
+            a,
+            b,
+            noise: SAMPLE_ROUNDING * size,
+        }
     }
 
     /// The TCPs at a root φ of the eliminated equation: `N/D` (F3), or (F7)
@@ -394,6 +460,43 @@ mod tests {
             }
             assert!(h[5].abs() + h[6].abs() + h[7].abs() < 1e-12 * size);
             assert!(p.a[4].hypot(p.b[4]) > 1e-6 * size);
+        }
+    }
+
+    #[test]
+    fn the_closed_form_level_equation_is_its_sampled_one() {
+        use crate::formulas::trig_roots::FIFTHS;
+        for (name, q) in [
+            ("tau-triangular", [0.4, -0.9, 1.7]),
+            ("symmetric-parallel", [1.0, 2.5, -2.0]),
+            ("symmetric-quadrilateral", [-0.3, 0.8, 3.0]),
+            ("triangular-411-a", [0.2, 2.2, -1.1]),
+        ] {
+            let (_, s) = spheres(name, q);
+            assert!(s.level);
+            let mut samples = [0.0; 5];
+            let mut size = 0.0_f64;
+            for (j, &(c, sn)) in FIFTHS.iter().enumerate() {
+                let (v, magnitude) = s.level_equation(c, sn);
+                samples[j] = v;
+                size = size.max(magnitude);
+            }
+            let sampled = TrigPoly::from_samples(&samples, &FIFTHS, SAMPLE_ROUNDING * size);
+            let closed = s.equation();
+            assert_eq!(closed.degree, 2);
+            for k in 0..=2 {
+                assert!(
+                    (closed.a[k] - sampled.a[k]).abs() <= 1e-13 * size,
+                    "{name} a{k}"
+                );
+                assert!(
+                    (closed.b[k] - sampled.b[k]).abs() <= 1e-13 * size,
+                    "{name} b{k}"
+                );
+            }
+            // the closed form's rounding level bounds the sampled one's
+            // within a small factor (same order, never below it)
+            assert!(closed.noise >= sampled.noise && closed.noise <= 8.0 * sampled.noise);
         }
     }
 
