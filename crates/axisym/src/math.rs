@@ -15,6 +15,7 @@
 #[allow(dead_code)]
 pub(crate) trait Float: Sized {
     fn sqrt(self) -> Self;
+    fn cbrt(self) -> Self;
     fn sin(self) -> Self;
     fn cos(self) -> Self;
     fn tan(self) -> Self;
@@ -39,6 +40,10 @@ impl Float for f64 {
     #[inline]
     fn sqrt(self) -> f64 {
         libm::sqrt(self)
+    }
+    #[inline]
+    fn cbrt(self) -> f64 {
+        libm::cbrt(self)
     }
     #[inline]
     fn sin(self) -> f64 {

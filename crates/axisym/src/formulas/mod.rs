@@ -9,6 +9,7 @@ pub(crate) mod closure;
 pub(crate) mod coupled;
 pub(crate) mod determinant;
 pub(crate) mod length_equation;
+pub(crate) mod quartic;
 pub(crate) mod structure;
 pub(crate) mod trig;
 pub(crate) mod trig_roots;
