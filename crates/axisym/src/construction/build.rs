@@ -6,6 +6,7 @@
 use super::home;
 use crate::formulas::applicability::Applicability;
 use crate::formulas::coupled::branch_sign;
+use crate::formulas::length_equation::LinkConstants;
 use crate::formulas::structure;
 use crate::manipulator::seed_table::SeedTable;
 use crate::manipulator::Manipulator;
@@ -48,11 +49,23 @@ impl Manipulator {
         let branch = branch_sign(&constraints, home.tcp, home.phi, home.q)?;
         let yaw_offset = home.phi - home.tcp[1].atan2(home.tcp[0]);
         let applicability = Applicability::new(&constraints, &home, scale);
+        let links = spec
+            .arms
+            .iter()
+            .enumerate()
+            .flat_map(|(i, arm)| {
+                arm.links
+                    .iter()
+                    .enumerate()
+                    .map(move |(j, link)| LinkConstants::new(i, j, arm.mode, link))
+            })
+            .collect();
         let mut m = Manipulator {
             spec: file,
             arms: spec.arms,
             structure,
             constraints,
+            links,
             scale,
             home,
             yaw_offset,

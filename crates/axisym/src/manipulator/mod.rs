@@ -38,6 +38,9 @@ pub struct Manipulator {
     /// Constraints 0 and 1: the coupled arm's two links; 2 and 3: one link of
     /// each other arm.
     pub(crate) constraints: [LinkConstants; 4],
+    /// Every link, arm by arm (the parallelogram partners too): for closure
+    /// checks of all six.
+    pub(crate) links: Vec<LinkConstants>,
     /// Longest link or upper-arm distance (m): the length scale of every
     /// tolerance.
     pub(crate) scale: f64,

@@ -108,7 +108,8 @@ pub fn solve(m: &Manipulator, q: [f64; 3], seed: FkSeed) -> Result<FkSolution, F
     }
     // Only the solutions that can be home's are classified; without one,
     // every assembly, for the status (other-assembly, singular, unreachable).
-    let candidates = all::solve_home_candidates(m, q)?;
+    let mut candidates = FkSolutions::new();
+    all::solve_home_candidates(m, q, &mut candidates)?;
     if candidates.home().is_some() {
         return pick(m, q, &candidates, reference);
     }
@@ -185,24 +186,25 @@ fn pick(
 /// up to a rotation about the axis (under which the manipulator is
 /// symmetric), rotated onto `q`: its arm angles and pose.
 fn nearest_anchor(m: &Manipulator, q: [f64; 3]) -> Option<([f64; 3], FkSolution)> {
+    // Rotation-free form: with δ_i = wrap((q_i − q_0) − (a_i − a_0)) (δ_0 = 0)
+    // and their mean offset μ = (δ_1 + δ_2)/3, the anchor rotated by
+    // α = wrap(q_0 − a_0) + μ is max_i |wrap(δ_i − μ)| away from q.
+    let (q1, q2) = (q[1] - q[0], q[2] - q[0]);
     let mut nearest: Option<(f64, Anchor, f64)> = None;
     for anchor in m.table.anchors() {
-        let d = [
-            wrap(q[0] - anchor.q[0]),
-            wrap(q[1] - anchor.q[1]),
-            wrap(q[2] - anchor.q[2]),
-        ];
-        // the rotation that best aligns the anchor: the mean offset
-        let alpha = d[0] + (wrap(d[1] - d[0]) + wrap(d[2] - d[0])) / 3.0;
-        let distance = d
-            .iter()
-            .map(|di| wrap(di - alpha).abs())
-            .fold(0.0, f64::max);
+        let d1 = wrap(q1 - (anchor.q[1] - anchor.q[0]));
+        let d2 = wrap(q2 - (anchor.q[2] - anchor.q[0]));
+        let mean = (d1 + d2) / 3.0;
+        let distance = wrap(mean)
+            .abs()
+            .max(wrap(d1 - mean).abs())
+            .max(wrap(d2 - mean).abs());
         if nearest.is_none_or(|(best, _, _)| distance < best) {
-            nearest = Some((distance, *anchor, alpha));
+            nearest = Some((distance, *anchor, mean));
         }
     }
-    let (_, anchor, alpha) = nearest?;
+    let (_, anchor, mean) = nearest?;
+    let alpha = wrap(q[0] - anchor.q[0]) + mean;
     let (sa, ca) = alpha.sin_cos();
     let rotated = anchor.q.map(|qi| qi + alpha);
     Some((

@@ -43,13 +43,14 @@ pub const CLOSURE_TOLERANCE: f64 = 1e-9;
 /// Newton steps of the polish on the four length equations.
 const POLISH_ITERATIONS: usize = 8;
 
+/// Arm angles (rad) beyond which the closure check of all links uses
+/// `sin_cos(q + θ)` as [`Manipulator::max_closure_error`] does, not the
+/// angle sum (they agree to rounding below it).
+const HUGE_ANGLE: f64 = 1e6;
+
 /// A level-case TCP whose forward Jacobian's |determinant| is at least
 /// this decides its mirror image's sign (the other one).
 const MIRROR_DECIDES: f64 = 1e-3;
-
-/// Links whose upper-arm joints are precomputed per call; links beyond
-/// (a manipulator with more than this many) are checked one by one.
-const LINK_CAPACITY: usize = 12;
 
 /// The assembly mode of a solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -150,7 +151,7 @@ impl FkSolutions {
         singularity: None,
     };
 
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         FkSolutions {
             len: 0,
             items: [Self::EMPTY; MAX_SOLUTIONS],
@@ -216,7 +217,9 @@ impl<'a> IntoIterator for &'a FkSolutions {
 /// with `det` 0 when the eliminated equation vanishes identically (the
 /// platform moves with the arms locked: a continuum of assemblies).
 pub fn solve_all(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
-    eliminate(m, q, false)
+    let mut out = FkSolutions::new();
+    eliminate(m, q, false, &mut out)?;
+    Ok(out)
 }
 
 /// The solutions of [`solve_all`] on home's assembly, and only those: the
@@ -225,12 +228,24 @@ pub fn solve_all(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
 /// working modes, is dropped as soon as that is known, before its closure
 /// check (the single-solution FK falls back to [`solve_all`] when there is
 /// none, for the status).
-pub(crate) fn solve_home_candidates(m: &Manipulator, q: [f64; 3]) -> Result<FkSolutions, FkError> {
-    eliminate(m, q, true)
+pub(crate) fn solve_home_candidates(
+    m: &Manipulator,
+    q: [f64; 3],
+    out: &mut FkSolutions,
+) -> Result<(), FkError> {
+    eliminate(m, q, true, out)
 }
 
 /// [`solve_all`], or with `home_only` [`solve_home_candidates`].
-fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolutions, FkError> {
+/// The solutions are written into `out` (emptied first): no copy of the
+/// fixed-capacity set on the way out.
+fn eliminate(
+    m: &Manipulator,
+    q: [f64; 3],
+    home_only: bool,
+    out: &mut FkSolutions,
+) -> Result<(), FkError> {
+    out.len = 0;
     for (i, v) in q.iter().enumerate() {
         if !v.is_finite() {
             return Err(FkError::NonFinite { arm: i + 1 });
@@ -243,8 +258,6 @@ fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolution
         return Err(FkError::Singular(Singularity::Direct { det: 0.0 }));
     }
     let roots = equation.roots();
-    let links = Links::new(m, q, &arms);
-    let mut out = FkSolutions::new();
     let tol = CLOSURE_TOLERANCE * m.scale;
     // Level case: the two heights of a root are mirror images in the plane
     // of the sphere centres, and the forward Jacobian's determinant is
@@ -293,7 +306,7 @@ fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolution
             if home_only && solution.assembly != Assembly::Home {
                 continue;
             }
-            if !(links.max_error(m, q, tcp, c, s) <= tol) {
+            if !(max_link_error(m, q, &arms, tcp, c, s) <= tol) {
                 continue;
             }
             if out.len < MAX_SOLUTIONS {
@@ -310,7 +323,7 @@ fn eliminate(m: &Manipulator, q: [f64; 3], home_only: bool) -> Result<FkSolution
             .then(a.tcp[0].total_cmp(&b.tcp[0]))
             .then(a.tcp[1].total_cmp(&b.tcp[1]))
     });
-    Ok(out)
+    Ok(())
 }
 
 /// Newton's method on the four length equations `(|T − c_k(φ)|² − l_k²)/(2 l_k)`
@@ -490,60 +503,43 @@ fn classify(
     }
 }
 
-/// Every link's upper-arm joint, platform joint and length, for the closure
-/// check of all links (parallelogram partners included).
-struct Links {
-    len: usize,
-    /// `U` (m), `Mp` (m), `l` (m).
-    items: [([f64; 3], [f64; 3], f64); LINK_CAPACITY],
-    /// Whether some link did not fit.
-    overflow: bool,
-}
-
-impl Links {
-    fn new(m: &Manipulator, q: [f64; 3], arms: &[(f64, f64); 3]) -> Self {
-        let mut out = Links {
-            len: 0,
-            items: [([0.0; 3], [0.0; 3], 0.0); LINK_CAPACITY],
-            overflow: false,
-        };
-        for (i, arm) in m.arms().iter().enumerate() {
-            let (sq, cq) = arms[i];
-            for link in &arm.links {
-                if out.len == LINK_CAPACITY {
-                    out.overflow = true;
-                    continue;
-                }
-                let (sp, cp) = if link.theta == 0.0 {
-                    (sq, cq)
-                } else {
-                    (q[i] + link.theta).sin_cos()
-                };
-                out.items[out.len] = ([link.a * cp, link.a * sp, link.h], link.p, link.l);
-                out.len += 1;
-            }
-        }
-        out
+/// The largest |length error| (m) over all links (parallelogram partners
+/// included) at the arm angles given as their `(sin q, cos q)`, for the TCP
+/// and `(cos φ, sin φ)`; NaN if any is.
+///
+/// For an angle so large that `q + θ` rounds `θ` away (beyond
+/// [`HUGE_ANGLE`]), the angle sum and the sum's sine part: then the
+/// manipulator's own definition ([`Manipulator::max_closure_error`]).
+fn max_link_error(
+    m: &Manipulator,
+    q: [f64; 3],
+    arms: &[(f64, f64); 3],
+    tcp: [f64; 3],
+    c: f64,
+    s: f64,
+) -> f64 {
+    if q.iter().any(|v| !(v.abs() <= HUGE_ANGLE)) {
+        return m.max_closure_error(q, tcp, wrap(s.atan2(c)));
     }
-
-    /// The largest |length error| (m) over all links.
-    fn max_error(&self, m: &Manipulator, q: [f64; 3], tcp: [f64; 3], c: f64, s: f64) -> f64 {
-        if self.overflow {
-            return m.max_closure_error(q, tcp, wrap(s.atan2(c)));
-        }
-        let mut worst = 0.0_f64;
-        for (u, p, l) in &self.items[..self.len] {
-            let d = [
-                tcp[0] + c * p[0] - s * p[1] - u[0],
-                tcp[1] + s * p[0] + c * p[1] - u[1],
-                tcp[2] + p[2] - u[2],
-            ];
-            let e = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - l;
-            // NaN propagates as "not closed" through the caller's `<=`
-            worst = if e.is_nan() { e } else { worst.max(e.abs()) };
-        }
-        worst
+    let mut worst = 0.0_f64;
+    for link in &m.links {
+        let (sq, cq) = arms[link.arm];
+        // U = a (cos(q + θ), sin(q + θ)), by the angle sum
+        let (cp, sp) = (
+            cq * link.cos_theta - sq * link.sin_theta,
+            sq * link.cos_theta + cq * link.sin_theta,
+        );
+        let [px, py, _] = link.m;
+        let d = [
+            tcp[0] + c * px - s * py - link.a * cp,
+            tcp[1] + s * px + c * py - link.a * sp,
+            tcp[2] + link.dz,
+        ];
+        let e = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - link.l;
+        // NaN propagates as "not closed" through the caller's `<=`
+        worst = if e.is_nan() { e } else { worst.max(e.abs()) };
     }
+    worst
 }
 
 #[cfg(test)]
@@ -598,7 +594,8 @@ mod tests {
                     [0, 1, 2].map(|_| core::f64::consts::TAU * next() - core::f64::consts::PI)
                 };
                 let all = solve_all(&m, q).unwrap();
-                let candidates = solve_home_candidates(&m, q).unwrap();
+                let mut candidates = FkSolutions::new();
+                solve_home_candidates(&m, q, &mut candidates).unwrap();
                 let homes: Vec<_> = all
                     .iter()
                     .filter(|s| s.assembly == Assembly::Home)
