@@ -93,6 +93,29 @@ impl LinkConstants {
         }
     }
 
+    /// `∂g/∂q` at a TCP, yaw `(cos φ, sin φ)` and arm angle `(sin q, cos q)`:
+    /// [`LinkEquation::at`] and [`Abc::g_q`] in one, computing only the `B`
+    /// and `C` it needs, `B = −2a (t_y + m_y′ cos φ + m_x′ sin φ)`,
+    /// `C = −2a (t_x + m_x′ cos φ − m_y′ sin φ)` with `t = R(−θ) T_xy`,
+    /// `m′ = R(−θ) Mp_xy`. Its sign is the link's working mode.
+    #[inline]
+    pub(crate) fn g_q_at(
+        &self,
+        tcp: [f64; 3],
+        cos_phi: f64,
+        sin_phi: f64,
+        sin_q: f64,
+        cos_q: f64,
+    ) -> f64 {
+        let [x, y, _] = tcp;
+        let tx = self.cos_theta * x + self.sin_theta * y;
+        let ty = -self.sin_theta * x + self.cos_theta * y;
+        let [mrx, mry] = self.m_rot;
+        let b = ty + mry * cos_phi + mrx * sin_phi;
+        let c = tx + mrx * cos_phi - mry * sin_phi;
+        -2.0 * self.a * (b * cos_q - c * sin_q)
+    }
+
     /// The platform joint `P_ij` in F, eq. (3).
     #[inline]
     pub(crate) fn platform_joint(&self, tcp: [f64; 3], cos_phi: f64, sin_phi: f64) -> [f64; 3] {
@@ -169,5 +192,36 @@ impl Abc {
     #[inline]
     pub(crate) fn two_a_r(&self) -> f64 {
         (self.b * self.b + self.c * self.c).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn g_q_at_is_the_equation_s_g_q() {
+        let link = Link {
+            a: 0.8,
+            l: 1.1,
+            h: 0.2,
+            theta: 0.7,
+            p: [0.15, -0.05, 0.1],
+        };
+        let c = LinkConstants::new(0, 0, WorkingMode::Right, &link);
+        for (tcp, phi, q) in [
+            ([1.2, 0.3, -0.1], 0.4, 0.9),
+            ([-0.4, 1.0, 0.3], -2.0, 2.5),
+            ([0.1, -1.5, 0.0], 3.0, -1.2),
+        ] {
+            let (sp, cp) = f64::sin_cos(phi);
+            let (sq, cq) = f64::sin_cos(q);
+            let full = c.equation(tcp).at(cp, sp).g_q(sq, cq);
+            let direct = c.g_q_at(tcp, cp, sp, sq, cq);
+            assert!(
+                (full - direct).abs() <= 1e-14 * (1.0 + full.abs()),
+                "{full} vs {direct}"
+            );
+        }
     }
 }

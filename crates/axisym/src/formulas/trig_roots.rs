@@ -504,13 +504,28 @@ impl TrigPoly {
         if size <= noise {
             return Some(out);
         }
-        // φ_0 + π: the largest |P| of eight grid points
+        // φ_0 + π: the largest |P| of the eight points kπ/4, from the
+        // coefficients (cos, sin of φ and 2φ there are 0, ±1, ±√2/2)
+        let (e1, e2) = (self.a[0] + self.a[2], self.a[0] - self.a[2]);
+        let half_root = core::f64::consts::FRAC_1_SQRT_2;
+        let f1 = half_root * (self.a[1] + self.b[1]);
+        let f2 = half_root * (self.b[1] - self.a[1]);
+        let (g1, g2) = (self.a[0] + self.b[2], self.a[0] - self.b[2]);
+        let values = [
+            e1 + self.a[1],
+            g1 + f1,
+            e2 + self.b[1],
+            g2 + f2,
+            e1 - self.a[1],
+            g1 - f1,
+            e2 - self.b[1],
+            g2 - f2,
+        ];
         let (mut far, mut far_value) = (0, 0.0_f64);
-        for i in 0..8 {
-            let e = self.eval_grid::<2>(i, GRID_POINTS / 8);
-            if e.f.abs() > far_value.abs() {
+        for (i, &value) in values.iter().enumerate() {
+            if value.abs() > far_value.abs() {
                 far = i;
-                far_value = e.f;
+                far_value = value;
             }
         }
         let (c_far, s_far) = GRID[far * GRID_POINTS / 8];
@@ -596,7 +611,7 @@ impl TrigPoly {
             let w = 1.0 / (1.0 + t * t);
             let (ct, st) = ((1.0 - t * t) * w, 2.0 * t * w);
             let (c, s) = (c0 * ct - s0 * st, s0 * ct + c0 * st);
-            let (phi, cs, residual) = self.polish_root(phi0 + 2.0 * t.atan(), c, s);
+            let (phi, cs, residual) = self.polish_root(phi0 + 2.0 * t.atan(), c, s, noise);
             if !(residual <= 4.0 * noise) {
                 return None;
             }
@@ -652,11 +667,20 @@ impl TrigPoly {
     }
 
     /// Halley's method on `P` (degree 2) from a root of one of its factors:
-    /// at most three steps, each kept only if it reduces `|P|`. Returns the
-    /// root, its `(cos φ, sin φ)` and `|P|` there.
-    fn polish_root(&self, mut phi: f64, mut c: f64, mut s: f64) -> (f64, (f64, f64), f64) {
+    /// one step, taken without another evaluation, from a start where `|P|`
+    /// is within its rounding level `noise`; else at most three, each kept
+    /// only if it reduces `|P|`. Returns the root, its `(cos φ, sin φ)` and
+    /// `|P|` at the last point evaluated.
+    fn polish_root(
+        &self,
+        mut phi: f64,
+        mut c: f64,
+        mut s: f64,
+        noise: f64,
+    ) -> (f64, (f64, f64), f64) {
         let (mut f, mut d, mut d2) = self.eval_cs_n2::<2>(c, s);
-        for _ in 0..3 {
+        let start = f.abs();
+        for iteration in 0..3 {
             let denominator = 2.0 * d * d - f * d2;
             if f == 0.0 || denominator == 0.0 {
                 break;
@@ -666,6 +690,10 @@ impl TrigPoly {
                 break;
             }
             let (cn, sn) = turned(phi, c, s, next);
+            if iteration == 0 && start <= noise {
+                // at rounding level already: the step refines below it
+                return (next, (cn, sn), start);
+            }
             let (fn_, dn, d2n) = self.eval_cs_n2::<2>(cn, sn);
             if !(fn_.abs() < f.abs()) {
                 break;

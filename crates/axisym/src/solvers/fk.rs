@@ -190,20 +190,21 @@ fn nearest_anchor(m: &Manipulator, q: [f64; 3]) -> Option<([f64; 3], FkSolution)
     // and their mean offset μ = (δ_1 + δ_2)/3, the anchor rotated by
     // α = wrap(q_0 − a_0) + μ is max_i |wrap(δ_i − μ)| away from q.
     let (q1, q2) = (q[1] - q[0], q[2] - q[0]);
-    let mut nearest: Option<(f64, Anchor, f64)> = None;
+    let mut nearest: Option<(f64, &Anchor, f64)> = None;
     for anchor in m.table.anchors() {
         let d1 = wrap(q1 - (anchor.q[1] - anchor.q[0]));
         let d2 = wrap(q2 - (anchor.q[2] - anchor.q[0]));
+        // |μ| ≤ 2π/3: no wrap needed for it
         let mean = (d1 + d2) / 3.0;
-        let distance = wrap(mean)
+        let distance = mean
             .abs()
             .max(wrap(d1 - mean).abs())
             .max(wrap(d2 - mean).abs());
         if nearest.is_none_or(|(best, _, _)| distance < best) {
-            nearest = Some((distance, *anchor, mean));
+            nearest = Some((distance, anchor, mean));
         }
     }
-    let (_, anchor, mean) = nearest?;
+    let (_, &anchor, mean) = nearest?;
     let alpha = wrap(q[0] - anchor.q[0]) + mean;
     let (sa, ca) = alpha.sin_cos();
     let rotated = anchor.q.map(|qi| qi + alpha);
@@ -274,9 +275,8 @@ fn branch(
 ) -> Result<bool, FkError> {
     let (s, c) = sol.phi.sin_cos();
     for constraint in &m.constraints[2..] {
-        let eq = constraint.equation(sol.tcp).at(c, s);
         let (sq, cq) = q[constraint.arm].sin_cos();
-        let g_q = eq.g_q(sq, cq);
+        let g_q = constraint.g_q_at(sol.tcp, c, s, sq, cq);
         let right = g_q < 0.0;
         if right != (constraint.mode == WorkingMode::Right) {
             return Ok(false);

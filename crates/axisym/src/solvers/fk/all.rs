@@ -266,7 +266,49 @@ fn eliminate(
     // two, exactly one has home's sign. Home's side of the plane first.
     let pairs = home_only && spheres.level;
     let home_above = m.home().tcp[2] > spheres.z[0];
+    let exactly_level = spheres.exactly_level();
+    let context = Context {
+        m,
+        q,
+        arms: &arms,
+        home_only,
+        tol,
+    };
     for (phi, c, s) in roots.with_cos_sin() {
+        if exactly_level {
+            // both heights from one evaluation (rows shared but for the
+            // sign of the z column, so the determinants are exact negatives)
+            let Some(pair) = spheres.level_pair(c, s, m.scale) else {
+                continue;
+            };
+            let heights = if pair.h == 0.0 { 1 } else { 2 };
+            let mut mirror_excluded = false;
+            for index in 0..heights {
+                if index == 1 && mirror_excluded {
+                    break;
+                }
+                let up = (index == 0) == (!pairs || home_above);
+                let sign = if up { 1.0 } else { -1.0 };
+                let tcp = [pair.txy[0], pair.txy[1], pair.zc + sign * pair.h];
+                let polished = if pair.residual <= 1e-14 * m.scale {
+                    let mut rows = pair.rows_up;
+                    for row in &mut rows {
+                        row[2] *= sign;
+                    }
+                    Some((tcp, wrap(phi), (c, s), rows))
+                } else {
+                    polish(m, &spheres, tcp, phi, (c, s))
+                };
+                let Some((tcp, phi, (c, s), rows)) = polished else {
+                    continue;
+                };
+                let det = context.consider(tcp, phi, c, s, &rows, out);
+                if pairs && heights == 2 && index == 0 && det.abs() >= MIRROR_DECIDES {
+                    mirror_excluded = home_sign(m, det);
+                }
+            }
+            continue;
+        }
         let mut tcps = spheres.tcps_at(c, s);
         if pairs && tcps.len == 2 && (tcps.tcp[1][2] > spheres.z[0]) == home_above {
             tcps.tcp.swap(0, 1);
@@ -279,39 +321,12 @@ fn eliminate(
             let Some((tcp, phi, (c, s), rows)) = polish(m, &spheres, tcp, phi, (c, s)) else {
                 continue;
             };
-            // home's assembly is decided by the determinant's sign first,
-            // the other arms' modes next, the coupled arm's last: with
-            // `home_only`, each test that fails ends the work on this TCP
-            let det = det4(&rows);
+            let det = context.consider(tcp, phi, c, s, &rows, out);
             if pairs && tcps.len == 2 && index == 0 && det.abs() >= MIRROR_DECIDES {
                 // the mirror's determinant has the other sign (the centres'
                 // heights differ by at most LEVEL_CENTRES × scale, which
                 // moves it by far less than MIRROR_DECIDES)
                 mirror_excluded = home_sign(m, det);
-            }
-            if home_only && !home_sign(m, det) {
-                continue;
-            }
-            let signs = Signs::at(m, &arms, tcp, c, s, det);
-            if home_only && !signs.others_declared {
-                continue;
-            }
-            if out.as_slice().iter().any(|o| {
-                wrap(o.phi - phi).abs() <= 1e-9
-                    && (0..3).all(|k| (o.tcp[k] - tcp[k]).abs() <= 1e-7 * m.scale)
-            }) {
-                continue;
-            }
-            let solution = classify(m, &arms, tcp, phi, c, s, signs);
-            if home_only && solution.assembly != Assembly::Home {
-                continue;
-            }
-            if !(max_link_error(m, q, &arms, tcp, c, s) <= tol) {
-                continue;
-            }
-            if out.len < MAX_SOLUTIONS {
-                out.items[out.len] = solution;
-                out.len += 1;
             }
         }
     }
@@ -324,6 +339,64 @@ fn eliminate(
             .then(a.tcp[1].total_cmp(&b.tcp[1]))
     });
     Ok(())
+}
+
+/// What every candidate of one call is checked against.
+struct Context<'a> {
+    m: &'a Manipulator,
+    q: [f64; 3],
+    arms: &'a [(f64, f64); 3],
+    home_only: bool,
+    /// The closure tolerance (m).
+    tol: f64,
+}
+
+impl Context<'_> {
+    /// Classifies a polished candidate (with its scaled Jacobian rows) and
+    /// adds it to `out` unless it is a duplicate, does not close every
+    /// link, or (with `home_only`) is not on home's assembly. Returns its
+    /// forward Jacobian's determinant.
+    ///
+    /// Home's assembly is decided by the determinant's sign first, the
+    /// other arms' modes next, the coupled arm's last: with `home_only`,
+    /// each test that fails ends the work on the candidate.
+    fn consider(
+        &self,
+        tcp: [f64; 3],
+        phi: f64,
+        c: f64,
+        s: f64,
+        rows: &[[f64; 4]; 4],
+        out: &mut FkSolutions,
+    ) -> f64 {
+        let m = self.m;
+        let det = det4(rows);
+        if self.home_only && !home_sign(m, det) {
+            return det;
+        }
+        let signs = Signs::at(m, self.arms, tcp, c, s, det);
+        if self.home_only && !signs.others_declared {
+            return det;
+        }
+        if out.as_slice().iter().any(|o| {
+            wrap(o.phi - phi).abs() <= 1e-9
+                && (0..3).all(|k| (o.tcp[k] - tcp[k]).abs() <= 1e-7 * m.scale)
+        }) {
+            return det;
+        }
+        let solution = classify(m, self.arms, tcp, phi, c, s, signs);
+        if self.home_only && solution.assembly != Assembly::Home {
+            return det;
+        }
+        if !(max_link_error(m, self.q, self.arms, tcp, c, s) <= self.tol) {
+            return det;
+        }
+        if out.len < MAX_SOLUTIONS {
+            out.items[out.len] = solution;
+            out.len += 1;
+        }
+        det
+    }
 }
 
 /// Newton's method on the four length equations `(|T − c_k(φ)|² − l_k²)/(2 l_k)`
@@ -430,9 +503,8 @@ impl Signs {
         let mut modes = [ArmMode::Right; 3];
         let mut others_declared = true;
         for constraint in &m.constraints[2..] {
-            let eq = constraint.equation(tcp).at(c, s);
             let (sq, cq) = arms[constraint.arm];
-            let mode = if eq.g_q(sq, cq) < 0.0 {
+            let mode = if constraint.g_q_at(tcp, c, s, sq, cq) < 0.0 {
                 WorkingMode::Right
             } else {
                 WorkingMode::Left

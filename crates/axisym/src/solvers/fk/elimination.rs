@@ -136,6 +136,24 @@ impl Linear {
     }
 }
 
+/// The two heights of a root in the exactly level case
+/// ([`Spheres::level_pair`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LevelPair {
+    /// `T_xy`.
+    pub txy: [f64; 2],
+    /// The centres' height `c_z`.
+    pub zc: f64,
+    /// `h ≥ 0`: the TCPs are at `c_z ± h` (one when `h = 0`).
+    pub h: f64,
+    /// The largest |length residual| of the four constraints (m), the same
+    /// at both heights.
+    pub residual: f64,
+    /// The scaled Jacobian rows at `c_z + h`; at `c_z − h` the z column is
+    /// negated.
+    pub rows_up: [[f64; 4]; 4],
+}
+
 /// At most two TCPs at one root.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Tcps {
@@ -310,6 +328,89 @@ impl Spheres {
             b,
             noise: SAMPLE_ROUNDING * size,
         }
+    }
+
+    /// Whether every sphere centre is at exactly the same height (the usual
+    /// level case: all upper-arm joints in one plane, all platform joints in
+    /// another), so that (F6)–(F7) hold in the plane without rounding.
+    #[allow(clippy::float_cmp)] // exact equality is the point
+    pub(crate) fn exactly_level(&self) -> bool {
+        self.level && self.z[1..].iter().all(|&z| z == self.z[0])
+    }
+
+    /// The two heights of a root φ (its `(cos φ, sin φ)`) when the centres
+    /// are [exactly level](Self::exactly_level): (F7) in the plane, `T_xy`
+    /// from the two rows of (F2) with the largest cross product (Cramer),
+    /// `T_z = c_z ± h`, `h = √(l_0² − |T_xy − c_0,xy|²)` (F6); with the
+    /// length residuals and Jacobian rows of the four constraints, which
+    /// the two heights share but for the sign of the z column. `None` where
+    /// sphere 0 does not reach the line (`h² < −1e-8 l_0²`) or the rows are
+    /// parallel.
+    pub(crate) fn level_pair(&self, c: f64, s: f64, scale: f64) -> Option<LevelPair> {
+        let centres = [0, 1, 2, 3].map(|k| {
+            let [px, py] = self.p[k];
+            [
+                self.u[k][0] - (c * px - s * py),
+                self.u[k][1] - (s * px + c * py),
+            ]
+        });
+        let square = |v: [f64; 2]| v[0] * v[0] + v[1] * v[1];
+        let w0 = square(centres[0]) - self.l[0] * self.l[0];
+        let mut rows = [[0.0; 2]; 3];
+        let mut b = [0.0; 3];
+        for k in 1..4 {
+            rows[k - 1] = [centres[k][0] - centres[0][0], centres[k][1] - centres[0][1]];
+            b[k - 1] = 0.5 * (square(centres[k]) - self.l[k] * self.l[k] - w0);
+        }
+        let crs = |x: [f64; 2], y: [f64; 2]| x[0] * y[1] - x[1] * y[0];
+        // n[k]: the cross product of the two rows other than k, in cyclic order
+        let n = [
+            crs(rows[1], rows[2]),
+            crs(rows[2], rows[0]),
+            crs(rows[0], rows[1]),
+        ];
+        let mut best = 0;
+        for k in 1..3 {
+            if n[k].abs() > n[best].abs() {
+                best = k;
+            }
+        }
+        let nz = n[best];
+        if !(nz.abs() > 0.0) {
+            return None;
+        }
+        let (i, j) = ((best + 1) % 3, (best + 2) % 3);
+        let txy = [
+            (b[i] * rows[j][1] - b[j] * rows[i][1]) / nz,
+            (rows[i][0] * b[j] - rows[j][0] * b[i]) / nz,
+        ];
+        let l0 = self.l[0];
+        let d0 = [txy[0] - centres[0][0], txy[1] - centres[0][1]];
+        let h2 = l0 * l0 - square(d0);
+        if h2 < -1e-8 * l0 * l0 || !h2.is_finite() {
+            return None;
+        }
+        let h = h2.max(0.0).sqrt();
+        let mut pair = LevelPair {
+            txy,
+            zc: self.z[0],
+            h,
+            residual: 0.0,
+            rows_up: [[0.0; 4]; 4],
+        };
+        for (k, centre) in centres.iter().enumerate() {
+            let d = [txy[0] - centre[0], txy[1] - centre[1]];
+            let l = self.l[k];
+            let inv_l = 1.0 / l;
+            let r = (square(d) + h * h - l * l) * 0.5 * inv_l;
+            pair.residual = pair.residual.max(r.abs());
+            // R(φ) Mp_k and its φ-derivative (−ry, rx), as the polish has them
+            let [px, py] = self.p[k];
+            let (rx, ry) = (c * px - s * py, s * px + c * py);
+            let yaw = (d[1] * rx - d[0] * ry) * inv_l;
+            pair.rows_up[k] = [d[0] * inv_l, d[1] * inv_l, h * inv_l, yaw / scale];
+        }
+        Some(pair)
     }
 
     /// The TCPs at a root φ of the eliminated equation: `N/D` (F3), or (F7)
