@@ -35,14 +35,25 @@
 //! bracket), or it is halved. Halving stops at a width of about 1e-13 rad;
 //! such an interval is a touching (double) root when `|P|` there is within
 //! the rounding level. So every real root is found, and no root is reported
-//! where `|P|` provably exceeds its rounding level.
+//! where `|P|` provably exceeds its rounding level. Each root in a
+//! monotone bracket is refined by Halley's method (Newton's with the
+//! curvature) from the secant point.
+//!
+//! **Degree 2** (the forward kinematics' level case) is solved in closed
+//! form first: the half-angle image of `P` is a quartic, factored into two
+//! real quadratics (Ferrari, [`quartic`]); the factorization's backward
+//! error proves that the roots of the factors are all of `P`'s, or the
+//! isolation above decides ([`TrigPoly::roots_factored`], (R4)–(R5)). The
+//! two agree wherever the certificate holds (tested on random and nearly
+//! degenerate polynomials).
 //!
 //! Fixed-size arrays throughout: no heap allocation.
 
-/// Highest degree handled.
 use crate::formulas::quartic;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
+
+/// Highest degree handled.
 
 pub(crate) const MAX_DEGREE: usize = 4;
 

@@ -30,9 +30,10 @@
 //!
 //! # Bounded cost
 //!
-//! [`solve_all`]: 9 samples of the eliminated equation, a fixed 32-point
-//! grid with bounded halving, at most 8 roots × 2 TCPs each polished by at
-//! most 8 Newton steps. The seeded Newton: ⌈π / 0.05⌉ = 63 steps × 16
+//! [`solve_all`]: the eliminated equation from 9 samples (or its closed
+//! form in the level case), its roots in closed form (level case) or on a
+//! fixed 32-point grid with bounded halving, at most 8 roots × 2 TCPs each
+//! polished by at most 8 Newton steps. The seeded Newton: ⌈π / 0.05⌉ = 63 steps × 16
 //! iterations at worst; a path step takes one step of 3–5 iterations.
 
 pub mod all;
