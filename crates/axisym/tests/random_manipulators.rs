@@ -181,3 +181,37 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// The cheap out-of-reach proof never claims a TCP the solvers reach:
+    /// over a random manipulator's workspace box, wherever
+    /// `provably_unreachable` holds, the semi-numerical method fails with
+    /// status `unreachable` from the reference seed and from random yaws,
+    /// and the polynomial method finds no solution at all.
+    #[test]
+    fn provably_unreachable_is_never_reachable(
+        seed in any::<u64>(), c in clustering(),
+        cells in prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, -3.2f64..3.2, -3.2f64..3.2), 40),
+    ) {
+        let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
+        let m = &g.manipulator;
+        let b = axisym::analysis::workspace::Bounds::of(m);
+        for (u, v, azimuth, yaw) in cells {
+            let r = b.r[0] + u * (b.r[1] - b.r[0]);
+            let z = b.z[0] + v * (b.z[1] - b.z[0]);
+            let tcp = [r * azimuth.cos(), r * azimuth.sin(), z];
+            if !semi_numerical::provably_unreachable(m, tcp) {
+                continue;
+            }
+            for s in [YawSeed::Reference, YawSeed::Near(yaw)] {
+                let e = semi_numerical::solve(m, tcp, s);
+                prop_assert!(e.as_ref().is_err_and(|e| e.status() == "unreachable"),
+                    "{tcp:?} {s:?}: {e:?}");
+            }
+            let all = ik::polynomial::solve_all(m, tcp).unwrap();
+            prop_assert!(all.is_empty(), "{tcp:?}: {} solutions", all.len());
+        }
+    }
+}

@@ -91,6 +91,21 @@ impl Coupled {
         ns * ns + nc * nc - d * d
     }
 
+    /// A bound `Q` on the size of E's terms for every φ:
+    /// `N̄_s² + N̄_c² + D̄²`, with each of A, B, C replaced by the sum of its
+    /// coefficients' magnitudes (`|X| ≤ |X0| + |X1| + |X2|`) and each
+    /// difference of products by the sum. `|E| ≤ Q`, `|dE/dφ| ≤ 4Q`, and
+    /// the rounding of a computed E is a few ulps of `Q`.
+    pub(crate) fn magnitude(&self) -> f64 {
+        let bound = |x: &[f64; 3]| x[0].abs() + x[1].abs() + x[2].abs();
+        let (ja, jb, jc) = (bound(&self.j.a), bound(&self.j.b), bound(&self.j.c));
+        let (ka, kb, kc) = (bound(&self.k.a), bound(&self.k.b), bound(&self.k.c));
+        let ns = ka * jc + ja * kc;
+        let nc = ja * kb + ka * jb;
+        let d = jb * kc + kb * jc;
+        ns * ns + nc * nc + d * d
+    }
+
     /// The coupled arm's angle at a root φ: (sin q, cos q) from Cramer's rule,
     /// normalised.
     #[inline]

@@ -97,9 +97,17 @@ impl YawRoots {
     }
 }
 
-/// Finds every real root of E.
-pub(crate) fn find(coupled: &Coupled) -> YawRoots {
-    // Fourier coefficients from nine samples.
+/// The nine samples of E at `2πn/9` and its Fourier coefficients
+/// `E(φ) = Σ_k a_k cos kφ + b_k sin kφ` (exact for degree 4 but for
+/// rounding), with the index of the sample of largest |E|.
+struct Fourier {
+    samples: [f64; 9],
+    far: usize,
+    a: [f64; 5],
+    b: [f64; 5],
+}
+
+fn fourier(coupled: &Coupled) -> Fourier {
     let mut samples = [0.0; 9];
     let mut far = 0;
     for (n, &(c, s)) in NINTHS.iter().enumerate() {
@@ -121,11 +129,132 @@ pub(crate) fn find(coupled: &Coupled) -> YawRoots {
         a[k] = w * sa;
         b[k] = w * sb;
     }
+    Fourier { samples, far, a, b }
+}
+
+/// How far from zero a lower bound of `|E|` over all φ must be, relative
+/// to the magnitude bound `Q` of E's terms ([`Coupled::magnitude`]), for
+/// [`rootless`] to conclude.
+///
+/// The rounding of a computed value of E, of its nine-sample Fourier
+/// coefficients, of the bound itself and of the degree-8 polynomial built
+/// from the coefficients is a few hundred ulps of `Q` at most (about
+/// 1e-13 `Q`), so 1e-6 leaves six orders of magnitude: where the bound
+/// holds, every computed value of E (at any φ, and every value of the
+/// polynomial in `t` divided by `(1 + t²)⁴`) has one sign and is at least
+/// about 1e-6 `Q` away from zero. Newton's steps `|E/E′|` are then at least
+/// `1e-6/4` rad (`|E′| ≤ 4Q`), above the 1e-8 at which it stops, and
+/// [`find`] sees no sign change and no touching critical point (its
+/// threshold is 64 ulps of the polynomial's magnitude, below 1e-11 `Q`).
+pub(crate) const ROOTLESS_MARGIN: f64 = 1e-6;
+
+/// `(cos, sin)` of `2πm/36`.
+const THIRTY_SIXTHS: [(f64, f64); 36] = [
+    (1.0, 0.0),
+    (0.984807753012208, 0.17364817766693033),
+    (0.9396926207859084, 0.3420201433256687),
+    (0.8660254037844387, 0.49999999999999994),
+    (0.766044443118978, 0.6427876096865393),
+    (0.6427876096865394, 0.766044443118978),
+    (0.5000000000000001, 0.8660254037844386),
+    (0.3420201433256688, 0.9396926207859083),
+    (0.17364817766693041, 0.984807753012208),
+    (6.123233995736766e-17, 1.0),
+    (-0.1736481776669303, 0.984807753012208),
+    (-0.3420201433256685, 0.9396926207859084),
+    (-0.4999999999999998, 0.8660254037844387),
+    (-0.6427876096865394, 0.766044443118978),
+    (-0.7660444431189779, 0.6427876096865395),
+    (-0.8660254037844385, 0.5000000000000003),
+    (-0.9396926207859083, 0.3420201433256689),
+    (-0.984807753012208, 0.17364817766693028),
+    (-1.0, 1.2246467991473532e-16),
+    (-0.9848077530122081, -0.17364817766693003),
+    (-0.9396926207859084, -0.34202014332566866),
+    (-0.8660254037844386, -0.5000000000000001),
+    (-0.7660444431189783, -0.6427876096865389),
+    (-0.6427876096865395, -0.7660444431189779),
+    (-0.5000000000000004, -0.8660254037844384),
+    (-0.34202014332566855, -0.9396926207859084),
+    (-0.17364817766693033, -0.984807753012208),
+    (-1.8369701987210297e-16, -1.0),
+    (0.17364817766692997, -0.9848077530122081),
+    (0.342020143325669, -0.9396926207859083),
+    (0.49999999999999933, -0.866025403784439),
+    (0.6427876096865393, -0.7660444431189781),
+    (0.7660444431189778, -0.6427876096865396),
+    (0.8660254037844388, -0.49999999999999967),
+    (0.9396926207859084, -0.3420201433256686),
+    (0.984807753012208, -0.1736481776669304),
+];
+
+/// A lower bound of `σ·E(φ)` over all φ, `σ` the sign of `a_0`, from the
+/// Fourier coefficients: the larger of
+///
+/// * `|a_0| − Σ_{k≥1} hypot(a_k, b_k)` (the triangle inequality), and
+/// * `min_m σ·E(2πm/36) − h²/8 · Σ_k k² hypot(a_k, b_k)`, `h = 2π/36`:
+///   between two nodes E is at least its chord (at least the smaller node
+///   value) less `h²/8 · max |E″|`.
+fn lower_bound(f: &Fourier) -> f64 {
+    let sign = if f.a[0] < 0.0 { -1.0 } else { 1.0 };
+    let hypot = |k: usize| f.a[k].hypot(f.b[k]);
+    let spread: f64 = (1..=4).map(hypot).sum();
+    let triangle = f.a[0].abs() - spread;
+    if triangle > 0.0 {
+        return triangle;
+    }
+    let curvature: f64 = (1..=4).map(|k| (k * k) as f64 * hypot(k)).sum();
+    let h = core::f64::consts::TAU / 36.0;
+    let mut min = f64::INFINITY;
+    for m in 0..36 {
+        let mut e = f.a[0];
+        for k in 1..=4 {
+            let (c, s) = THIRTY_SIXTHS[(k * m) % 36];
+            e += f.a[k] * c + f.b[k] * s;
+        }
+        min = min.min(sign * e);
+    }
+    triangle.max(min - 0.125 * h * h * curvature)
+}
+
+fn rootless_by(coupled: &Coupled, f: &Fourier) -> bool {
+    let q = coupled.magnitude();
+    // NaN coefficients fail the comparison
+    q.is_finite() && lower_bound(f) > ROOTLESS_MARGIN * q
+}
+
+/// Whether E provably has no real root: a lower bound of `|E|` over all φ
+/// from its Fourier coefficients ([`lower_bound`]) exceeds
+/// [`ROOTLESS_MARGIN`] `· Q`, so E keeps one sign. Nine evaluations of E
+/// and a few hundred flops, no root finding. `false` decides nothing (E may
+/// or may not have roots).
+///
+/// Where it is `true`, [`find`] returns no root and Newton on E
+/// ([`crate::formulas::coupled::newton_at`]) does not settle, so the
+/// semi-numerical method ends with [`crate::IkError::NoYaw`].
+pub(crate) fn rootless(coupled: &Coupled) -> bool {
+    rootless_by(coupled, &fourier(coupled))
+}
+
+/// Finds every real root of E.
+pub(crate) fn find(coupled: &Coupled) -> YawRoots {
+    find_with(coupled, true)
+}
+
+/// [`find`]; `shortcut`: return at once (no root) where [`rootless`] holds
+/// (`false` for the tests that check it changes nothing).
+fn find_with(coupled: &Coupled, shortcut: bool) -> YawRoots {
+    // Fourier coefficients from nine samples.
+    let fourier = fourier(coupled);
+    let Fourier { samples, far, a, b } = fourier;
     let mut out = YawRoots {
         len: 0,
         phi: [0.0; MAX_ROOTS],
     };
     if samples[far] == 0.0 || !samples[far].is_finite() {
+        return out;
+    }
+    if shortcut && rootless_by(coupled, &fourier) {
         return out;
     }
     // Rotate to θ = φ − φ_0 with φ_0 = φ_far − π.
@@ -398,5 +527,85 @@ mod tests {
             );
         }
         assert!(n <= 5, "{found:?}");
+    }
+
+    /// The shortcut changes nothing: over a grid of every preset's box
+    /// (and off the plane y = 0), `find` with and without it returns the
+    /// same roots bit for bit, and where `rootless` holds the full search
+    /// finds no root. The shortcut must also fire, or the test proves
+    /// nothing.
+    #[test]
+    fn rootless_shortcut_never_hides_a_root() {
+        let mut fired = 0;
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let b = crate::analysis::workspace::Bounds::of(&m);
+            let n = 70;
+            for j in 0..n {
+                for i in 0..n {
+                    let r = b.r[0] + (i as f64 + 0.5) * (b.r[1] - b.r[0]) / n as f64;
+                    let z = b.z[0] + (j as f64 + 0.5) * (b.z[1] - b.z[0]) / n as f64;
+                    let a = 0.37 * (i + 3 * j) as f64;
+                    for tcp in [[r, 0.0, z], [r * a.cos(), r * a.sin(), z]] {
+                        let c = Coupled::new(&m.constraints, tcp);
+                        let full = find_with(&c, false);
+                        let fast = find_with(&c, true);
+                        assert_eq!(full.as_slice(), fast.as_slice(), "{name} {tcp:?}");
+                        if rootless(&c) {
+                            fired += 1;
+                            assert_eq!(full.len, 0, "{name} {tcp:?}: {:?}", full.as_slice());
+                            // and E keeps one sign on a fine sampling
+                            let sign = c.e(1.0, 0.0).signum();
+                            for k in 0..2000 {
+                                let (s, co) =
+                                    (k as f64 * core::f64::consts::TAU / 2000.0).sin_cos();
+                                assert!(c.e(co, s) * sign > 0.0, "{name} {tcp:?}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(fired > 1000, "the shortcut fired {fired} times");
+    }
+
+    /// The bound is a lower bound: on random trigonometric polynomials of
+    /// degree 4, never above the minimum over a fine sampling.
+    #[test]
+    fn lower_bound_is_below_the_minimum() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..2000 {
+            let mut f = Fourier {
+                samples: [0.0; 9],
+                far: 0,
+                a: [0.0; 5],
+                b: [0.0; 5],
+            };
+            let scale = 10f64.powf(3.0 * next());
+            for k in 1..=4 {
+                f.a[k] = next() * scale / k as f64;
+                f.b[k] = next() * scale / k as f64;
+            }
+            f.a[0] = 3.0 * next() * scale;
+            let bound = lower_bound(&f);
+            let sign = if f.a[0] < 0.0 { -1.0 } else { 1.0 };
+            let mut min = f64::INFINITY;
+            for n in 0..20_000 {
+                let phi = n as f64 * core::f64::consts::TAU / 20_000.0;
+                let mut e = f.a[0];
+                for k in 1..=4 {
+                    let (s, c) = (k as f64 * phi).sin_cos();
+                    e += f.a[k] * c + f.b[k] * s;
+                }
+                min = min.min(sign * e);
+            }
+            assert!(bound <= min + 1e-12 * scale, "{bound} > {min}");
+        }
     }
 }

@@ -24,6 +24,7 @@ pub use crate::formulas::coupled::{MAX_STEP, NEWTON_ITERATIONS};
 
 use super::root_selection::{candidate_at, nearest_valid_root};
 use crate::formulas::coupled::{newton_at, Coupled};
+use crate::formulas::yaw_roots;
 use crate::manipulator::Manipulator;
 use crate::model::error::IkError;
 use crate::model::solution::{IkSolution, YawSeed};
@@ -59,4 +60,38 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
         }
     }
     nearest_valid_root(m, &coupled, tcp, phi0)
+}
+
+/// A cheap proof that a TCP is out of reach: `true` only where [`solve`]
+/// returns [`IkError::OutOfReach`] or [`IkError::NoYaw`] (status
+/// `unreachable`) from every seed. It costs nine evaluations of the coupled
+/// arm's eliminated equation E, against the sixteen Newton steps and the
+/// root isolation of a failing [`solve`]; `false` decides nothing.
+///
+/// `true` when the TCP is beyond the crude reach of a link (as [`solve`]'s
+/// first check), or when E's Fourier coefficients show that it keeps one
+/// sign: `|a_0| > Σ_{k≥1} |(a_k, b_k)|` with a margin of 1e-6 of the size
+/// of E's terms, far above rounding. Then no yaw closes the coupled arm:
+/// Newton cannot settle and the fallback finds no root.
+///
+/// ```
+/// use axisym::ik::{semi_numerical, YawSeed};
+/// let m = axisym::presets::get("tau-quadrilateral").unwrap();
+/// // far outside, and just beyond the crude reach of a link
+/// assert!(semi_numerical::provably_unreachable(&m, [3.0, 0.0, 0.0]));
+/// // reachable: never claimed
+/// let home = m.home().tcp;
+/// assert!(!semi_numerical::provably_unreachable(&m, home));
+/// // where it is true, the solver agrees
+/// let tcp = [0.05, 0.0, 0.2];
+/// if semi_numerical::provably_unreachable(&m, tcp) {
+///     let e = semi_numerical::solve(&m, tcp, YawSeed::Reference).unwrap_err();
+///     assert_eq!(e.status(), "unreachable");
+/// }
+/// ```
+pub fn provably_unreachable(m: &Manipulator, tcp: [f64; 3]) -> bool {
+    match check_tcp(m, tcp) {
+        Err(e) => matches!(e, IkError::OutOfReach { .. }),
+        Ok(()) => yaw_roots::rootless(&Coupled::new(&m.constraints, tcp)),
+    }
 }
