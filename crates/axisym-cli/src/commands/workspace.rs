@@ -10,13 +10,15 @@
 //! φ_p ±30°, saturated beyond) so that maps of different robots compare.
 
 use super::draw::{plot_error, render, Picture};
+#[cfg(doc)]
 use crate::csv_io;
 use anyhow::{anyhow, Result};
-use axisym::analysis::workspace::{CellStatus, Summary, Workspace, WorkspaceOptions};
+use axisym::analysis::workspace::{Cell, CellStatus, Summary, Workspace, WorkspaceOptions};
 use axisym::{Limits, Manipulator};
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use rayon::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -67,19 +69,39 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
     let stem = file_stem(m.name());
     let path = |suffix: &str| options.out.join(format!("{stem}-{suffix}"));
     let csv = path("workspace.csv");
-    write_csv(&w, &csv)?;
-    let mut files = vec![csv];
+    let mut files = vec![csv.clone()];
+    let mut maps = Vec::new();
     for kind in [
         MapKind::Reachability,
         MapKind::Condition,
         MapKind::ParasiticYaw,
     ] {
-        let map = Map { w: &w, kind, m };
         for ext in ["png", "svg"] {
             let file = path(&format!("{}.{ext}", kind.file()));
-            render(&file, (760, 640), &map)?;
+            maps.push((kind, file.clone()));
             files.push(file);
         }
+    }
+    // The CSV (itself formatted in parallel) and the six pictures at once;
+    // the first error in the order of `files` is reported.
+    let (csv_result, map_results) = rayon::join(
+        || write_csv(&w, &csv),
+        || {
+            maps.par_iter()
+                .map(|(kind, file)| {
+                    let map = Map {
+                        w: &w,
+                        kind: *kind,
+                        m,
+                    };
+                    render(file, (760, 640), &map)
+                })
+                .collect::<Vec<_>>()
+        },
+    );
+    csv_result?;
+    for r in map_results {
+        r?;
     }
     let s = w.summary();
     print_summary(m, &w, &s, &limits, scan_time.as_secs_f64(), &files)?;
@@ -108,58 +130,72 @@ fn file_stem(name: &str) -> String {
     }
 }
 
+/// Rows of the grid formatted per parallel task.
+const CSV_ROWS_PER_CHUNK: usize = 8;
+
 fn write_csv(w: &Workspace, path: &Path) -> Result<()> {
     let name = path.display().to_string();
     let err = |e: std::io::Error| anyhow!("cannot write `{name}`: {e}");
-    let mut out = csv_io::writer(Some(path))?;
-    for c in [
-        "r",
-        "z",
-        "status",
-        "q1",
-        "q2",
-        "q3",
-        "phi",
-        "phi_p",
-        "cond",
-        "sv1",
-        "sv2",
-        "sv3",
-        "singularity",
-    ] {
-        out.text(c).map_err(err)?;
-    }
-    out.end_row().map_err(err)?;
+    let mut out =
+        std::fs::File::create(path).map_err(|e| anyhow!("cannot create output `{name}`: {e}"))?;
     let n = w.resolution();
-    for j in 0..n {
-        for i in 0..n {
-            let cell = w.cell(i, j);
-            out.number(w.r(i)).map_err(err)?;
-            out.number(w.z(j)).map_err(err)?;
-            out.text(cell.status.name()).map_err(err)?;
-            match cell.figures {
-                Some(f) => {
-                    for v in f.q {
-                        out.number(v).map_err(err)?;
-                    }
-                    for v in [f.phi, f.phi_p, f.condition] {
-                        out.number(v).map_err(err)?;
-                    }
-                    for v in f.singular_values {
-                        out.number(v).map_err(err)?;
-                    }
-                    out.number(f.singularity).map_err(err)?;
-                }
-                None => {
-                    for _ in 0..10 {
-                        out.maybe(None).map_err(err)?;
-                    }
+    // every column's r, formatted once
+    let mut ryu = ryu::Buffer::new();
+    let r: Vec<String> = (0..n).map(|i| ryu.format(w.r(i)).to_string()).collect();
+    let header = "r,z,status,q1,q2,q3,phi,phi_p,cond,sv1,sv2,sv3,singularity\n";
+    out.write_all(header.as_bytes()).map_err(err)?;
+    let rows: Vec<usize> = (0..n).collect();
+    let chunks: Vec<Vec<u8>> = rows
+        .par_chunks(CSV_ROWS_PER_CHUNK)
+        .map(|rows| {
+            let mut buf = Vec::with_capacity(rows.len() * n * 160);
+            let mut ryu = ryu::Buffer::new();
+            for &j in rows {
+                let z = ryu.format(w.z(j)).to_string();
+                for (i, r) in r.iter().enumerate() {
+                    csv_row(&mut buf, &mut ryu, r, &z, w.cell(i, j));
                 }
             }
-            out.end_row().map_err(err)?;
-        }
+            buf
+        })
+        .collect();
+    for chunk in &chunks {
+        out.write_all(chunk).map_err(err)?;
     }
     out.flush().map_err(err)
+}
+
+/// One row of the CSV, as [`csv_io::RowWriter`] writes it: numbers
+/// shortest round-trip, ten empty fields for a cell without figures.
+fn csv_row(buf: &mut Vec<u8>, ryu: &mut ryu::Buffer, r: &str, z: &str, cell: &Cell) {
+    buf.extend_from_slice(r.as_bytes());
+    buf.push(b',');
+    buf.extend_from_slice(z.as_bytes());
+    buf.push(b',');
+    buf.extend_from_slice(cell.status.name().as_bytes());
+    match cell.figures {
+        Some(f) => {
+            let [q1, q2, q3] = f.q;
+            let [s1, s2, s3] = f.singular_values;
+            for v in [
+                q1,
+                q2,
+                q3,
+                f.phi,
+                f.phi_p,
+                f.condition,
+                s1,
+                s2,
+                s3,
+                f.singularity,
+            ] {
+                buf.push(b',');
+                buf.extend_from_slice(ryu.format(v).as_bytes());
+            }
+        }
+        None => buf.extend_from_slice(b",,,,,,,,,,"),
+    }
+    buf.push(b'\n');
 }
 
 fn print_summary(
