@@ -84,6 +84,23 @@ impl Differentials {
     }
 }
 
+/// Absolute slack of [`relative_distance_lower_bound`] against a computed
+/// [`relative_distance`]: the SVD is backward stable, so its ratio is within
+/// a few hundred ulps of the exact one, and so is the bound's determinant.
+pub(crate) const LOWER_BOUND_SLACK: f64 = 1e-12;
+
+/// A lower bound of [`relative_distance`] without the SVD, from the
+/// determinant and the Frobenius norm: `σ_4 = |det|/(σ_1 σ_2 σ_3)`,
+/// `σ_1 σ_2 σ_3 ≤ (‖M‖_F²/3)^{3/2}` (the arithmetic–geometric mean
+/// inequality) and `σ_1 ≤ ‖M‖_F` give
+/// `σ_4/σ_1 ≥ 3^{3/2} |det M| / ‖M‖_F⁴`, less [`LOWER_BOUND_SLACK`] for
+/// rounding. NaN (comparisons fail) for a non-finite matrix.
+pub(crate) fn relative_distance_lower_bound(m: &Matrix4<f64>) -> f64 {
+    let f2: f64 = m.iter().map(|v| v * v).sum();
+    // 3^{3/2} = 5.19615…, rounded down
+    5.196 * m.determinant().abs() / (f2 * f2) - LOWER_BOUND_SLACK
+}
+
 /// `σ_min/σ_max` of a 4×4 matrix (0 for a non-finite one): its relative
 /// 2-norm distance to the nearest singular matrix.
 pub(crate) fn relative_distance(m: &Matrix4<f64>) -> f64 {

@@ -21,7 +21,11 @@
 //! The rows of the grid are evaluated in parallel (rayon).
 
 use super::configuration::Configuration;
+use super::differentials::{differentials, relative_distance, relative_distance_lower_bound};
+use super::jacobian::{ik_from, JACOBIAN_SINGULAR};
+use super::merit::Conditioning;
 use super::merit::{yaw_offset, ParasiticYaw};
+#[cfg(any(doc, test))]
 use super::pose::analyze_configuration;
 use crate::formulas::arm::wrap;
 use crate::manipulator::Manipulator;
@@ -533,7 +537,7 @@ fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> Cell {
         Err(_) => return unreachable(CellStatus::Unreachable),
     };
     let c = Configuration::new(tcp, sol);
-    let Ok(a) = analyze_configuration(m, &c) else {
+    let Some((conditioning, singularity)) = figures(m, &c) else {
         return unreachable(CellStatus::Singular);
     };
     let status = match check_limits(m, &c, limits).violated() {
@@ -547,11 +551,37 @@ fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> Cell {
             q: sol.q,
             phi: yaw_offset(tcp, sol.phi),
             phi_p: 0.0,
-            condition: a.conditioning.condition,
-            singular_values: a.conditioning.singular_values,
-            singularity: a.singularity.nearest(),
+            condition: conditioning.condition,
+            singular_values: conditioning.singular_values,
+            singularity,
         }),
     }
+}
+
+/// What a cell needs of [`analyze_configuration`]: the conditioning of the
+/// IK Jacobian and [`SingularityReport::nearest`](super::singularities::SingularityReport::nearest),
+/// the same values to the bit, `None` where it fails (a singular cell).
+///
+/// Less work: no forward Jacobian, no singularity detail, and the SVD of
+/// `C` (the inverse distance) only where it can be the nearer one. Where
+/// [`relative_distance_lower_bound`] of `C` is above the direct distance,
+/// `min(inverse, direct)` is the direct one, and the bound (above the
+/// direct distance ≥ 0 plus the slack, so above [`JACOBIAN_SINGULAR`]) stands
+/// in for the inverse distance in the IK Jacobian's singularity test.
+fn figures(m: &Manipulator, c: &Configuration) -> Option<(Conditioning, f64)> {
+    c.check().ok()?;
+    let d = differentials(m, c);
+    let direct = relative_distance(&d.scaled_pose(m.scale));
+    let matrix = d.inverse_matrix();
+    let bound = relative_distance_lower_bound(&matrix);
+    let (inverse, nearest) = if direct < bound && bound >= JACOBIAN_SINGULAR {
+        (bound, direct)
+    } else {
+        let inverse = relative_distance(&matrix);
+        (inverse, inverse.min(direct))
+    };
+    let ik = ik_from(m, c, &d, inverse).ok()?;
+    Some((Conditioning::of(&ik)?, nearest))
 }
 
 /// `φ_m` from a workspace scan (needs the `std` feature: the scan runs on
@@ -631,5 +661,77 @@ mod tests {
         };
         let bad = check_limits(&m, &lifted, &limits);
         assert_eq!(bad.violated(), Some(LimitViolation::JointCone));
+    }
+
+    /// The cell's figures are [`analyze_configuration`]'s to the bit, and
+    /// singular exactly where it fails, over every preset's box; and the
+    /// inverse distance's SVD is skipped in most cells (else the test
+    /// would not exercise the bound).
+    #[test]
+    fn figures_are_those_of_the_full_analysis() {
+        let (mut cells, mut skipped) = (0, 0);
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let b = Bounds::of(&m);
+            let n = 60;
+            for j in 0..n {
+                for i in 0..n {
+                    let r = b.r[0] + (i as f64 + 0.5) * (b.r[1] - b.r[0]) / n as f64;
+                    let z = b.z[0] + (j as f64 + 0.5) * (b.z[1] - b.z[0]) / n as f64;
+                    let tcp = [r, 0.0, z];
+                    let Ok(sol) = ik::solve(&m, tcp) else {
+                        continue;
+                    };
+                    let c = Configuration::new(tcp, sol);
+                    let full = analyze_configuration(&m, &c);
+                    let fast = figures(&m, &c);
+                    match (full, fast) {
+                        (Ok(a), Some((conditioning, nearest))) => {
+                            assert_eq!(a.conditioning, conditioning, "{name} {tcp:?}");
+                            assert_eq!(
+                                a.singularity.nearest().to_bits(),
+                                nearest.to_bits(),
+                                "{name} {tcp:?}"
+                            );
+                            cells += 1;
+                            let d = differentials(&m, &c);
+                            if a.singularity.direct
+                                < relative_distance_lower_bound(&d.inverse_matrix())
+                            {
+                                skipped += 1;
+                            }
+                        }
+                        (Err(_), None) => {}
+                        (full, fast) => panic!("{name} {tcp:?}: {full:?} vs {fast:?}"),
+                    }
+                }
+            }
+        }
+        assert!(cells > 5000 && skipped > cells / 2, "{skipped} of {cells}");
+    }
+
+    /// The SVD-free bound is below the SVD's ratio, on random matrices of
+    /// every conditioning.
+    #[test]
+    fn relative_distance_bound_is_below_the_svd() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..20_000 {
+            let mut a = nalgebra::Matrix4::from_fn(|_, _| next());
+            // squeeze a random direction to make it nearly singular
+            let squeeze = 10f64.powf(-8.0 * next().abs());
+            let k = (next().abs() * 3.99) as usize;
+            for row in 0..4 {
+                a[(row, k)] *= squeeze;
+            }
+            let bound = relative_distance_lower_bound(&a);
+            let exact = relative_distance(&a);
+            assert!(bound <= exact, "{bound} > {exact} for {a}");
+        }
     }
 }
