@@ -59,6 +59,42 @@ pub(crate) fn candidate_at(
     })
 }
 
+/// Below this |sin q_d| or |df/dφ| at a root, [`no_valid_root`] does not
+/// trust its verdict (1000 times the singularity thresholds): a root of
+/// [`yaw_roots::find`] a rounding error away must get the same one.
+const ROBUST: f64 = 1e-4;
+
+/// Whether E provably has no root that [`nearest_valid_root`] would accept
+/// or report as singular: [`yaw_roots::isolate`] settles every root, each
+/// closes, and each is robustly in another working mode or on another yaw
+/// branch (modes from `|sin q_d| ≥` [`ROBUST`], the branch from `|df/dφ| ≥`
+/// [`ROBUST`]). `false` decides nothing. Costs a fraction of the root
+/// isolation of `find`.
+pub(crate) fn no_valid_root(m: &Manipulator, coupled: &Coupled) -> bool {
+    let Some(roots) = yaw_roots::isolate(coupled) else {
+        return false;
+    };
+    let mode = m.constraints[0].mode;
+    roots.as_slice().iter().all(|&phi| {
+        let (sin_phi, cos_phi) = phi.sin_cos();
+        let v = coupled.value(cos_phi, sin_phi);
+        let Some((sin_q, cos_q)) = coupled.arm_angle(&v) else {
+            return false;
+        };
+        let tol = 1e-9 * m.scale;
+        let ej = v.j.g(sin_q, cos_q).abs() / (2.0 * m.constraints[0].l);
+        let ek = v.k.g(sin_q, cos_q).abs() / (2.0 * m.constraints[1].l);
+        if !(ej <= tol && ek <= tol) {
+            return false;
+        }
+        let root = classify_abc(v.j, v.k, v.dj, v.dk, sin_q, cos_q);
+        if !root.sin_qd.iter().all(|&s| s >= ROBUST) {
+            return false;
+        }
+        root.modes != [mode, mode] || (root.slope.abs() >= ROBUST && (root.slope > 0.0) != m.branch)
+    })
+}
+
 /// The fallback: every real root of E (no initial guess, see
 /// [`crate::yaw_roots`]), the valid one nearest the seed.
 pub(crate) fn nearest_valid_root(
@@ -67,6 +103,24 @@ pub(crate) fn nearest_valid_root(
     tcp: [f64; 3],
     phi0: f64,
 ) -> Result<IkSolution, IkError> {
+    nearest_valid_root_with(m, coupled, tcp, phi0, true)
+}
+
+/// [`nearest_valid_root`]; `shortcut`: conclude at once where
+/// [`no_valid_root`] holds (`false` for the tests that check it changes
+/// nothing).
+fn nearest_valid_root_with(
+    m: &Manipulator,
+    coupled: &Coupled,
+    tcp: [f64; 3],
+    phi0: f64,
+    shortcut: bool,
+) -> Result<IkSolution, IkError> {
+    if shortcut && no_valid_root(m, coupled) {
+        return Err(IkError::NoYaw {
+            arm: m.constraints[0].arm + 1,
+        });
+    }
     let roots = yaw_roots::find(coupled);
     let mut best: Option<(f64, Candidate)> = None;
     let mut singular: Option<Singularity> = None;
@@ -91,5 +145,50 @@ pub(crate) fn nearest_valid_root(
         (None, None) => Err(IkError::NoYaw {
             arm: m.constraints[0].arm + 1,
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Random TCPs over every preset's box, all azimuths: wherever
+    /// [`no_valid_root`] holds, the full fallback (every root of
+    /// `yaw_roots::find`, judged) ends in `NoYaw` too, and with the shortcut
+    /// the result is the same from random seeds. The shortcut must fire
+    /// often, or the test proves nothing.
+    #[test]
+    fn no_valid_root_agrees_with_the_full_fallback() {
+        let mut state = 0x853c_49e6_748f_ea9b_u64;
+        let mut unit = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut fired, mut with_roots) = (0, 0);
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let b = crate::analysis::workspace::Bounds::of(&m);
+            for _ in 0..20_000 {
+                let r = b.r[0] + unit() * (b.r[1] - b.r[0]);
+                let z = b.z[0] + unit() * (b.z[1] - b.z[0]);
+                let a = core::f64::consts::TAU * unit();
+                let tcp = [r * a.cos(), r * a.sin(), z];
+                let coupled = Coupled::new(&m.constraints, tcp);
+                let phi0 = core::f64::consts::TAU * unit() - core::f64::consts::PI;
+                let full = nearest_valid_root_with(&m, &coupled, tcp, phi0, false);
+                let fast = nearest_valid_root_with(&m, &coupled, tcp, phi0, true);
+                assert_eq!(full, fast, "{name} {tcp:?}");
+                if no_valid_root(&m, &coupled) {
+                    fired += 1;
+                    assert!(matches!(full, Err(IkError::NoYaw { .. })), "{name} {tcp:?}");
+                    if yaw_roots::find(&coupled).len > 0 {
+                        with_roots += 1;
+                    }
+                }
+            }
+        }
+        assert!(fired > 5000 && with_roots > 1000, "{fired} {with_roots}");
     }
 }
