@@ -70,15 +70,22 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
     let path = |suffix: &str| options.out.join(format!("{stem}-{suffix}"));
     let csv = path("workspace.csv");
     let mut files = vec![csv.clone()];
-    let mut maps = Vec::new();
-    for kind in [
+    let kinds = [
         MapKind::Reachability,
         MapKind::Condition,
         MapKind::ParasiticYaw,
-    ] {
+    ];
+    // each map's cell colours and the shown range, once for both formats
+    let crop = crop(&w);
+    let colors: Vec<Vec<Option<RGBColor>>> = kinds
+        .par_iter()
+        .map(|&kind| cell_colors(&w, kind))
+        .collect();
+    let mut maps = Vec::new();
+    for (kind, colors) in kinds.iter().zip(&colors) {
         for ext in ["png", "svg"] {
             let file = path(&format!("{}.{ext}", kind.file()));
-            maps.push((kind, file.clone()));
+            maps.push((*kind, colors, file.clone()));
             files.push(file);
         }
     }
@@ -88,11 +95,13 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
         || write_csv(&w, &csv),
         || {
             maps.par_iter()
-                .map(|(kind, file)| {
+                .map(|(kind, colors, file)| {
                     let map = Map {
                         w: &w,
                         kind: *kind,
                         m,
+                        colors,
+                        crop,
                     };
                     render(file, (760, 640), &map)
                 })
@@ -294,6 +303,27 @@ struct Map<'a> {
     w: &'a Workspace,
     kind: MapKind,
     m: &'a Manipulator,
+    /// [`Map::color`] of every cell, row-major.
+    colors: &'a [Option<RGBColor>],
+    /// [`crop`] of the workspace.
+    crop: ([usize; 2], [usize; 2]),
+}
+
+/// [`Map::color`] of every cell of a map, row-major (rows in parallel).
+fn cell_colors(w: &Workspace, kind: MapKind) -> Vec<Option<RGBColor>> {
+    let n = w.resolution();
+    let map = MapColors { w, kind };
+    (0..n)
+        .into_par_iter()
+        .flat_map_iter(|j| (0..n).map(move |i| (i, j)))
+        .map(|(i, j)| map.color(i, j))
+        .collect()
+}
+
+/// What a cell's colour depends on.
+struct MapColors<'a> {
+    w: &'a Workspace,
+    kind: MapKind,
 }
 
 /// Colour levels of the continuous maps.
@@ -366,7 +396,7 @@ fn diverging(t: f64) -> RGBColor {
     )
 }
 
-impl Map<'_> {
+impl MapColors<'_> {
     /// The quantised colour level (0..LEVELS) of a cell, or its status colour.
     fn color(&self, i: usize, j: usize) -> Option<RGBColor> {
         let cell = self.w.cell(i, j);
@@ -383,7 +413,7 @@ impl Map<'_> {
                     MapKind::Condition => f.condition.log10() / COND_RANGE,
                     _ => 0.5 + f.phi_p.to_degrees() / (2.0 * PHI_P_RANGE),
                 });
-                Some(self.palette(t))
+                Some(palette(self.kind, t))
             }
         }
     }
@@ -394,40 +424,17 @@ impl Map<'_> {
             .min(LEVELS as f64 - 1.0);
         (k + 0.5) / LEVELS as f64
     }
+}
 
-    fn palette(&self, t: f64) -> RGBColor {
-        match self.kind {
-            MapKind::ParasiticYaw => diverging(t),
-            _ => sequential(t),
-        }
+/// A map's colour scale at `t` in [0, 1].
+fn palette(kind: MapKind, t: f64) -> RGBColor {
+    match kind {
+        MapKind::ParasiticYaw => diverging(t),
+        _ => sequential(t),
     }
+}
 
-    /// The cell range to show: the reachable cells and those excluded by a
-    /// limit or a singularity, with a margin.
-    fn crop(&self) -> ([usize; 2], [usize; 2]) {
-        let n = self.w.resolution();
-        let (mut i0, mut i1, mut j0, mut j1) = (n, 0, n, 0);
-        for j in 0..n {
-            for i in 0..n {
-                let status = self.w.cell(i, j).status;
-                if status != CellStatus::Unreachable && status != CellStatus::Disconnected {
-                    i0 = i0.min(i);
-                    i1 = i1.max(i);
-                    j0 = j0.min(j);
-                    j1 = j1.max(j);
-                }
-            }
-        }
-        if i0 > i1 {
-            return ([0, n - 1], [0, n - 1]);
-        }
-        let pad = n / 40 + 1;
-        (
-            [0, (i1 + pad).min(n - 1)],
-            [j0.saturating_sub(pad), (j1 + pad).min(n - 1)],
-        )
-    }
-
+impl Map<'_> {
     fn title(&self) -> String {
         let what = match self.kind {
             MapKind::Reachability => "reachable workspace",
@@ -438,14 +445,41 @@ impl Map<'_> {
     }
 }
 
+/// The cell range to show: the reachable cells and those excluded by a
+/// limit or a singularity, with a margin.
+fn crop(w: &Workspace) -> ([usize; 2], [usize; 2]) {
+    let n = w.resolution();
+    let (mut i0, mut i1, mut j0, mut j1) = (n, 0, n, 0);
+    for j in 0..n {
+        for i in 0..n {
+            let status = w.cell(i, j).status;
+            if status != CellStatus::Unreachable && status != CellStatus::Disconnected {
+                i0 = i0.min(i);
+                i1 = i1.max(i);
+                j0 = j0.min(j);
+                j1 = j1.max(j);
+            }
+        }
+    }
+    if i0 > i1 {
+        return ([0, n - 1], [0, n - 1]);
+    }
+    let pad = n / 40 + 1;
+    (
+        [0, (i1 + pad).min(n - 1)],
+        [j0.saturating_sub(pad), (j1 + pad).min(n - 1)],
+    )
+}
+
 impl Picture for Map<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         root.fill(&WHITE).map_err(plot_error)?;
         let (width, _) = root.dim_in_pixel();
         let (left, right) = root.split_horizontally(width as i32 - 130);
         let w = self.w;
-        let ([i0, i1], [j0, j1]) = self.crop();
+        let ([i0, i1], [j0, j1]) = self.crop;
         let (dr, dz) = (w.dr(), w.dz());
+        let n = w.resolution();
         let r_range = (w.r(i0) - dr / 2.0)..(w.r(i1) + dr / 2.0);
         let z_range = (w.z(j0) - dz / 2.0)..(w.z(j1) + dz / 2.0);
         let mut chart = ChartBuilder::on(&left)
@@ -468,9 +502,9 @@ impl Picture for Map<'_> {
         for j in j0..=j1 {
             let mut i = i0;
             while i <= i1 {
-                let color = self.color(i, j);
+                let color = self.colors[j * n + i];
                 let mut k = i + 1;
-                while k <= i1 && self.color(k, j) == color {
+                while k <= i1 && self.colors[j * n + k] == color {
                     k += 1;
                 }
                 if let Some(c) = color.filter(|c| *c != WHITE) {
@@ -543,7 +577,7 @@ impl Picture for Map<'_> {
                 bar.draw_series((0..LEVELS).map(|k| {
                     let t = (k as f64 + 0.5) / LEVELS as f64;
                     let a = lo + k as f64 * step;
-                    Rectangle::new([(0.0, a), (1.0, a + step)], self.palette(t).filled())
+                    Rectangle::new([(0.0, a), (1.0, a + step)], palette(self.kind, t).filled())
                 }))
                 .map_err(plot_error)?;
             }

@@ -376,18 +376,22 @@ impl Workspace {
             phi_m: None,
         };
         let done = AtomicUsize::new(0);
-        let rows: Vec<Vec<Cell>> = (0..n)
-            .into_par_iter()
-            .map(|j| {
-                let z = w.z(j);
-                let row = (0..n)
-                    .map(|i| evaluate(m, [w.r(i), 0.0, z], &limits))
-                    .collect();
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1);
-                row
-            })
-            .collect();
-        w.cells = rows.into_iter().flatten().collect();
+        // every row written in place (no per-row vectors to gather)
+        let mut cells = vec![
+            Cell {
+                status: CellStatus::Unreachable,
+                figures: None,
+            };
+            n * n
+        ];
+        cells.par_chunks_mut(n).enumerate().for_each(|(j, row)| {
+            let z = w.z(j);
+            for (i, cell) in row.iter_mut().enumerate() {
+                *cell = evaluate(m, [w.r(i), 0.0, z], &limits);
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+        });
+        w.cells = cells;
         w.connect(m);
         // φ_m: the mean of φ − atan2(y, x) = φ over the reachable cells,
         // taken relative to home's offset so that wrapping cannot bias it.
