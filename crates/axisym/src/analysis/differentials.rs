@@ -5,7 +5,6 @@ use super::configuration::Configuration;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
-use crate::solvers::residuals::residuals;
 use nalgebra::{Matrix4, Matrix4x3, Vector4};
 
 /// The length equations and their partial derivatives at one configuration.
@@ -41,16 +40,31 @@ pub struct Differentials {
 /// }
 /// ```
 pub fn differentials(m: &Manipulator, c: &Configuration) -> Differentials {
-    let (residual, mut pose) = residuals(m, c.q, c.tcp, c.phi);
-    for row in 0..4 {
-        pose[(row, 3)] *= m.scale;
-    }
-    let (sin_phi, cos_phi) = c.phi.sin_cos();
+    // One pass over the links, each sine and cosine computed once; the
+    // arithmetic is that of `solvers::residuals` (A and the residual) and of
+    // the platform joint (B), so the values are the same to the bit.
+    let (s, co) = c.phi.sin_cos();
+    let mut residual = Vector4::zeros();
+    let mut pose = Matrix4::zeros();
     let mut joints = Matrix4x3::zeros();
     for (row, k) in m.constraints.iter().enumerate() {
-        let p = k.platform_joint(c.tcp, cos_phi, sin_phi);
+        let [mx, my, _] = k.m;
+        let rx = co * mx - s * my;
+        let ry = s * mx + co * my;
         let (sp, cp) = (c.q[k.arm] + k.theta).sin_cos();
+        let d = [
+            c.tcp[0] + rx - k.a * cp,
+            c.tcp[1] + ry - k.a * sp,
+            c.tcp[2] + k.dz,
+        ];
+        let l = k.l;
+        residual[row] = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - l * l) / (2.0 * l);
+        pose[(row, 0)] = d[0] / l;
+        pose[(row, 1)] = d[1] / l;
+        pose[(row, 2)] = d[2] / l;
+        pose[(row, 3)] = (d[0] * -ry + d[1] * rx) / (l * m.scale) * m.scale;
         // d = P − U and ∂d/∂q = (a sin ψ, −a cos ψ, 0)
+        let p = k.platform_joint(c.tcp, co, s);
         let dx = p[0] - k.a * cp;
         let dy = p[1] - k.a * sp;
         joints[(row, k.arm)] = k.a * (dx * sp - dy * cp) / k.l;
@@ -117,5 +131,60 @@ pub(crate) fn relative_distance(m: &Matrix4<f64>) -> f64 {
         (min / max).max(0.0)
     } else {
         0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solvers::residuals::residuals;
+
+    /// The one-pass [`differentials`] gives the values of the residuals'
+    /// Jacobian and of the platform joints to the bit (what it replaced).
+    #[test]
+    fn one_pass_is_the_old_composition_to_the_bit() {
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let h = m.home();
+            for k in 0..200 {
+                let t = k as f64 * 0.01;
+                let tcp = [
+                    h.tcp[0] + 0.3 * t.sin(),
+                    h.tcp[1] - 0.2 * t,
+                    h.tcp[2] + 0.1 * t.cos(),
+                ];
+                let c = Configuration {
+                    tcp,
+                    q: [h.q[0] + 0.1 * t, h.q[1] - 0.05 * t, h.q[2] + 0.02 * t],
+                    phi: h.phi + 0.3 * t,
+                };
+                let (residual, mut pose) = residuals(&m, c.q, c.tcp, c.phi);
+                for row in 0..4 {
+                    pose[(row, 3)] *= m.scale;
+                }
+                let (sin_phi, cos_phi) = c.phi.sin_cos();
+                let mut joints = Matrix4x3::zeros();
+                for (row, k) in m.constraints.iter().enumerate() {
+                    let p = k.platform_joint(c.tcp, cos_phi, sin_phi);
+                    let (sp, cp) = (c.q[k.arm] + k.theta).sin_cos();
+                    let dx = p[0] - k.a * cp;
+                    let dy = p[1] - k.a * sp;
+                    joints[(row, k.arm)] = k.a * (dx * sp - dy * cp) / k.l;
+                }
+                let d = differentials(&m, &c);
+                let bits = |v: &[f64]| {
+                    v.iter()
+                        .map(|x| x.to_bits())
+                        .collect::<alloc::vec::Vec<_>>()
+                };
+                assert_eq!(
+                    bits(d.residual.as_slice()),
+                    bits(residual.as_slice()),
+                    "{name}"
+                );
+                assert_eq!(bits(d.pose.as_slice()), bits(pose.as_slice()), "{name}");
+                assert_eq!(bits(d.joints.as_slice()), bits(joints.as_slice()), "{name}");
+            }
+        }
     }
 }

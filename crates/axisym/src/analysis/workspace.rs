@@ -29,6 +29,7 @@ use super::merit::{yaw_offset, ParasiticYaw};
 use super::pose::analyze_configuration;
 use crate::formulas::arm::wrap;
 use crate::manipulator::Manipulator;
+use crate::model::error::IkError;
 use crate::model::spec::Limits;
 use crate::solvers::ik;
 use rayon::prelude::*;
@@ -386,8 +387,12 @@ impl Workspace {
         ];
         cells.par_chunks_mut(n).enumerate().for_each(|(j, row)| {
             let z = w.z(j);
+            // Out-of-reach cells come in runs: after one whose IK found no
+            // yaw, try the cheap proof first (exact, so the order changes
+            // no result).
+            let mut no_yaw = false;
             for (i, cell) in row.iter_mut().enumerate() {
-                *cell = evaluate(m, [w.r(i), 0.0, z], &limits);
+                (*cell, no_yaw) = evaluate(m, [w.r(i), 0.0, z], &limits, no_yaw);
             }
             progress(done.fetch_add(1, Ordering::Relaxed) + 1);
         });
@@ -529,27 +534,36 @@ impl Workspace {
     }
 }
 
-/// One cell: IK at its centre, the figures, the limits.
-fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> Cell {
+/// One cell: IK at its centre, the figures, the limits; and whether the IK
+/// found no yaw (or the cheap proof held). `precheck`: first try
+/// [`ik::semi_numerical::provably_unreachable`], which holds only where the
+/// IK fails as unreachable.
+fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits, precheck: bool) -> (Cell, bool) {
     let unreachable = |status| Cell {
         status,
         figures: None,
     };
+    if precheck && ik::semi_numerical::provably_unreachable(m, tcp) {
+        return (unreachable(CellStatus::Unreachable), true);
+    }
     let sol = match ik::solve(m, tcp) {
         Ok(sol) => sol,
-        Err(e) if e.status() == "singular" => return unreachable(CellStatus::Singular),
-        Err(_) => return unreachable(CellStatus::Unreachable),
+        Err(e) if e.status() == "singular" => return (unreachable(CellStatus::Singular), false),
+        Err(e) => {
+            let no_yaw = matches!(e, IkError::NoYaw { .. });
+            return (unreachable(CellStatus::Unreachable), no_yaw);
+        }
     };
     let c = Configuration::new(tcp, sol);
     let Some((conditioning, singularity)) = figures(m, &c) else {
-        return unreachable(CellStatus::Singular);
+        return (unreachable(CellStatus::Singular), false);
     };
     let status = match check_limits(m, &c, limits).violated() {
         Some(LimitViolation::Column) => CellStatus::Collision,
         Some(LimitViolation::JointCone) => CellStatus::JointLimit,
         None => CellStatus::Reachable,
     };
-    Cell {
+    let cell = Cell {
         status,
         figures: Some(CellFigures {
             q: sol.q,
@@ -559,7 +573,8 @@ fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> Cell {
             singular_values: conditioning.singular_values,
             singularity,
         }),
-    }
+    };
+    (cell, false)
 }
 
 /// What a cell needs of [`analyze_configuration`]: the conditioning of the
