@@ -2,6 +2,7 @@
 //! the raw material of the Jacobians and the singularity distances.
 
 use super::configuration::Configuration;
+use crate::formulas::determinant::det4;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
@@ -111,8 +112,10 @@ pub(crate) const LOWER_BOUND_SLACK: f64 = 1e-12;
 /// rounding. NaN (comparisons fail) for a non-finite matrix.
 pub(crate) fn relative_distance_lower_bound(m: &Matrix4<f64>) -> f64 {
     let f2: f64 = m.iter().map(|v| v * v).sum();
+    // by 2×2 minors (its rounding, a few ulps of ‖M‖_F⁴, is inside the slack)
+    let columns: [[f64; 4]; 4] = (*m).into();
     // 3^{3/2} = 5.19615…, rounded down
-    5.196 * m.determinant().abs() / (f2 * f2) - LOWER_BOUND_SLACK
+    5.196 * det4(&columns).abs() / (f2 * f2) - LOWER_BOUND_SLACK
 }
 
 /// `σ_min/σ_max` of a 4×4 matrix (0 for a non-finite one): its relative

@@ -534,8 +534,9 @@ impl Workspace {
     }
 }
 
-/// One cell: IK at its centre, the figures, the limits; and whether the IK
-/// found no yaw (or the cheap proof held). `precheck`: first try
+/// One cell: IK at its centre, the figures, the limits; and whether to try
+/// the cheap proof on the next cell: the proof held, or (not tried) the IK
+/// found no yaw. `precheck`: first try
 /// [`ik::semi_numerical::provably_unreachable`], which holds only where the
 /// IK fails as unreachable.
 fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits, precheck: bool) -> (Cell, bool) {
@@ -543,9 +544,23 @@ fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits, precheck: bool) -> 
         status,
         figures: None,
     };
-    if precheck && ik::semi_numerical::provably_unreachable(m, tcp) {
-        return (unreachable(CellStatus::Unreachable), true);
+    if precheck {
+        // after a failed proof, stop trying until the IK again finds no yaw
+        let proven = ik::semi_numerical::provably_unreachable(m, tcp);
+        if proven {
+            return (unreachable(CellStatus::Unreachable), true);
+        }
+        return (solve_cell(m, tcp, limits).0, false);
     }
+    solve_cell(m, tcp, limits)
+}
+
+/// [`evaluate`] without the proof.
+fn solve_cell(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> (Cell, bool) {
+    let unreachable = |status| Cell {
+        status,
+        figures: None,
+    };
     let sol = match ik::solve(m, tcp) {
         Ok(sol) => sol,
         Err(e) if e.status() == "singular" => return (unreachable(CellStatus::Singular), false),

@@ -197,14 +197,14 @@ const THIRTY_SIXTHS: [(f64, f64); 36] = [
 ///   value) less `h²/8 · max |E″|`.
 fn lower_bound(f: &Fourier) -> f64 {
     let sign = if f.a[0] < 0.0 { -1.0 } else { 1.0 };
-    let hypot = |k: usize| f.a[k].hypot(f.b[k]);
+    let hypot = |k: usize| amplitude(f, k);
     let spread: f64 = (1..=4).map(hypot).sum();
     let triangle = f.a[0].abs() - spread;
     if triangle > 0.0 {
         return triangle;
     }
     let curvature: f64 = (1..=4).map(|k| (k * k) as f64 * hypot(k)).sum();
-    let h = core::f64::consts::TAU / 36.0;
+    let h = core::f64::consts::TAU / NODES as f64;
     let mut min = f64::INFINITY;
     for m in 0..NODES {
         let mut e = f.a[0];
@@ -217,10 +217,22 @@ fn lower_bound(f: &Fourier) -> f64 {
     triangle.max(min - 0.125 * h * h * curvature)
 }
 
+/// `hypot(a_k, b_k)` without `hypot`'s care for overflow: the proofs
+/// that use it need `Q` above [`SMALLEST_MAGNITUDE`], where no square
+/// underflows out of the margin, and fail on an infinite square.
+#[inline]
+fn amplitude(f: &Fourier, k: usize) -> f64 {
+    (f.a[k] * f.a[k] + f.b[k] * f.b[k]).sqrt()
+}
+
+/// Below this `Q` (E's terms smaller than any robot in metres can make,
+/// about `scale⁸`), [`rootless`] and [`isolate`] decide nothing.
+const SMALLEST_MAGNITUDE: f64 = 1e-120;
+
 fn rootless_by(coupled: &Coupled, f: &Fourier) -> bool {
     let q = coupled.magnitude();
     // NaN coefficients fail the comparison
-    q.is_finite() && lower_bound(f) > ROOTLESS_MARGIN * q
+    q.is_finite() && q >= SMALLEST_MAGNITUDE && lower_bound(f) > ROOTLESS_MARGIN * q
 }
 
 /// Whether E provably has no real root: a lower bound of `|E|` over all φ
@@ -237,7 +249,7 @@ pub(crate) fn rootless(coupled: &Coupled) -> bool {
 }
 
 /// Nodes of [`isolate`]'s grid: `2πm/36`.
-const NODES: usize = 36;
+const NODES: usize = 18;
 
 /// The real roots of E, each alone in a known interval where E is strictly
 /// monotone, or `None` if the grid does not settle it.
@@ -277,10 +289,10 @@ impl Isolated {
 pub(crate) fn isolate(coupled: &Coupled) -> Option<Isolated> {
     let f = fourier(coupled);
     let q = coupled.magnitude();
-    if !q.is_finite() || !(q > 0.0) {
+    if !q.is_finite() || !(q >= SMALLEST_MAGNITUDE) {
         return None;
     }
-    let hypot = |k: usize| f.a[k].hypot(f.b[k]);
+    let hypot = |k: usize| amplitude(&f, k);
     let mut out = Isolated {
         len: 0,
         phi: [0.0; MAX_ROOTS],
@@ -309,7 +321,7 @@ pub(crate) fn isolate(coupled: &Coupled) -> Option<Isolated> {
     for m in 0..NODES {
         let v1 = node((m + 1) % NODES);
         let lo = h * m as f64;
-        grid.settle(coupled, lo, lo + h, v0, v1, 3, &mut out)?;
+        grid.settle(coupled, lo, lo + h, v0, v1, 4, &mut out)?;
         v0 = v1;
     }
     Some(out)
@@ -324,7 +336,7 @@ const fn node_index() -> [[usize; 5]; NODES] {
     while m < NODES {
         let mut k = 0;
         while k < 5 {
-            out[m][k] = (k * m) % NODES;
+            out[m][k] = (k * m * (36 / NODES)) % 36;
             k += 1;
         }
         m += 1;
@@ -386,7 +398,7 @@ impl Grid<'_> {
                 if out.len == MAX_ROOTS {
                     return None;
                 }
-                out.phi[out.len] = refine(coupled, lo, hi, e0 > 0.0)?;
+                out.phi[out.len] = refine(coupled, lo, hi, e0, e1)?;
                 out.len += 1;
             }
             monotone
@@ -404,15 +416,21 @@ impl Grid<'_> {
     }
 }
 
-/// The root of E in `[lo, hi]`, where E is strictly monotone with a sign
-/// change (`positive_at_lo`: the sign at `lo`): Newton on E kept inside a
-/// shrinking bracket (bisection when it leaves it), until a Newton step is
-/// below 1e-12 rad (quadratic convergence: the point is then within
-/// rounding of the root). `None` if it does not settle in 60 steps.
-fn refine(coupled: &Coupled, mut lo: f64, mut hi: f64, positive_at_lo: bool) -> Option<f64> {
-    let mut phi = 0.5 * (lo + hi);
+/// The root of E in `[lo, hi]`, where E is strictly monotone from `e_lo`
+/// to `e_hi` (opposite signs): Newton on E from the secant point, kept
+/// inside a shrinking bracket (bisection when it leaves it), until a Newton
+/// step is below 1e-12 rad (quadratic convergence: the point is then within
+/// rounding of the root). Small steps rotate (cos φ, sin φ) by a Taylor
+/// series, as [`crate::formulas::coupled::newton_at`] does. `None` if it
+/// does not settle in 60 steps.
+fn refine(coupled: &Coupled, mut lo: f64, mut hi: f64, e_lo: f64, e_hi: f64) -> Option<f64> {
+    let positive_at_lo = e_lo > 0.0;
+    let mut phi = lo + (hi - lo) * e_lo / (e_lo - e_hi);
+    if !(phi > lo && phi < hi) {
+        phi = 0.5 * (lo + hi);
+    }
+    let (mut s, mut c) = phi.sin_cos();
     for _ in 0..60 {
-        let (s, c) = phi.sin_cos();
         let v = coupled.value(c, s);
         if v.e == 0.0 {
             return Some(phi);
@@ -426,11 +444,22 @@ fn refine(coupled: &Coupled, mut lo: f64, mut hi: f64, positive_at_lo: bool) -> 
         if (newton - phi).abs() <= 1e-12 && newton >= lo && newton <= hi {
             return Some(newton);
         }
-        phi = if newton > lo && newton < hi {
+        let next = if newton > lo && newton < hi {
             newton
         } else {
             0.5 * (lo + hi)
         };
+        let step = next - phi;
+        if step.abs() < 1e-2 {
+            // cos δ, sin δ to 1e-17 for |δ| < 0.01
+            let d2 = step * step;
+            let cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0));
+            let sd = step * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)));
+            (c, s) = (c * cd - s * sd, s * cd + c * sd);
+        } else {
+            (s, c) = next.sin_cos();
+        }
+        phi = next;
     }
     None
 }
