@@ -141,6 +141,8 @@ fn file_stem(name: &str) -> String {
 
 /// Rows of the grid formatted per parallel task.
 const CSV_ROWS_PER_CHUNK: usize = 8;
+/// Rows formatted while the previous batch is written.
+const CSV_ROWS_PER_BATCH: usize = 64;
 
 fn write_csv(w: &Workspace, path: &Path) -> Result<()> {
     let name = path.display().to_string();
@@ -153,22 +155,35 @@ fn write_csv(w: &Workspace, path: &Path) -> Result<()> {
     let r: Vec<String> = (0..n).map(|i| ryu.format(w.r(i)).to_string()).collect();
     let header = "r,z,status,q1,q2,q3,phi,phi_p,cond,sv1,sv2,sv3,singularity\n";
     out.write_all(header.as_bytes()).map_err(err)?;
-    let rows: Vec<usize> = (0..n).collect();
-    let chunks: Vec<Vec<u8>> = rows
-        .par_chunks(CSV_ROWS_PER_CHUNK)
-        .map(|rows| {
-            let mut buf = Vec::with_capacity(rows.len() * n * 160);
-            let mut ryu = ryu::Buffer::new();
-            for &j in rows {
-                let z = ryu.format(w.z(j)).to_string();
-                for (i, r) in r.iter().enumerate() {
-                    csv_row(&mut buf, &mut ryu, r, &z, w.cell(i, j));
-                }
+    let format = |rows: &[usize]| {
+        let mut buf = Vec::with_capacity(rows.len() * n * 160);
+        let mut ryu = ryu::Buffer::new();
+        for &j in rows {
+            let z = ryu.format(w.z(j)).to_string();
+            for (i, r) in r.iter().enumerate() {
+                csv_row(&mut buf, &mut ryu, r, &z, w.cell(i, j));
             }
-            buf
-        })
-        .collect();
-    for chunk in &chunks {
+        }
+        buf
+    };
+    // In batches: each batch is formatted in parallel while the previous
+    // one is written, so the writing is not a serial tail.
+    let rows: Vec<usize> = (0..n).collect();
+    let mut pending: Vec<Vec<u8>> = Vec::new();
+    for batch in rows.chunks(CSV_ROWS_PER_BATCH) {
+        let (written, formatted) = rayon::join(
+            || pending.iter().try_for_each(|chunk| out.write_all(chunk)),
+            || {
+                batch
+                    .par_chunks(CSV_ROWS_PER_CHUNK)
+                    .map(format)
+                    .collect::<Vec<_>>()
+            },
+        );
+        written.map_err(err)?;
+        pending = formatted;
+    }
+    for chunk in &pending {
         out.write_all(chunk).map_err(err)?;
     }
     out.flush().map_err(err)
