@@ -2,6 +2,7 @@
 //! the raw material of the Jacobians and the singularity distances.
 
 use super::configuration::Configuration;
+#[cfg(feature = "std")]
 use crate::formulas::determinant::det4;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
@@ -102,6 +103,7 @@ impl Differentials {
 /// Absolute slack of [`relative_distance_lower_bound`] against a computed
 /// [`relative_distance`]: the SVD is backward stable, so its ratio is within
 /// a few hundred ulps of the exact one, and so is the bound's determinant.
+#[cfg(feature = "std")]
 pub(crate) const LOWER_BOUND_SLACK: f64 = 1e-12;
 
 /// A lower bound of [`relative_distance`] without the SVD, from the
@@ -109,7 +111,9 @@ pub(crate) const LOWER_BOUND_SLACK: f64 = 1e-12;
 /// `σ_1 σ_2 σ_3 ≤ (‖M‖_F²/3)^{3/2}` (the arithmetic–geometric mean
 /// inequality) and `σ_1 ≤ ‖M‖_F` give
 /// `σ_4/σ_1 ≥ 3^{3/2} |det M| / ‖M‖_F⁴`, less [`LOWER_BOUND_SLACK`] for
-/// rounding. NaN (comparisons fail) for a non-finite matrix.
+/// rounding. NaN (comparisons fail) for a non-finite matrix. (Used by the
+/// workspace scan, which needs `std`.)
+#[cfg(feature = "std")]
 pub(crate) fn relative_distance_lower_bound(m: &Matrix4<f64>) -> f64 {
     let f2: f64 = m.iter().map(|v| v * v).sum();
     // by 2×2 minors (its rounding, a few ulps of ‖M‖_F⁴, is inside the slack)
