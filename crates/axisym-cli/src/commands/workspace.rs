@@ -75,32 +75,32 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
         MapKind::Condition,
         MapKind::ParasiticYaw,
     ];
-    // each map's cell colours and the shown range, once for both formats
-    let crop = crop(&w);
-    let colors: Vec<Vec<Option<RGBColor>>> = kinds
-        .par_iter()
-        .map(|&kind| cell_colors(&w, kind))
-        .collect();
     let mut maps = Vec::new();
-    for (kind, colors) in kinds.iter().zip(&colors) {
+    for (n, kind) in kinds.iter().enumerate() {
         for ext in ["png", "svg"] {
             let file = path(&format!("{}.{ext}", kind.file()));
-            maps.push((*kind, colors, file.clone()));
+            maps.push((*kind, n, file.clone()));
             files.push(file);
         }
     }
-    // The CSV (itself formatted in parallel) and the six pictures at once;
-    // the first error in the order of `files` is reported.
+    // The CSV (itself formatted in parallel) and the pictures at once: each
+    // map's cell colours and the shown range once for both formats, then
+    // the six pictures. The first error in the order of `files` is reported.
     let (csv_result, map_results) = rayon::join(
         || write_csv(&w, &csv),
         || {
+            let crop = crop(&w);
+            let colors: Vec<Vec<Option<RGBColor>>> = kinds
+                .par_iter()
+                .map(|&kind| cell_colors(&w, kind))
+                .collect();
             maps.par_iter()
-                .map(|(kind, colors, file)| {
+                .map(|(kind, n, file)| {
                     let map = Map {
                         w: &w,
                         kind: *kind,
                         m,
-                        colors,
+                        colors: &colors[*n],
                         crop,
                     };
                     render(file, (760, 640), &map)
