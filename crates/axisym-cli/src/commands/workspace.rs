@@ -255,9 +255,19 @@ fn print_summary(
         "reachable: {} of {} cells, area {:.4} m^2 of the half-plane (r, z)",
         s.reachable, s.cells, s.area
     )?;
+    // counted per status, then keyed by name as before
+    let mut per_status = [0usize; ALL_STATUSES.len()];
     let mut counts = std::collections::BTreeMap::new();
     for c in w.cells() {
-        *counts.entry(c.status.name()).or_insert(0usize) += 1;
+        match ALL_STATUSES.iter().position(|s| *s == c.status) {
+            Some(k) => per_status[k] += 1,
+            None => *counts.entry(c.status.name()).or_insert(0usize) += 1,
+        }
+    }
+    for (s, count) in ALL_STATUSES.iter().zip(per_status) {
+        if count > 0 {
+            counts.insert(s.name(), count);
+        }
     }
     let others = counts
         .iter()

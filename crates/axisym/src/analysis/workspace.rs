@@ -378,13 +378,15 @@ impl Workspace {
         };
         let done = AtomicUsize::new(0);
         // every row written in place (no per-row vectors to gather)
-        let mut cells = vec![
+        // (filled on every core: 15 MB at 400 × 400)
+        let mut cells = Vec::with_capacity(n * n);
+        cells.par_extend(rayon::iter::repeat_n(
             Cell {
                 status: CellStatus::Unreachable,
                 figures: None,
-            };
-            n * n
-        ];
+            },
+            n * n,
+        ));
         cells.par_chunks_mut(n).enumerate().for_each(|(j, row)| {
             let z = w.z(j);
             // Out-of-reach cells come in runs: after one whose IK found no
@@ -411,11 +413,11 @@ impl Workspace {
             });
         w.phi_m = (count > 0).then(|| wrap(reference + sum / count as f64));
         let phi_m = w.phi_m.unwrap_or(reference);
-        for cell in &mut w.cells {
+        w.cells.par_iter_mut().for_each(|cell| {
             if let Some(f) = cell.figures.as_mut() {
                 f.phi_p = wrap(f.phi - phi_m);
             }
-        }
+        });
         w
     }
 
