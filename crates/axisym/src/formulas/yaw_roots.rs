@@ -192,7 +192,8 @@ const THIRTY_SIXTHS: [(f64, f64); 36] = [
 /// Fourier coefficients: the larger of
 ///
 /// * `|a_0| − Σ_{k≥1} hypot(a_k, b_k)` (the triangle inequality), and
-/// * `min_m σ·E(2πm/36) − h²/8 · Σ_k k² hypot(a_k, b_k)`, `h = 2π/36`:
+/// * `min_m σ·E(2πm/N) − h²/8 · Σ_k k² hypot(a_k, b_k)`, `h = 2π/N`,
+///   `N` = [`NODES`]:
 ///   between two nodes E is at least its chord (at least the smaller node
 ///   value) less `h²/8 · max |E″|`.
 fn lower_bound(f: &Fourier) -> f64 {
@@ -248,7 +249,8 @@ pub(crate) fn rootless(coupled: &Coupled) -> bool {
     rootless_by(coupled, &fourier(coupled))
 }
 
-/// Nodes of [`isolate`]'s grid: `2πm/36`.
+/// Nodes of [`isolate`]'s and [`lower_bound`]'s grid: `2πm/18` (18 nodes
+/// halved up to 4 times cost fewer evaluations here than 36, 12 or 9).
 const NODES: usize = 18;
 
 /// The real roots of E, each alone in a known interval where E is strictly
@@ -270,7 +272,7 @@ impl Isolated {
 /// where the bounds do not decide (near a double root, or where E is too
 /// wiggly for the grid), and the caller must use [`find`].
 ///
-/// On the 36 intervals of the grid `2πm/36`, with E's values and slopes at
+/// On the [`NODES`] intervals of the grid `2πm/18`, with E's values and slopes at
 /// the nodes from its Fourier coefficients and `M_2 = Σ k² hypot(a_k, b_k)
 /// ≥ |E″|`, an interval either
 ///
@@ -327,7 +329,7 @@ pub(crate) fn isolate(coupled: &Coupled) -> Option<Isolated> {
     Some(out)
 }
 
-/// `(k·m) mod 36`: the table index of `k·2πm/36`.
+/// The [`THIRTY_SIXTHS`] index of `k·2πm/`[`NODES`].
 const NODE_INDEX: [[usize; 5]; NODES] = node_index();
 
 const fn node_index() -> [[usize; 5]; NODES] {
