@@ -10,13 +10,15 @@
 //! φ_p ±30°, saturated beyond) so that maps of different robots compare.
 
 use super::draw::{plot_error, render, Picture};
+#[cfg(doc)]
 use crate::csv_io;
 use anyhow::{anyhow, Result};
-use axisym::analysis::workspace::{CellStatus, Summary, Workspace, WorkspaceOptions};
+use axisym::analysis::workspace::{Cell, CellStatus, Summary, Workspace, WorkspaceOptions};
 use axisym::{Limits, Manipulator};
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use rayon::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -67,19 +69,48 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
     let stem = file_stem(m.name());
     let path = |suffix: &str| options.out.join(format!("{stem}-{suffix}"));
     let csv = path("workspace.csv");
-    write_csv(&w, &csv)?;
-    let mut files = vec![csv];
-    for kind in [
+    let mut files = vec![csv.clone()];
+    let kinds = [
         MapKind::Reachability,
         MapKind::Condition,
         MapKind::ParasiticYaw,
-    ] {
-        let map = Map { w: &w, kind, m };
+    ];
+    let mut maps = Vec::new();
+    for (n, kind) in kinds.iter().enumerate() {
         for ext in ["png", "svg"] {
             let file = path(&format!("{}.{ext}", kind.file()));
-            render(&file, (760, 640), &map)?;
+            maps.push((*kind, n, file.clone()));
             files.push(file);
         }
+    }
+    // The CSV (itself formatted in parallel) and the pictures at once: each
+    // map's cell colours and the shown range once for both formats, then
+    // the six pictures. The first error in the order of `files` is reported.
+    let (csv_result, map_results) = rayon::join(
+        || write_csv(&w, &csv),
+        || {
+            let crop = crop(&w);
+            let colors: Vec<Vec<Option<RGBColor>>> = kinds
+                .par_iter()
+                .map(|&kind| cell_colors(&w, kind))
+                .collect();
+            maps.par_iter()
+                .map(|(kind, n, file)| {
+                    let map = Map {
+                        w: &w,
+                        kind: *kind,
+                        m,
+                        colors: &colors[*n],
+                        crop,
+                    };
+                    render(file, (760, 640), &map)
+                })
+                .collect::<Vec<_>>()
+        },
+    );
+    csv_result?;
+    for r in map_results {
+        r?;
     }
     let s = w.summary();
     print_summary(m, &w, &s, &limits, scan_time.as_secs_f64(), &files)?;
@@ -108,58 +139,87 @@ fn file_stem(name: &str) -> String {
     }
 }
 
+/// Rows of the grid formatted per parallel task.
+const CSV_ROWS_PER_CHUNK: usize = 8;
+/// Rows formatted while the previous batch is written.
+const CSV_ROWS_PER_BATCH: usize = 64;
+
 fn write_csv(w: &Workspace, path: &Path) -> Result<()> {
     let name = path.display().to_string();
     let err = |e: std::io::Error| anyhow!("cannot write `{name}`: {e}");
-    let mut out = csv_io::writer(Some(path))?;
-    for c in [
-        "r",
-        "z",
-        "status",
-        "q1",
-        "q2",
-        "q3",
-        "phi",
-        "phi_p",
-        "cond",
-        "sv1",
-        "sv2",
-        "sv3",
-        "singularity",
-    ] {
-        out.text(c).map_err(err)?;
-    }
-    out.end_row().map_err(err)?;
+    let mut out =
+        std::fs::File::create(path).map_err(|e| anyhow!("cannot create output `{name}`: {e}"))?;
     let n = w.resolution();
-    for j in 0..n {
-        for i in 0..n {
-            let cell = w.cell(i, j);
-            out.number(w.r(i)).map_err(err)?;
-            out.number(w.z(j)).map_err(err)?;
-            out.text(cell.status.name()).map_err(err)?;
-            match cell.figures {
-                Some(f) => {
-                    for v in f.q {
-                        out.number(v).map_err(err)?;
-                    }
-                    for v in [f.phi, f.phi_p, f.condition] {
-                        out.number(v).map_err(err)?;
-                    }
-                    for v in f.singular_values {
-                        out.number(v).map_err(err)?;
-                    }
-                    out.number(f.singularity).map_err(err)?;
-                }
-                None => {
-                    for _ in 0..10 {
-                        out.maybe(None).map_err(err)?;
-                    }
-                }
+    // every column's r, formatted once
+    let mut ryu = ryu::Buffer::new();
+    let r: Vec<String> = (0..n).map(|i| ryu.format(w.r(i)).to_string()).collect();
+    let header = "r,z,status,q1,q2,q3,phi,phi_p,cond,sv1,sv2,sv3,singularity\n";
+    out.write_all(header.as_bytes()).map_err(err)?;
+    let format = |rows: &[usize]| {
+        let mut buf = Vec::with_capacity(rows.len() * n * 160);
+        let mut ryu = ryu::Buffer::new();
+        for &j in rows {
+            let z = ryu.format(w.z(j)).to_string();
+            for (i, r) in r.iter().enumerate() {
+                csv_row(&mut buf, &mut ryu, r, &z, w.cell(i, j));
             }
-            out.end_row().map_err(err)?;
         }
+        buf
+    };
+    // In batches: each batch is formatted in parallel while the previous
+    // one is written, so the writing is not a serial tail.
+    let rows: Vec<usize> = (0..n).collect();
+    let mut pending: Vec<Vec<u8>> = Vec::new();
+    for batch in rows.chunks(CSV_ROWS_PER_BATCH) {
+        let (written, formatted) = rayon::join(
+            || pending.iter().try_for_each(|chunk| out.write_all(chunk)),
+            || {
+                batch
+                    .par_chunks(CSV_ROWS_PER_CHUNK)
+                    .map(format)
+                    .collect::<Vec<_>>()
+            },
+        );
+        written.map_err(err)?;
+        pending = formatted;
+    }
+    for chunk in &pending {
+        out.write_all(chunk).map_err(err)?;
     }
     out.flush().map_err(err)
+}
+
+/// One row of the CSV, as [`csv_io::RowWriter`] writes it: numbers
+/// shortest round-trip, ten empty fields for a cell without figures.
+fn csv_row(buf: &mut Vec<u8>, ryu: &mut ryu::Buffer, r: &str, z: &str, cell: &Cell) {
+    buf.extend_from_slice(r.as_bytes());
+    buf.push(b',');
+    buf.extend_from_slice(z.as_bytes());
+    buf.push(b',');
+    buf.extend_from_slice(cell.status.name().as_bytes());
+    match cell.figures {
+        Some(f) => {
+            let [q1, q2, q3] = f.q;
+            let [s1, s2, s3] = f.singular_values;
+            for v in [
+                q1,
+                q2,
+                q3,
+                f.phi,
+                f.phi_p,
+                f.condition,
+                s1,
+                s2,
+                s3,
+                f.singularity,
+            ] {
+                buf.push(b',');
+                buf.extend_from_slice(ryu.format(v).as_bytes());
+            }
+        }
+        None => buf.extend_from_slice(b",,,,,,,,,,"),
+    }
+    buf.push(b'\n');
 }
 
 fn print_summary(
@@ -195,9 +255,19 @@ fn print_summary(
         "reachable: {} of {} cells, area {:.4} m^2 of the half-plane (r, z)",
         s.reachable, s.cells, s.area
     )?;
+    // counted per status, then keyed by name as before
+    let mut per_status = [0usize; ALL_STATUSES.len()];
     let mut counts = std::collections::BTreeMap::new();
     for c in w.cells() {
-        *counts.entry(c.status.name()).or_insert(0usize) += 1;
+        match ALL_STATUSES.iter().position(|s| *s == c.status) {
+            Some(k) => per_status[k] += 1,
+            None => *counts.entry(c.status.name()).or_insert(0usize) += 1,
+        }
+    }
+    for (s, count) in ALL_STATUSES.iter().zip(per_status) {
+        if count > 0 {
+            counts.insert(s.name(), count);
+        }
     }
     let others = counts
         .iter()
@@ -258,6 +328,27 @@ struct Map<'a> {
     w: &'a Workspace,
     kind: MapKind,
     m: &'a Manipulator,
+    /// [`Map::color`] of every cell, row-major.
+    colors: &'a [Option<RGBColor>],
+    /// [`crop`] of the workspace.
+    crop: ([usize; 2], [usize; 2]),
+}
+
+/// [`Map::color`] of every cell of a map, row-major (rows in parallel).
+fn cell_colors(w: &Workspace, kind: MapKind) -> Vec<Option<RGBColor>> {
+    let n = w.resolution();
+    let map = MapColors { w, kind };
+    (0..n)
+        .into_par_iter()
+        .flat_map_iter(|j| (0..n).map(move |i| (i, j)))
+        .map(|(i, j)| map.color(i, j))
+        .collect()
+}
+
+/// What a cell's colour depends on.
+struct MapColors<'a> {
+    w: &'a Workspace,
+    kind: MapKind,
 }
 
 /// Colour levels of the continuous maps.
@@ -330,7 +421,7 @@ fn diverging(t: f64) -> RGBColor {
     )
 }
 
-impl Map<'_> {
+impl MapColors<'_> {
     /// The quantised colour level (0..LEVELS) of a cell, or its status colour.
     fn color(&self, i: usize, j: usize) -> Option<RGBColor> {
         let cell = self.w.cell(i, j);
@@ -347,7 +438,7 @@ impl Map<'_> {
                     MapKind::Condition => f.condition.log10() / COND_RANGE,
                     _ => 0.5 + f.phi_p.to_degrees() / (2.0 * PHI_P_RANGE),
                 });
-                Some(self.palette(t))
+                Some(palette(self.kind, t))
             }
         }
     }
@@ -358,40 +449,17 @@ impl Map<'_> {
             .min(LEVELS as f64 - 1.0);
         (k + 0.5) / LEVELS as f64
     }
+}
 
-    fn palette(&self, t: f64) -> RGBColor {
-        match self.kind {
-            MapKind::ParasiticYaw => diverging(t),
-            _ => sequential(t),
-        }
+/// A map's colour scale at `t` in [0, 1].
+fn palette(kind: MapKind, t: f64) -> RGBColor {
+    match kind {
+        MapKind::ParasiticYaw => diverging(t),
+        _ => sequential(t),
     }
+}
 
-    /// The cell range to show: the reachable cells and those excluded by a
-    /// limit or a singularity, with a margin.
-    fn crop(&self) -> ([usize; 2], [usize; 2]) {
-        let n = self.w.resolution();
-        let (mut i0, mut i1, mut j0, mut j1) = (n, 0, n, 0);
-        for j in 0..n {
-            for i in 0..n {
-                let status = self.w.cell(i, j).status;
-                if status != CellStatus::Unreachable && status != CellStatus::Disconnected {
-                    i0 = i0.min(i);
-                    i1 = i1.max(i);
-                    j0 = j0.min(j);
-                    j1 = j1.max(j);
-                }
-            }
-        }
-        if i0 > i1 {
-            return ([0, n - 1], [0, n - 1]);
-        }
-        let pad = n / 40 + 1;
-        (
-            [0, (i1 + pad).min(n - 1)],
-            [j0.saturating_sub(pad), (j1 + pad).min(n - 1)],
-        )
-    }
-
+impl Map<'_> {
     fn title(&self) -> String {
         let what = match self.kind {
             MapKind::Reachability => "reachable workspace",
@@ -402,14 +470,41 @@ impl Map<'_> {
     }
 }
 
+/// The cell range to show: the reachable cells and those excluded by a
+/// limit or a singularity, with a margin.
+fn crop(w: &Workspace) -> ([usize; 2], [usize; 2]) {
+    let n = w.resolution();
+    let (mut i0, mut i1, mut j0, mut j1) = (n, 0, n, 0);
+    for j in 0..n {
+        for i in 0..n {
+            let status = w.cell(i, j).status;
+            if status != CellStatus::Unreachable && status != CellStatus::Disconnected {
+                i0 = i0.min(i);
+                i1 = i1.max(i);
+                j0 = j0.min(j);
+                j1 = j1.max(j);
+            }
+        }
+    }
+    if i0 > i1 {
+        return ([0, n - 1], [0, n - 1]);
+    }
+    let pad = n / 40 + 1;
+    (
+        [0, (i1 + pad).min(n - 1)],
+        [j0.saturating_sub(pad), (j1 + pad).min(n - 1)],
+    )
+}
+
 impl Picture for Map<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         root.fill(&WHITE).map_err(plot_error)?;
         let (width, _) = root.dim_in_pixel();
         let (left, right) = root.split_horizontally(width as i32 - 130);
         let w = self.w;
-        let ([i0, i1], [j0, j1]) = self.crop();
+        let ([i0, i1], [j0, j1]) = self.crop;
         let (dr, dz) = (w.dr(), w.dz());
+        let n = w.resolution();
         let r_range = (w.r(i0) - dr / 2.0)..(w.r(i1) + dr / 2.0);
         let z_range = (w.z(j0) - dz / 2.0)..(w.z(j1) + dz / 2.0);
         let mut chart = ChartBuilder::on(&left)
@@ -432,9 +527,9 @@ impl Picture for Map<'_> {
         for j in j0..=j1 {
             let mut i = i0;
             while i <= i1 {
-                let color = self.color(i, j);
+                let color = self.colors[j * n + i];
                 let mut k = i + 1;
-                while k <= i1 && self.color(k, j) == color {
+                while k <= i1 && self.colors[j * n + k] == color {
                     k += 1;
                 }
                 if let Some(c) = color.filter(|c| *c != WHITE) {
@@ -507,7 +602,7 @@ impl Picture for Map<'_> {
                 bar.draw_series((0..LEVELS).map(|k| {
                     let t = (k as f64 + 0.5) / LEVELS as f64;
                     let a = lo + k as f64 * step;
-                    Rectangle::new([(0.0, a), (1.0, a + step)], self.palette(t).filled())
+                    Rectangle::new([(0.0, a), (1.0, a + step)], palette(self.kind, t).filled())
                 }))
                 .map_err(plot_error)?;
             }

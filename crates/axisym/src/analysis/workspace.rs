@@ -21,10 +21,15 @@
 //! The rows of the grid are evaluated in parallel (rayon).
 
 use super::configuration::Configuration;
+use super::differentials::{differentials, relative_distance, relative_distance_lower_bound};
+use super::jacobian::{ik_from, JACOBIAN_SINGULAR};
+use super::merit::Conditioning;
 use super::merit::{yaw_offset, ParasiticYaw};
+#[cfg(any(doc, test))]
 use super::pose::analyze_configuration;
 use crate::formulas::arm::wrap;
 use crate::manipulator::Manipulator;
+use crate::model::error::IkError;
 use crate::model::spec::Limits;
 use crate::solvers::ik;
 use rayon::prelude::*;
@@ -372,18 +377,28 @@ impl Workspace {
             phi_m: None,
         };
         let done = AtomicUsize::new(0);
-        let rows: Vec<Vec<Cell>> = (0..n)
-            .into_par_iter()
-            .map(|j| {
-                let z = w.z(j);
-                let row = (0..n)
-                    .map(|i| evaluate(m, [w.r(i), 0.0, z], &limits))
-                    .collect();
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1);
-                row
-            })
-            .collect();
-        w.cells = rows.into_iter().flatten().collect();
+        // every row written in place (no per-row vectors to gather)
+        // (filled on every core: 15 MB at 400 × 400)
+        let mut cells = Vec::with_capacity(n * n);
+        cells.par_extend(rayon::iter::repeat_n(
+            Cell {
+                status: CellStatus::Unreachable,
+                figures: None,
+            },
+            n * n,
+        ));
+        cells.par_chunks_mut(n).enumerate().for_each(|(j, row)| {
+            let z = w.z(j);
+            // Out-of-reach cells come in runs: after one whose IK found no
+            // yaw, try the cheap proof first (exact, so the order changes
+            // no result).
+            let mut no_yaw = false;
+            for (i, cell) in row.iter_mut().enumerate() {
+                (*cell, no_yaw) = evaluate(m, [w.r(i), 0.0, z], &limits, no_yaw);
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+        });
+        w.cells = cells;
         w.connect(m);
         // φ_m: the mean of φ − atan2(y, x) = φ over the reachable cells,
         // taken relative to home's offset so that wrapping cannot bias it.
@@ -398,11 +413,11 @@ impl Workspace {
             });
         w.phi_m = (count > 0).then(|| wrap(reference + sum / count as f64));
         let phi_m = w.phi_m.unwrap_or(reference);
-        for cell in &mut w.cells {
+        w.cells.par_iter_mut().for_each(|cell| {
             if let Some(f) = cell.figures.as_mut() {
                 f.phi_p = wrap(f.phi - phi_m);
             }
-        }
+        });
         w
     }
 
@@ -521,37 +536,88 @@ impl Workspace {
     }
 }
 
-/// One cell: IK at its centre, the figures, the limits.
-fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> Cell {
+/// One cell: IK at its centre, the figures, the limits; and whether to try
+/// the cheap proof on the next cell: the proof held, or (not tried) the IK
+/// found no yaw. `precheck`: first try
+/// [`ik::semi_numerical::provably_unreachable`], which holds only where the
+/// IK fails as unreachable.
+fn evaluate(m: &Manipulator, tcp: [f64; 3], limits: &Limits, precheck: bool) -> (Cell, bool) {
+    let unreachable = |status| Cell {
+        status,
+        figures: None,
+    };
+    if precheck {
+        // after a failed proof, stop trying until the IK again finds no yaw
+        let proven = ik::semi_numerical::provably_unreachable(m, tcp);
+        if proven {
+            return (unreachable(CellStatus::Unreachable), true);
+        }
+        return (solve_cell(m, tcp, limits).0, false);
+    }
+    solve_cell(m, tcp, limits)
+}
+
+/// [`evaluate`] without the proof.
+fn solve_cell(m: &Manipulator, tcp: [f64; 3], limits: &Limits) -> (Cell, bool) {
     let unreachable = |status| Cell {
         status,
         figures: None,
     };
     let sol = match ik::solve(m, tcp) {
         Ok(sol) => sol,
-        Err(e) if e.status() == "singular" => return unreachable(CellStatus::Singular),
-        Err(_) => return unreachable(CellStatus::Unreachable),
+        Err(e) if e.status() == "singular" => return (unreachable(CellStatus::Singular), false),
+        Err(e) => {
+            let no_yaw = matches!(e, IkError::NoYaw { .. });
+            return (unreachable(CellStatus::Unreachable), no_yaw);
+        }
     };
     let c = Configuration::new(tcp, sol);
-    let Ok(a) = analyze_configuration(m, &c) else {
-        return unreachable(CellStatus::Singular);
+    let Some((conditioning, singularity)) = figures(m, &c) else {
+        return (unreachable(CellStatus::Singular), false);
     };
     let status = match check_limits(m, &c, limits).violated() {
         Some(LimitViolation::Column) => CellStatus::Collision,
         Some(LimitViolation::JointCone) => CellStatus::JointLimit,
         None => CellStatus::Reachable,
     };
-    Cell {
+    let cell = Cell {
         status,
         figures: Some(CellFigures {
             q: sol.q,
             phi: yaw_offset(tcp, sol.phi),
             phi_p: 0.0,
-            condition: a.conditioning.condition,
-            singular_values: a.conditioning.singular_values,
-            singularity: a.singularity.nearest(),
+            condition: conditioning.condition,
+            singular_values: conditioning.singular_values,
+            singularity,
         }),
-    }
+    };
+    (cell, false)
+}
+
+/// What a cell needs of [`analyze_configuration`]: the conditioning of the
+/// IK Jacobian and [`SingularityReport::nearest`](super::singularities::SingularityReport::nearest),
+/// the same values to the bit, `None` where it fails (a singular cell).
+///
+/// Less work: no forward Jacobian, no singularity detail, and the SVD of
+/// `C` (the inverse distance) only where it can be the nearer one. Where
+/// [`relative_distance_lower_bound`] of `C` is above the direct distance,
+/// `min(inverse, direct)` is the direct one, and the bound (above the
+/// direct distance ≥ 0 plus the slack, so above [`JACOBIAN_SINGULAR`]) stands
+/// in for the inverse distance in the IK Jacobian's singularity test.
+fn figures(m: &Manipulator, c: &Configuration) -> Option<(Conditioning, f64)> {
+    c.check().ok()?;
+    let d = differentials(m, c);
+    let direct = relative_distance(&d.scaled_pose(m.scale));
+    let matrix = d.inverse_matrix();
+    let bound = relative_distance_lower_bound(&matrix);
+    let (inverse, nearest) = if direct < bound && bound >= JACOBIAN_SINGULAR {
+        (bound, direct)
+    } else {
+        let inverse = relative_distance(&matrix);
+        (inverse, inverse.min(direct))
+    };
+    let ik = ik_from(m, c, &d, inverse).ok()?;
+    Some((Conditioning::of(&ik)?, nearest))
 }
 
 /// `φ_m` from a workspace scan (needs the `std` feature: the scan runs on
@@ -631,5 +697,77 @@ mod tests {
         };
         let bad = check_limits(&m, &lifted, &limits);
         assert_eq!(bad.violated(), Some(LimitViolation::JointCone));
+    }
+
+    /// The cell's figures are [`analyze_configuration`]'s to the bit, and
+    /// singular exactly where it fails, over every preset's box; and the
+    /// inverse distance's SVD is skipped in most cells (else the test
+    /// would not exercise the bound).
+    #[test]
+    fn figures_are_those_of_the_full_analysis() {
+        let (mut cells, mut skipped) = (0, 0);
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let b = Bounds::of(&m);
+            let n = 60;
+            for j in 0..n {
+                for i in 0..n {
+                    let r = b.r[0] + (i as f64 + 0.5) * (b.r[1] - b.r[0]) / n as f64;
+                    let z = b.z[0] + (j as f64 + 0.5) * (b.z[1] - b.z[0]) / n as f64;
+                    let tcp = [r, 0.0, z];
+                    let Ok(sol) = ik::solve(&m, tcp) else {
+                        continue;
+                    };
+                    let c = Configuration::new(tcp, sol);
+                    let full = analyze_configuration(&m, &c);
+                    let fast = figures(&m, &c);
+                    match (full, fast) {
+                        (Ok(a), Some((conditioning, nearest))) => {
+                            assert_eq!(a.conditioning, conditioning, "{name} {tcp:?}");
+                            assert_eq!(
+                                a.singularity.nearest().to_bits(),
+                                nearest.to_bits(),
+                                "{name} {tcp:?}"
+                            );
+                            cells += 1;
+                            let d = differentials(&m, &c);
+                            if a.singularity.direct
+                                < relative_distance_lower_bound(&d.inverse_matrix())
+                            {
+                                skipped += 1;
+                            }
+                        }
+                        (Err(_), None) => {}
+                        (full, fast) => panic!("{name} {tcp:?}: {full:?} vs {fast:?}"),
+                    }
+                }
+            }
+        }
+        assert!(cells > 5000 && skipped > cells / 2, "{skipped} of {cells}");
+    }
+
+    /// The SVD-free bound is below the SVD's ratio, on random matrices of
+    /// every conditioning.
+    #[test]
+    fn relative_distance_bound_is_below_the_svd() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..20_000 {
+            let mut a = nalgebra::Matrix4::from_fn(|_, _| next());
+            // squeeze a random direction to make it nearly singular
+            let squeeze = 10f64.powf(-8.0 * next().abs());
+            let k = (next().abs() * 3.99) as usize;
+            for row in 0..4 {
+                a[(row, k)] *= squeeze;
+            }
+            let bound = relative_distance_lower_bound(&a);
+            let exact = relative_distance(&a);
+            assert!(bound <= exact, "{bound} > {exact} for {a}");
+        }
     }
 }
