@@ -54,7 +54,6 @@ use crate::formulas::quartic;
 use crate::math::Float as _;
 
 /// Highest degree handled.
-
 pub(crate) const MAX_DEGREE: usize = 4;
 
 /// Most real roots in one period.
