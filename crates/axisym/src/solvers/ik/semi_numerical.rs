@@ -82,12 +82,14 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
 /// // reachable: never claimed
 /// let home = m.home().tcp;
 /// assert!(!semi_numerical::provably_unreachable(&m, home));
-/// // where it is true, the solver agrees
+/// // near the axis, within every link's crude reach, no yaw closes the
+/// // coupled arm: proven from E's coefficients, and the solver agrees
 /// let tcp = [0.05, 0.0, 0.2];
-/// if semi_numerical::provably_unreachable(&m, tcp) {
-///     let e = semi_numerical::solve(&m, tcp, YawSeed::Reference).unwrap_err();
-///     assert_eq!(e.status(), "unreachable");
-/// }
+/// assert!(semi_numerical::provably_unreachable(&m, tcp));
+/// let e = semi_numerical::solve(&m, tcp, YawSeed::Reference).unwrap_err();
+/// assert_eq!(e.status(), "unreachable");
+/// // unreachable but not provable this cheaply: `false` decides nothing
+/// assert!(!semi_numerical::provably_unreachable(&m, [0.3, 0.0, 1.5]));
 /// ```
 pub fn provably_unreachable(m: &Manipulator, tcp: [f64; 3]) -> bool {
     match check_tcp(m, tcp) {
