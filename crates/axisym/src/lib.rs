@@ -40,6 +40,8 @@ mod manipulator;
 mod solvers;
 
 mod construction;
+#[cfg(test)]
+mod test_support;
 
 pub mod analysis;
 #[cfg(feature = "std")]

@@ -951,13 +951,8 @@ mod tests {
 
     #[test]
     fn factored_degree_two_roots_are_the_isolated_ones() {
-        let mut state = 0x5eed_u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_support::Uniform::new(0x5eed);
+        let mut next = || uniform.next();
         let (mut certified, mut total) = (0, 0);
         for case in 0..3000 {
             // four roots (some pairs close), or two, or a lifted minimum

@@ -645,26 +645,9 @@ mod tests {
     fn home_candidates_are_exactly_the_home_solutions() {
         // arm angles from random poses and from random readings (some with
         // no assembly, some on other assemblies only)
-        let mut state = 0x0dd_ba11_u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
         for name in crate::presets::names() {
             let m = crate::presets::get(name).unwrap();
-            for i in 0..200 {
-                let q = if i % 2 == 0 {
-                    let r = 0.4 + 1.7 * next();
-                    let a = core::f64::consts::TAU * next();
-                    match crate::ik::solve(&m, [r * a.cos(), r * a.sin(), 0.6 * next() - 0.3]) {
-                        Ok(s) => s.q,
-                        Err(_) => continue,
-                    }
-                } else {
-                    [0, 1, 2].map(|_| core::f64::consts::TAU * next() - core::f64::consts::PI)
-                };
+            for q in crate::test_support::arm_readings(&m, 200, 0x0dd_ba11) {
                 let all = solve_all(&m, q).unwrap();
                 let mut candidates = FkSolutions::new();
                 solve_home_candidates(&m, q, &mut candidates).unwrap();

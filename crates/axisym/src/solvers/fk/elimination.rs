@@ -605,27 +605,10 @@ mod tests {
     fn level_roots_by_factoring_are_those_of_the_isolation() {
         // the forward kinematics' own equations, for arm angles of reachable
         // poses and uniformly random ones, on every preset
-        let mut state = 0xfeed_u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
         let (mut certified, mut total) = (0, 0);
         for name in crate::presets::names() {
             let m = crate::presets::get(name).unwrap();
-            for i in 0..400 {
-                let q = if i % 2 == 0 {
-                    let r = 0.4 + 1.7 * next();
-                    let a = core::f64::consts::TAU * next();
-                    match crate::ik::solve(&m, [r * a.cos(), r * a.sin(), 0.6 * next() - 0.3]) {
-                        Ok(s) => s.q,
-                        Err(_) => continue,
-                    }
-                } else {
-                    [0, 1, 2].map(|_| core::f64::consts::TAU * next())
-                };
+            for q in crate::test_support::arm_readings(&m, 400, 0xfeed) {
                 let s = Spheres::new(&m, &q.map(f64::sin_cos));
                 let p = s.equation();
                 assert_eq!(p.degree, 2);
