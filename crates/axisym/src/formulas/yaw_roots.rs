@@ -15,7 +15,7 @@
 //! Fixed-size arrays throughout: no heap allocation.
 
 use crate::formulas::coupled::Coupled;
-use crate::formulas::trig_roots::NINTHS;
+use crate::formulas::trig_roots::{TrigPoly, NINTHS};
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
 
@@ -289,7 +289,55 @@ impl Isolated {
 /// wherever E is near it). `find` polishes its roots to rounding level, so
 /// they and these agree to about 1e-12 rad.
 pub(crate) fn isolate(coupled: &Coupled) -> Option<Isolated> {
+    isolate_from(coupled, fourier(coupled))
+}
+
+/// Every real root of E, as [`find`] gives them (the same roots to about
+/// 1e-12 rad, in the same order: ascending in `(φ_0 − π, φ_0 + π)`), but
+/// isolated on the circle from E's Fourier coefficients by the forward
+/// kinematics' root finder ([`TrigPoly::roots`](crate::formulas::trig_roots),
+/// rigorous bounds, touching roots at E's rounding level), which costs a
+/// fraction of the degree-8 half-angle polynomial's isolation. Each root is
+/// polished on E itself, as [`find`]'s are.
+pub(crate) fn all(coupled: &Coupled) -> YawRoots {
     let f = fourier(coupled);
+    let mut out = YawRoots {
+        len: 0,
+        phi: [0.0; MAX_ROOTS],
+    };
+    let q = coupled.magnitude();
+    if f.samples[f.far] == 0.0 || !f.samples[f.far].is_finite() || !q.is_finite() {
+        return out;
+    }
+    let poly = TrigPoly {
+        degree: 4,
+        a: f.a,
+        b: f.b,
+        noise: 256.0 * f64::EPSILON * q,
+    };
+    // into find's range (φ_far − 2π, φ_far), ascending
+    let phi_far = core::f64::consts::TAU * f.far as f64 / 9.0;
+    for phi in poly.roots().with_cos_sin().map(|(phi, _, _)| phi) {
+        let phi = polish(coupled, phi);
+        let phi = if phi < phi_far {
+            phi
+        } else {
+            phi - core::f64::consts::TAU
+        };
+        if out.phi[..out.len].iter().any(|&p| (p - phi).abs() <= 1e-12) {
+            continue;
+        }
+        if out.len < MAX_ROOTS {
+            out.phi[out.len] = phi;
+            out.len += 1;
+        }
+    }
+    out.phi[..out.len].sort_unstable_by(f64::total_cmp);
+    out
+}
+
+/// [`isolate`] from E's Fourier coefficients.
+fn isolate_from(coupled: &Coupled, f: Fourier) -> Option<Isolated> {
     let q = coupled.magnitude();
     if !q.is_finite() || !(q >= SMALLEST_MAGNITUDE) {
         return None;
@@ -881,5 +929,63 @@ mod tests {
             }
         }
         assert!(settled > total * 3 / 4, "{settled} of {total}");
+    }
+
+    #[test]
+    fn all_gives_the_roots_of_find_in_its_order() {
+        // every preset's workspace box, on and off the half-plane y = 0
+        let (mut differ, mut total) = (0, 0);
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let b = crate::analysis::workspace::Bounds::of(&m);
+            let n = 50;
+            for j in 0..n {
+                for i in 0..n {
+                    let r = b.r[0] + (i as f64 + 0.5) * (b.r[1] - b.r[0]) / n as f64;
+                    let z = b.z[0] + (j as f64 + 0.5) * (b.z[1] - b.z[0]) / n as f64;
+                    let a = 0.61 * (2 * i + j) as f64;
+                    for tcp in [[r, 0.0, z], [r * a.cos(), r * a.sin(), z]] {
+                        let c = Coupled::new(&m.constraints, tcp);
+                        let fast = all(&c);
+                        let full = find(&c);
+                        total += 1;
+                        if fast.len != full.len {
+                            // only at a touching root, where the two decide
+                            // at rounding level: E's smallest |value| there
+                            // is at E's rounding level
+                            differ += 1;
+                            let q = c.magnitude();
+                            for &p in fast.as_slice().iter().chain(full.as_slice()) {
+                                let (sn, cs) = p.sin_cos();
+                                assert!(c.e(cs, sn).abs() <= 1e-9 * q, "{name} {tcp:?}");
+                            }
+                            continue;
+                        }
+                        let q = c.magnitude();
+                        let residual = |x: f64| {
+                            let (sn, cs) = x.sin_cos();
+                            c.e(cs, sn).abs() / q
+                        };
+                        for (&p, &f) in fast.as_slice().iter().zip(full.as_slice()) {
+                            if (p - f).abs() < 1e-10 {
+                                continue;
+                            }
+                            // apart only in a cluster of nearly multiple
+                            // roots, where find's polish can stop short:
+                            // there the isolated root is the better one
+                            differ += 1;
+                            assert!(
+                                (p - f).abs() < 1e-3 && residual(p) <= residual(f) + 1e-14,
+                                "{name} {tcp:?}: {p} vs {f} ({:e} vs {:e})",
+                                residual(p),
+                                residual(f)
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("{differ} of {total} differ");
+        assert!(differ * 1000 <= total, "{differ} of {total} differ");
     }
 }

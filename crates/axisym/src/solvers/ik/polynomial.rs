@@ -182,7 +182,7 @@ pub fn solve_all(m: &Manipulator, tcp: [f64; 3]) -> Result<Solutions, IkError> {
         return Ok(Solutions::new());
     }
     let coupled = Coupled::new(&m.constraints, tcp);
-    let roots = yaw_roots::find(&coupled);
+    let roots = yaw_roots::all(&coupled);
     let mut out = Solutions::new();
     let coupled_arm = m.constraints[0].arm;
     let tol = 1e-9 * m.scale;
