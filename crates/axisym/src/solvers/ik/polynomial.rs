@@ -16,7 +16,7 @@
 //! [`solve`] is the polynomial method as a single-solution IK: of all
 //! solutions, the one on home's branch nearest the seed.
 
-use super::root_selection::nearest_valid_root;
+use super::root_selection::nearest_valid_root_direct;
 use crate::formulas::arm::{self, wrap, ArmRoots};
 use crate::formulas::coupled::Coupled;
 use crate::formulas::yaw_roots;
@@ -267,7 +267,7 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
     check_tcp(m, tcp)?;
     let coupled = Coupled::new(&m.constraints, tcp);
     let phi0 = m.seed_yaw(seed, tcp);
-    nearest_valid_root(m, &coupled, tcp, phi0)
+    nearest_valid_root_direct(m, &coupled, tcp, phi0)
 }
 
 #[cfg(test)]

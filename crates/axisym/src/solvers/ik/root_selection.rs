@@ -106,6 +106,18 @@ pub(crate) fn nearest_valid_root(
     nearest_valid_root_with(m, coupled, tcp, phi0, true)
 }
 
+/// [`nearest_valid_root`] without first trying [`no_valid_root`]: for a
+/// caller whose TCP usually has a valid root (the polynomial method as a
+/// single-solution IK), where the shortcut would only add its isolation.
+pub(crate) fn nearest_valid_root_direct(
+    m: &Manipulator,
+    coupled: &Coupled,
+    tcp: [f64; 3],
+    phi0: f64,
+) -> Result<IkSolution, IkError> {
+    nearest_valid_root_with(m, coupled, tcp, phi0, false)
+}
+
 /// [`nearest_valid_root`]; `shortcut`: conclude at once where
 /// [`no_valid_root`] holds (`false` for the tests that check it changes
 /// nothing).
