@@ -45,3 +45,25 @@ pub(crate) fn arm_readings(m: &Manipulator, count: usize, seed: u64) -> Vec<[f64
     }
     out
 }
+
+/// TCPs on an `n × n` grid over a manipulator's workspace box (the cells'
+/// centres in r and z), each twice: on the half-plane y = 0 and turned by
+/// the azimuth `azimuth(i, j)` of its cell.
+pub(crate) fn box_tcps(
+    m: &Manipulator,
+    n: usize,
+    azimuth: impl Fn(usize, usize) -> f64,
+) -> Vec<[f64; 3]> {
+    let b = crate::analysis::workspace::Bounds::of(m);
+    let mut out = Vec::with_capacity(2 * n * n);
+    for j in 0..n {
+        for i in 0..n {
+            let r = b.r[0] + (i as f64 + 0.5) * (b.r[1] - b.r[0]) / n as f64;
+            let z = b.z[0] + (j as f64 + 0.5) * (b.z[1] - b.z[0]) / n as f64;
+            let a = azimuth(i, j);
+            out.push([r, 0.0, z]);
+            out.push([r * a.cos(), r * a.sin(), z]);
+        }
+    }
+    out
+}

@@ -750,13 +750,8 @@ mod tests {
     /// every conditioning.
     #[test]
     fn relative_distance_bound_is_below_the_svd() {
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut uniform = crate::test_support::Uniform::new(0x2545_f491_4f6c_dd1d);
+        let mut next = || 2.0 * uniform.next() - 1.0;
         for _ in 0..20_000 {
             let mut a = nalgebra::Matrix4::from_fn(|_, _| next());
             // squeeze a random direction to make it nearly singular

@@ -15,8 +15,12 @@ pub(crate) fn link_error(link: &Link, q: f64, tcp: [f64; 3], cos_phi: f64, sin_p
         tcp[1] + sin_phi * mx + cos_phi * my,
         tcp[2] + mz,
     ];
-    let psi = q + link.theta;
-    let u = [link.a * psi.cos(), link.a * psi.sin(), link.h];
+    // U at q + θ by the angle sum, as the solvers' link constants have it
+    // (for a huge q, `q + θ` would round θ away)
+    let (sq, cq) = q.sin_cos();
+    let (st, ct) = link.theta.sin_cos();
+    let (cp, sp) = (cq * ct - sq * st, sq * ct + cq * st);
+    let u = [link.a * cp, link.a * sp, link.h];
     let d = [p[0] - u[0], p[1] - u[1], p[2] - u[2]];
     (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - link.l
 }

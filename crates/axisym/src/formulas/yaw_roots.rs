@@ -95,6 +95,21 @@ impl YawRoots {
     pub(crate) fn as_slice(&self) -> &[f64] {
         &self.phi[..self.len]
     }
+
+    /// Adds a root unless one is within 1e-12 rad of it (or the set is
+    /// full).
+    fn push(&mut self, phi: f64) {
+        if self.phi[..self.len]
+            .iter()
+            .any(|&p| (p - phi).abs() <= 1e-12)
+        {
+            return;
+        }
+        if self.len < MAX_ROOTS {
+            self.phi[self.len] = phi;
+            self.len += 1;
+        }
+    }
 }
 
 /// The nine samples of E at `2πn/9` and its Fourier coefficients
@@ -289,55 +304,7 @@ impl Isolated {
 /// wherever E is near it). `find` polishes its roots to rounding level, so
 /// they and these agree to about 1e-12 rad.
 pub(crate) fn isolate(coupled: &Coupled) -> Option<Isolated> {
-    isolate_from(coupled, fourier(coupled))
-}
-
-/// Every real root of E, as [`find`] gives them (the same roots to about
-/// 1e-12 rad, in the same order: ascending in `(φ_0 − π, φ_0 + π)`), but
-/// isolated on the circle from E's Fourier coefficients by the forward
-/// kinematics' root finder ([`TrigPoly::roots`](crate::formulas::trig_roots),
-/// rigorous bounds, touching roots at E's rounding level), which costs a
-/// fraction of the degree-8 half-angle polynomial's isolation. Each root is
-/// polished on E itself, as [`find`]'s are.
-pub(crate) fn all(coupled: &Coupled) -> YawRoots {
     let f = fourier(coupled);
-    let mut out = YawRoots {
-        len: 0,
-        phi: [0.0; MAX_ROOTS],
-    };
-    let q = coupled.magnitude();
-    if f.samples[f.far] == 0.0 || !f.samples[f.far].is_finite() || !q.is_finite() {
-        return out;
-    }
-    let poly = TrigPoly {
-        degree: 4,
-        a: f.a,
-        b: f.b,
-        noise: 256.0 * f64::EPSILON * q,
-    };
-    // into find's range (φ_far − 2π, φ_far), ascending
-    let phi_far = core::f64::consts::TAU * f.far as f64 / 9.0;
-    for phi in poly.roots().with_cos_sin().map(|(phi, _, _)| phi) {
-        let phi = polish(coupled, phi);
-        let phi = if phi < phi_far {
-            phi
-        } else {
-            phi - core::f64::consts::TAU
-        };
-        if out.phi[..out.len].iter().any(|&p| (p - phi).abs() <= 1e-12) {
-            continue;
-        }
-        if out.len < MAX_ROOTS {
-            out.phi[out.len] = phi;
-            out.len += 1;
-        }
-    }
-    out.phi[..out.len].sort_unstable_by(f64::total_cmp);
-    out
-}
-
-/// [`isolate`] from E's Fourier coefficients.
-fn isolate_from(coupled: &Coupled, f: Fourier) -> Option<Isolated> {
     let q = coupled.magnitude();
     if !q.is_finite() || !(q >= SMALLEST_MAGNITUDE) {
         return None;
@@ -514,6 +481,44 @@ fn refine(coupled: &Coupled, mut lo: f64, mut hi: f64, e_lo: f64, e_hi: f64) -> 
     None
 }
 
+/// Every real root of E, as [`find`] gives them (the same roots to about
+/// 1e-12 rad, in the same order: ascending in `(φ_0 − π, φ_0 + π)`), but
+/// isolated on the circle from E's Fourier coefficients by the forward
+/// kinematics' root finder ([`TrigPoly::roots`](crate::formulas::trig_roots),
+/// rigorous bounds, touching roots at E's rounding level), which costs a
+/// fraction of the degree-8 half-angle polynomial's isolation. Each root is
+/// polished on E itself, as [`find`]'s are.
+pub(crate) fn all(coupled: &Coupled) -> YawRoots {
+    let f = fourier(coupled);
+    let mut out = YawRoots {
+        len: 0,
+        phi: [0.0; MAX_ROOTS],
+    };
+    let q = coupled.magnitude();
+    if f.samples[f.far] == 0.0 || !f.samples[f.far].is_finite() || !q.is_finite() {
+        return out;
+    }
+    let poly = TrigPoly {
+        degree: 4,
+        a: f.a,
+        b: f.b,
+        noise: 256.0 * f64::EPSILON * q,
+    };
+    // into find's range (φ_far − 2π, φ_far), ascending
+    let phi_far = core::f64::consts::TAU * f.far as f64 / 9.0;
+    for phi in poly.roots().with_cos_sin().map(|(phi, _, _)| phi) {
+        let phi = polish(coupled, phi);
+        let phi = if phi < phi_far {
+            phi
+        } else {
+            phi - core::f64::consts::TAU
+        };
+        out.push(phi);
+    }
+    out.phi[..out.len].sort_unstable_by(f64::total_cmp);
+    out
+}
+
 /// Finds every real root of E.
 pub(crate) fn find(coupled: &Coupled) -> YawRoots {
     find_with(coupled, true)
@@ -556,14 +561,7 @@ fn find_with(coupled: &Coupled, shortcut: bool) -> YawRoots {
     let mut t_roots = [0.0; MAX_ROOTS];
     let n = real_roots(&poly, &mut t_roots);
     for &t in &t_roots[..n] {
-        let phi = polish(coupled, phi0 + 2.0 * t.atan());
-        if out.phi[..out.len].iter().any(|&p| (p - phi).abs() <= 1e-12) {
-            continue;
-        }
-        if out.len < MAX_ROOTS {
-            out.phi[out.len] = phi;
-            out.len += 1;
-        }
+        out.push(polish(coupled, phi0 + 2.0 * t.atan()));
     }
     out
 }
@@ -817,29 +815,19 @@ mod tests {
         let mut fired = 0;
         for name in crate::presets::names() {
             let m = crate::presets::get(name).unwrap();
-            let b = crate::analysis::workspace::Bounds::of(&m);
-            let n = 70;
-            for j in 0..n {
-                for i in 0..n {
-                    let r = b.r[0] + (i as f64 + 0.5) * (b.r[1] - b.r[0]) / n as f64;
-                    let z = b.z[0] + (j as f64 + 0.5) * (b.z[1] - b.z[0]) / n as f64;
-                    let a = 0.37 * (i + 3 * j) as f64;
-                    for tcp in [[r, 0.0, z], [r * a.cos(), r * a.sin(), z]] {
-                        let c = Coupled::new(&m.constraints, tcp);
-                        let full = find_with(&c, false);
-                        let fast = find_with(&c, true);
-                        assert_eq!(full.as_slice(), fast.as_slice(), "{name} {tcp:?}");
-                        if rootless(&c) {
-                            fired += 1;
-                            assert_eq!(full.len, 0, "{name} {tcp:?}: {:?}", full.as_slice());
-                            // and E keeps one sign on a fine sampling
-                            let sign = c.e(1.0, 0.0).signum();
-                            for k in 0..2000 {
-                                let (s, co) =
-                                    (k as f64 * core::f64::consts::TAU / 2000.0).sin_cos();
-                                assert!(c.e(co, s) * sign > 0.0, "{name} {tcp:?}");
-                            }
-                        }
+            for tcp in crate::test_support::box_tcps(&m, 70, |i, j| 0.37 * (i + 3 * j) as f64) {
+                let c = Coupled::new(&m.constraints, tcp);
+                let full = find_with(&c, false);
+                let fast = find_with(&c, true);
+                assert_eq!(full.as_slice(), fast.as_slice(), "{name} {tcp:?}");
+                if rootless(&c) {
+                    fired += 1;
+                    assert_eq!(full.len, 0, "{name} {tcp:?}: {:?}", full.as_slice());
+                    // and E keeps one sign on a fine sampling
+                    let sign = c.e(1.0, 0.0).signum();
+                    for k in 0..2000 {
+                        let (s, co) = (k as f64 * core::f64::consts::TAU / 2000.0).sin_cos();
+                        assert!(c.e(co, s) * sign > 0.0, "{name} {tcp:?}");
                     }
                 }
             }
@@ -895,36 +883,27 @@ mod tests {
         let (mut settled, mut total) = (0, 0);
         for name in crate::presets::names() {
             let m = crate::presets::get(name).unwrap();
-            let b = crate::analysis::workspace::Bounds::of(&m);
-            let n = 60;
-            for j in 0..n {
-                for i in 0..n {
-                    let r = b.r[0] + (i as f64 + 0.5) * (b.r[1] - b.r[0]) / n as f64;
-                    let z = b.z[0] + (j as f64 + 0.5) * (b.z[1] - b.z[0]) / n as f64;
-                    let a = 0.61 * (2 * i + j) as f64;
-                    for tcp in [[r, 0.0, z], [r * a.cos(), r * a.sin(), z]] {
-                        let c = Coupled::new(&m.constraints, tcp);
-                        total += 1;
-                        let Some(iso) = isolate(&c) else {
-                            continue;
-                        };
-                        settled += 1;
-                        let full = find_with(&c, false);
-                        assert_eq!(
-                            iso.len,
-                            full.len,
-                            "{name} {tcp:?}: {:?} vs {:?}",
-                            iso.as_slice(),
-                            full.as_slice()
-                        );
-                        for &p in iso.as_slice() {
-                            let near = full.as_slice().iter().any(|&q| {
-                                let d = (p - q).rem_euclid(core::f64::consts::TAU);
-                                d.min(core::f64::consts::TAU - d) < 1e-10
-                            });
-                            assert!(near, "{name} {tcp:?}: {p} not in {:?}", full.as_slice());
-                        }
-                    }
+            for tcp in crate::test_support::box_tcps(&m, 60, |i, j| 0.61 * (2 * i + j) as f64) {
+                let c = Coupled::new(&m.constraints, tcp);
+                total += 1;
+                let Some(iso) = isolate(&c) else {
+                    continue;
+                };
+                settled += 1;
+                let full = find_with(&c, false);
+                assert_eq!(
+                    iso.len,
+                    full.len,
+                    "{name} {tcp:?}: {:?} vs {:?}",
+                    iso.as_slice(),
+                    full.as_slice()
+                );
+                for &p in iso.as_slice() {
+                    let near = full.as_slice().iter().any(|&q| {
+                        let d = (p - q).rem_euclid(core::f64::consts::TAU);
+                        d.min(core::f64::consts::TAU - d) < 1e-10
+                    });
+                    assert!(near, "{name} {tcp:?}: {p} not in {:?}", full.as_slice());
                 }
             }
         }
@@ -937,51 +916,42 @@ mod tests {
         let (mut differ, mut total) = (0, 0);
         for name in crate::presets::names() {
             let m = crate::presets::get(name).unwrap();
-            let b = crate::analysis::workspace::Bounds::of(&m);
-            let n = 50;
-            for j in 0..n {
-                for i in 0..n {
-                    let r = b.r[0] + (i as f64 + 0.5) * (b.r[1] - b.r[0]) / n as f64;
-                    let z = b.z[0] + (j as f64 + 0.5) * (b.z[1] - b.z[0]) / n as f64;
-                    let a = 0.61 * (2 * i + j) as f64;
-                    for tcp in [[r, 0.0, z], [r * a.cos(), r * a.sin(), z]] {
-                        let c = Coupled::new(&m.constraints, tcp);
-                        let fast = all(&c);
-                        let full = find(&c);
-                        total += 1;
-                        if fast.len != full.len {
-                            // only at a touching root, where the two decide
-                            // at rounding level: E's smallest |value| there
-                            // is at E's rounding level
-                            differ += 1;
-                            let q = c.magnitude();
-                            for &p in fast.as_slice().iter().chain(full.as_slice()) {
-                                let (sn, cs) = p.sin_cos();
-                                assert!(c.e(cs, sn).abs() <= 1e-9 * q, "{name} {tcp:?}");
-                            }
-                            continue;
-                        }
-                        let q = c.magnitude();
-                        let residual = |x: f64| {
-                            let (sn, cs) = x.sin_cos();
-                            c.e(cs, sn).abs() / q
-                        };
-                        for (&p, &f) in fast.as_slice().iter().zip(full.as_slice()) {
-                            if (p - f).abs() < 1e-10 {
-                                continue;
-                            }
-                            // apart only in a cluster of nearly multiple
-                            // roots, where find's polish can stop short:
-                            // there the isolated root is the better one
-                            differ += 1;
-                            assert!(
-                                (p - f).abs() < 1e-3 && residual(p) <= residual(f) + 1e-14,
-                                "{name} {tcp:?}: {p} vs {f} ({:e} vs {:e})",
-                                residual(p),
-                                residual(f)
-                            );
-                        }
+            for tcp in crate::test_support::box_tcps(&m, 50, |i, j| 0.61 * (2 * i + j) as f64) {
+                let c = Coupled::new(&m.constraints, tcp);
+                let fast = all(&c);
+                let full = find(&c);
+                total += 1;
+                if fast.len != full.len {
+                    // only at a touching root, where the two decide
+                    // at rounding level: E's smallest |value| there
+                    // is at E's rounding level
+                    differ += 1;
+                    let q = c.magnitude();
+                    for &p in fast.as_slice().iter().chain(full.as_slice()) {
+                        let (sn, cs) = p.sin_cos();
+                        assert!(c.e(cs, sn).abs() <= 1e-9 * q, "{name} {tcp:?}");
                     }
+                    continue;
+                }
+                let q = c.magnitude();
+                let residual = |x: f64| {
+                    let (sn, cs) = x.sin_cos();
+                    c.e(cs, sn).abs() / q
+                };
+                for (&p, &f) in fast.as_slice().iter().zip(full.as_slice()) {
+                    if (p - f).abs() < 1e-10 {
+                        continue;
+                    }
+                    // apart only in a cluster of nearly multiple
+                    // roots, where find's polish can stop short:
+                    // there the isolated root is the better one
+                    differ += 1;
+                    assert!(
+                        (p - f).abs() < 1e-3 && residual(p) <= residual(f) + 1e-14,
+                        "{name} {tcp:?}: {p} vs {f} ({:e} vs {:e})",
+                        residual(p),
+                        residual(f)
+                    );
                 }
             }
         }

@@ -12,7 +12,9 @@
 pub(crate) mod seed_table;
 
 use crate::formulas::applicability::Applicability;
-use crate::formulas::closure::{closure, link_error};
+use crate::formulas::closure::closure;
+#[cfg(doc)]
+use crate::formulas::closure::link_error;
 use crate::formulas::length_equation::LinkConstants;
 use crate::formulas::structure::Structure;
 #[cfg(not(feature = "std"))]
@@ -143,13 +145,37 @@ impl Manipulator {
     }
 
     /// The largest |length error| (m) over all links, see [`Manipulator::closure`].
+    /// NaN if any link's is.
     pub fn max_closure_error(&self, q: [f64; 3], tcp: [f64; 3], phi: f64) -> f64 {
         let (s, c) = phi.sin_cos();
+        self.max_closure_error_at(&q.map(f64::sin_cos), tcp, c, s)
+    }
+
+    /// [`Self::max_closure_error`] with the arm angles given as their
+    /// `(sin q, cos q)` and the yaw as `(cos φ, sin φ)`: from the link
+    /// constants, `U` by the angle sum (as [`link_error`] has it).
+    pub(crate) fn max_closure_error_at(
+        &self,
+        arms: &[(f64, f64); 3],
+        tcp: [f64; 3],
+        c: f64,
+        s: f64,
+    ) -> f64 {
         let mut worst = 0.0_f64;
-        for (i, arm) in self.arms.iter().enumerate() {
-            for link in &arm.links {
-                worst = worst.max(link_error(link, q[i], tcp, c, s).abs());
-            }
+        for link in &self.links {
+            let (sq, cq) = arms[link.arm];
+            let (cp, sp) = (
+                cq * link.cos_theta - sq * link.sin_theta,
+                sq * link.cos_theta + cq * link.sin_theta,
+            );
+            let [px, py, _] = link.m;
+            let d = [
+                tcp[0] + c * px - s * py - link.a * cp,
+                tcp[1] + s * px + c * py - link.a * sp,
+                tcp[2] + link.dz,
+            ];
+            let e = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - link.l;
+            worst = if e.is_nan() { e } else { worst.max(e.abs()) };
         }
         worst
     }

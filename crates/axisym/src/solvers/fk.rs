@@ -308,10 +308,16 @@ fn newton(
     start: FkSolution,
 ) -> Result<(FkSolution, [[f64; 4]; 4]), f64> {
     let scale = m.scale;
-    // The upper-arm joints do not move during the solve.
+    // The upper-arm joints do not move during the solve; at q + θ by the
+    // angle sum, as the elimination and the closure check have them
+    let arms = q.map(f64::sin_cos);
     let mut upper = [[0.0; 2]; 4];
     for (row, c) in m.constraints.iter().enumerate() {
-        let (sp, cp) = (q[c.arm] + c.theta).sin_cos();
+        let (sq, cq) = arms[c.arm];
+        let (cp, sp) = (
+            cq * c.cos_theta - sq * c.sin_theta,
+            sq * c.cos_theta + cq * c.sin_theta,
+        );
         upper[row] = [c.a * cp, c.a * sp];
     }
     let mut v = [start.tcp[0], start.tcp[1], start.tcp[2], start.phi];

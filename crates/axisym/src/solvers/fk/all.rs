@@ -18,7 +18,7 @@
 //! singularity). At most [`MAX_SOLUTIONS`] = 8 solutions, in a fixed-capacity
 //! [`FkSolutions`]: no heap allocation.
 
-use super::elimination::Spheres;
+use super::elimination::{LevelPair, Spheres, Tcps};
 use crate::formulas::arm::wrap;
 use crate::formulas::coupled::Coupled;
 use crate::formulas::determinant::det4;
@@ -42,11 +42,6 @@ pub const CLOSURE_TOLERANCE: f64 = 1e-9;
 
 /// Newton steps of the polish on the four length equations.
 const POLISH_ITERATIONS: usize = 8;
-
-/// Arm angles (rad) beyond which the closure check of all links uses
-/// `sin_cos(q + θ)` as [`Manipulator::max_closure_error`] does, not the
-/// angle sum (they agree to rounding below it).
-const HUGE_ANGLE: f64 = 1e6;
 
 /// A level-case TCP whose forward Jacobian's |determinant| is at least
 /// this decides its mirror image's sign (the other one).
@@ -269,60 +264,57 @@ fn eliminate(
     let exactly_level = spheres.exactly_level();
     let context = Context {
         m,
-        q,
         arms: &arms,
         home_only,
         tol,
     };
     for (phi, c, s) in roots.with_cos_sin() {
-        if exactly_level {
-            // both heights from one evaluation (rows shared but for the
-            // sign of the z column, so the determinants are exact negatives)
-            let Some(pair) = spheres.level_pair(c, s, m.scale) else {
-                continue;
-            };
-            let heights = if pair.h == 0.0 { 1 } else { 2 };
-            let mut mirror_excluded = false;
-            for index in 0..heights {
-                if index == 1 && mirror_excluded {
-                    break;
-                }
-                let up = (index == 0) == (!pairs || home_above);
-                let sign = if up { 1.0 } else { -1.0 };
-                let tcp = [pair.txy[0], pair.txy[1], pair.zc + sign * pair.h];
-                let polished = if pair.residual <= 1e-14 * m.scale {
-                    let mut rows = pair.rows_up;
-                    for row in &mut rows {
-                        row[2] *= sign;
-                    }
-                    Some((tcp, wrap(phi), (c, s), rows))
-                } else {
-                    polish(m, &spheres, tcp, phi, (c, s))
-                };
-                let Some((tcp, phi, (c, s), rows)) = polished else {
-                    continue;
-                };
-                let det = context.consider(tcp, phi, c, s, &rows, out);
-                if pairs && heights == 2 && index == 0 && det.abs() >= MIRROR_DECIDES {
-                    mirror_excluded = home_sign(m, det);
-                }
+        // the TCPs of this root: both heights from one evaluation when the
+        // centres are exactly level (rows shared but for the sign of the z
+        // column, so the determinants are exact negatives), else (F3)/(F7)
+        let heights = if exactly_level {
+            match spheres.level_pair(c, s, m.scale) {
+                Some(pair) => Heights::Pair(pair),
+                None => continue,
             }
-            continue;
-        }
-        let mut tcps = spheres.tcps_at(c, s);
-        if pairs && tcps.len == 2 && (tcps.tcp[1][2] > spheres.z[0]) == home_above {
-            tcps.tcp.swap(0, 1);
-        }
+        } else {
+            let mut tcps = spheres.tcps_at(c, s);
+            if pairs && tcps.len == 2 && (tcps.tcp[1][2] > spheres.z[0]) == home_above {
+                tcps.tcp.swap(0, 1);
+            }
+            Heights::Tcps(tcps)
+        };
+        let count = match &heights {
+            Heights::Pair(pair) => 1 + usize::from(pair.h != 0.0),
+            Heights::Tcps(tcps) => tcps.len,
+        };
         let mut mirror_excluded = false;
-        for (index, &tcp) in tcps.tcp[..tcps.len].iter().enumerate() {
+        for index in 0..count {
             if index == 1 && mirror_excluded {
                 break;
             }
-            let Some((tcp, phi, (c, s), rows)) = polish(m, &spheres, tcp, phi, (c, s)) else {
+            let polished = match &heights {
+                Heights::Pair(pair) => {
+                    let up = (index == 0) == (!pairs || home_above);
+                    let sign = if up { 1.0 } else { -1.0 };
+                    let tcp = [pair.txy[0], pair.txy[1], pair.zc + sign * pair.h];
+                    if pair.residual <= 1e-14 * m.scale {
+                        let mut rows = pair.rows_up;
+                        for row in &mut rows {
+                            row[2] *= sign;
+                        }
+                        Some((tcp, wrap(phi), (c, s), rows))
+                    } else {
+                        polish(m, &spheres, tcp, phi, (c, s))
+                    }
+                }
+                Heights::Tcps(tcps) => polish(m, &spheres, tcps.tcp[index], phi, (c, s)),
+            };
+            let Some((tcp, phi, (c, s), rows)) = polished else {
                 continue;
             };
             let det = context.consider(tcp, phi, c, s, &rows, out);
-            if pairs && tcps.len == 2 && index == 0 && det.abs() >= MIRROR_DECIDES {
+            if pairs && count == 2 && index == 0 && det.abs() >= MIRROR_DECIDES {
                 // the mirror's determinant has the other sign (the centres'
                 // heights differ by at most LEVEL_CENTRES × scale, which
                 // moves it by far less than MIRROR_DECIDES)
@@ -341,10 +333,17 @@ fn eliminate(
     Ok(())
 }
 
+/// The TCPs at one root of the eliminated equation.
+enum Heights {
+    /// Exactly level centres: two heights sharing one evaluation.
+    Pair(LevelPair),
+    /// (F3) or (F7), each to be polished.
+    Tcps(Tcps),
+}
+
 /// What every candidate of one call is checked against.
 struct Context<'a> {
     m: &'a Manipulator,
-    q: [f64; 3],
     arms: &'a [(f64, f64); 3],
     home_only: bool,
     /// The closure tolerance (m).
@@ -388,7 +387,7 @@ impl Context<'_> {
         if self.home_only && solution.assembly != Assembly::Home {
             return det;
         }
-        if !(max_link_error(m, self.q, self.arms, tcp, c, s) <= self.tol) {
+        if !(m.max_closure_error_at(self.arms, tcp, c, s) <= self.tol) {
             return det;
         }
         if out.len < MAX_SOLUTIONS {
@@ -573,45 +572,6 @@ fn classify(
         yaw_branch: (root.slope > 0.0) == m.branch,
         singularity,
     }
-}
-
-/// The largest |length error| (m) over all links (parallelogram partners
-/// included) at the arm angles given as their `(sin q, cos q)`, for the TCP
-/// and `(cos φ, sin φ)`; NaN if any is.
-///
-/// For an angle so large that `q + θ` rounds `θ` away (beyond
-/// [`HUGE_ANGLE`]), the angle sum and the sum's sine part: then the
-/// manipulator's own definition ([`Manipulator::max_closure_error`]).
-fn max_link_error(
-    m: &Manipulator,
-    q: [f64; 3],
-    arms: &[(f64, f64); 3],
-    tcp: [f64; 3],
-    c: f64,
-    s: f64,
-) -> f64 {
-    if q.iter().any(|v| !(v.abs() <= HUGE_ANGLE)) {
-        return m.max_closure_error(q, tcp, wrap(s.atan2(c)));
-    }
-    let mut worst = 0.0_f64;
-    for link in &m.links {
-        let (sq, cq) = arms[link.arm];
-        // U = a (cos(q + θ), sin(q + θ)), by the angle sum
-        let (cp, sp) = (
-            cq * link.cos_theta - sq * link.sin_theta,
-            sq * link.cos_theta + cq * link.sin_theta,
-        );
-        let [px, py, _] = link.m;
-        let d = [
-            tcp[0] + c * px - s * py - link.a * cp,
-            tcp[1] + s * px + c * py - link.a * sp,
-            tcp[2] + link.dz,
-        ];
-        let e = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - link.l;
-        // NaN propagates as "not closed" through the caller's `<=`
-        worst = if e.is_nan() { e } else { worst.max(e.abs()) };
-    }
-    worst
 }
 
 #[cfg(test)]

@@ -171,13 +171,8 @@ mod tests {
     /// often, or the test proves nothing.
     #[test]
     fn no_valid_root_agrees_with_the_full_fallback() {
-        let mut state = 0x853c_49e6_748f_ea9b_u64;
-        let mut unit = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_support::Uniform::new(0x853c_49e6_748f_ea9b);
+        let mut unit = || uniform.next();
         let (mut fired, mut with_roots) = (0, 0);
         for name in crate::presets::names() {
             let m = crate::presets::get(name).unwrap();
