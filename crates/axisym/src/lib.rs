@@ -25,7 +25,7 @@
 //!   `#![no_std]` with `alloc`: every solver, the presets, the analysis of
 //!   one pose, with its math from the [`libm`] crate.
 #![cfg_attr(not(feature = "std"), no_std)]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 
 extern crate alloc;
 

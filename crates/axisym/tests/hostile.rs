@@ -234,24 +234,27 @@ fn simd_path(m: &Manipulator, tcp: [f64; 3]) {
     let h = m.home().tcp;
     let s = 0.05 * m.scale();
     let good = [h, [h[0] + s, h[1], h[2]], [h[0], h[1] - s, h[2] + s], h];
-    for lane in 0..lanes::LANES {
-        let mut four = good;
-        four[lane] = tcp;
-        let out = lanes::solve4(m, &four);
-        for (t, r) in four.iter().zip(&out) {
-            same_as_scalar(m, "lanes::solve4", *t, r);
-        }
-        // a lane the SIMD code solved itself is the scalar solver's solution
-        for (t, r) in four.iter().zip(lanes::try4(m, &four)) {
-            if let Some(sol) = r {
-                same_as_scalar(m, "lanes::try4", *t, &Ok(sol));
+    for backend in lanes::Backend::ALL {
+        let what = format!("lanes on {backend:?}");
+        for lane in 0..lanes::LANES {
+            let mut four = good;
+            four[lane] = tcp;
+            let out = lanes::solve4_on(backend, m, &four);
+            for (t, r) in four.iter().zip(&out) {
+                same_as_scalar(m, &what, *t, r);
+            }
+            // a lane the SIMD code solved itself is the scalar solver's solution
+            for (t, r) in four.iter().zip(lanes::try4_on(backend, m, &four)) {
+                if let Some(sol) = r {
+                    same_as_scalar(m, &what, *t, &Ok(sol));
+                }
             }
         }
-    }
-    // every lane hostile
-    let out = lanes::solve4(m, &[tcp; lanes::LANES]);
-    for r in &out {
-        same_as_scalar(m, "lanes::solve4", tcp, r);
+        // every lane hostile
+        let out = lanes::solve4_on(backend, m, &[tcp; lanes::LANES]);
+        for r in &out {
+            same_as_scalar(m, &what, tcp, r);
+        }
     }
     // through the batch: groups of four and a tail of three
     let tcps = [tcp, good[1], tcp, good[2], good[0], tcp, tcp];

@@ -8,7 +8,8 @@
 
 mod common;
 
-use axisym::ik::{lanes, semi_numerical, IkSolution, YawSeed};
+use axisym::ik::lanes::{self, Backend};
+use axisym::ik::{semi_numerical, IkSolution, YawSeed};
 use axisym::{IkError, Manipulator};
 use common::{config_diff, random_manipulator, Rng, CLUSTERINGS};
 use proptest::prelude::*;
@@ -16,26 +17,50 @@ use proptest::prelude::*;
 /// Largest difference (rad) allowed between a lane and the scalar solver.
 const AGREE: f64 = 1e-12;
 
-/// Compares the lanes (through `solve_slice`) with the scalar solver pose by
-/// pose; returns how many poses the lanes themselves solved.
+/// The backends this machine runs (the portable one always; AVX2 + FMA
+/// where the CPU has them).
+fn backends() -> Vec<Backend> {
+    Backend::ALL
+        .into_iter()
+        .filter(|b| b.is_available())
+        .collect()
+}
+
+/// [`compare_on`] on every backend this machine runs; returns how many poses
+/// the lanes themselves solved on the last (the fastest).
 fn compare(m: &Manipulator, tcps: &[[f64; 3]]) -> Result<usize, TestCaseError> {
+    let mut in_lanes = 0;
+    for backend in backends() {
+        in_lanes = compare_on(backend, m, tcps)?;
+    }
+    Ok(in_lanes)
+}
+
+/// Compares the lanes on `backend` (through `solve_slice_on`) with the
+/// scalar solver pose by pose; returns how many poses the lanes themselves
+/// solved.
+fn compare_on(
+    backend: Backend,
+    m: &Manipulator,
+    tcps: &[[f64; 3]],
+) -> Result<usize, TestCaseError> {
     let mut out = vec![Err(IkError::NoYaw { arm: 0 }); tcps.len()];
-    lanes::solve_slice(m, tcps, &mut out);
+    lanes::solve_slice_on(backend, m, tcps, &mut out);
     for (tcp, got) in tcps.iter().zip(&out) {
         let want = semi_numerical::solve(m, *tcp, YawSeed::Reference);
         match (got, &want) {
             (Ok(a), Ok(b)) => {
                 let d = config_diff(a.q, a.phi, b.q, b.phi);
-                prop_assert!(d <= AGREE, "{tcp:?}: {a:?} vs {b:?} ({d:e})");
+                prop_assert!(d <= AGREE, "{backend:?}, {tcp:?}: {a:?} vs {b:?} ({d:e})");
             }
             (Err(a), Err(b)) => prop_assert_eq!(a, b, "{:?}", tcp),
-            _ => prop_assert!(false, "{tcp:?}: status {got:?} vs scalar {want:?}"),
+            _ => prop_assert!(false, "{backend:?}, {tcp:?}: {got:?} vs scalar {want:?}"),
         }
     }
     let mut in_lanes = 0;
     for group in tcps.chunks_exact(lanes::LANES) {
         let four: [[f64; 3]; lanes::LANES] = group.try_into().unwrap();
-        for (tcp, lane) in group.iter().zip(lanes::try4(m, &four)) {
+        for (tcp, lane) in group.iter().zip(lanes::try4_on(backend, m, &four)) {
             if let Some(a) = lane {
                 let b = semi_numerical::solve(m, *tcp, YawSeed::Reference);
                 let Ok(b) = b else {
@@ -115,16 +140,19 @@ fn hostile_lanes_mixed_with_good_ones() {
             b[coordinate] = *bad;
             let mut four = [h; 4];
             four[i % 4] = b;
-            let lane = lanes::try4(&m, &four);
-            assert!(lane[i % 4].is_none() || bad.abs() < 1.0);
-            let out = lanes::solve4(&m, &four);
-            for (tcp, r) in four.iter().zip(&out) {
-                assert_eq!(
-                    r.as_ref().err(),
-                    semi_numerical::solve(&m, *tcp, YawSeed::Reference)
-                        .as_ref()
-                        .err()
-                );
+            for backend in backends() {
+                let lane = lanes::try4_on(backend, &m, &four);
+                assert!(lane[i % 4].is_none() || bad.abs() < 1.0);
+                let out = lanes::solve4_on(backend, &m, &four);
+                for (tcp, r) in four.iter().zip(&out) {
+                    assert_eq!(
+                        r.as_ref().err(),
+                        semi_numerical::solve(&m, *tcp, YawSeed::Reference)
+                            .as_ref()
+                            .err(),
+                        "{backend:?}"
+                    );
+                }
             }
         }
     }
@@ -185,10 +213,19 @@ fn bit_identical_across_runs_and_thread_counts() {
     for threads in [2, 3] {
         assert_eq!(one, run(threads));
     }
-    // and the same as the lanes on the whole slice at once
+    // and the same as the lanes on the whole slice at once, on the backend
+    // the batch chose; every backend the same from run to run
     let mut out = vec![Err(IkError::NoYaw { arm: 0 }); tcps.len()];
     lanes::solve_slice(&m, &tcps, &mut out);
     assert_eq!(one, bits(&out));
+    lanes::solve_slice_on(Backend::detect(), &m, &tcps, &mut out);
+    assert_eq!(one, bits(&out));
+    for backend in backends() {
+        let mut again = out.clone();
+        lanes::solve_slice_on(backend, &m, &tcps, &mut out);
+        lanes::solve_slice_on(backend, &m, &tcps, &mut again);
+        assert_eq!(bits(&out), bits(&again), "{backend:?}");
+    }
 }
 
 proptest! {

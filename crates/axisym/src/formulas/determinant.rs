@@ -6,7 +6,7 @@ use core::ops::{Add, Mul, Sub};
 /// Determinant of a 4×4 matrix by 2×2 minors of its first two and last
 /// two columns; for `f64`, and for the SIMD lanes' vectors (the same
 /// minors in the same order, so each lane rounds as the scalar call does).
-#[inline]
+#[inline(always)]
 pub(crate) fn det4<T>(a: &[[T; 4]; 4]) -> T
 where
     T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T>,

@@ -1,0 +1,535 @@
+//! The lane kernel: steps 1–5 of the [module docs](super) on four TCPs, in
+//! any [`Lane`] type. Every function is `#[inline(always)]`, so that the
+//! whole kernel is compiled inside its caller, with the caller's target
+//! features (see `avx2.rs`).
+
+use super::super::semi_numerical;
+use super::lane::Lane;
+use super::{CONDITIONED, CRAMER_CONDITIONED, LANES, MARGIN, YAW_NOISE};
+use crate::formulas::arm::ACOS_ROUNDING;
+use crate::formulas::coupled::{MAX_STEP, NEWTON_ITERATIONS};
+use crate::formulas::determinant::det4;
+use crate::formulas::length_equation::LinkConstants;
+use crate::manipulator::Manipulator;
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
+use crate::model::error::IkError;
+use crate::model::link::WorkingMode;
+use crate::model::singularity::{ARM_LINK_SINGULAR, DIRECT_SINGULAR, YAW_MERGE_SINGULAR};
+use crate::model::solution::{IkSolution, YawSeed};
+
+/// The lanes set in mask `m`, as bits.
+#[inline(always)]
+fn bits<V: Lane>(m: V) -> u32 {
+    m.move_mask()
+}
+
+/// Lanes that are finite and not zero.
+#[inline(always)]
+fn finite_nonzero<V: Lane>(v: V) -> V {
+    v.is_finite() & !v.cmp_eq(V::splat(0.0))
+}
+
+/// `A`, `B`, `C` of one link's length equation (or their φ-derivatives) in
+/// the lanes.
+#[derive(Clone, Copy)]
+struct AbcV<V> {
+    a: V,
+    b: V,
+    c: V,
+}
+
+impl<V: Lane> AbcV<V> {
+    #[inline(always)]
+    fn g(&self, sin_q: V, cos_q: V) -> V {
+        self.a + self.b * sin_q + self.c * cos_q
+    }
+
+    #[inline(always)]
+    fn g_q(&self, sin_q: V, cos_q: V) -> V {
+        self.b * cos_q - self.c * sin_q
+    }
+}
+
+/// One link's `g(q, φ)` coefficients (`X0 + X1 cos φ + X2 sin φ` for X = A,
+/// B, C), in the lanes.
+#[derive(Clone, Copy)]
+struct EquationV<V> {
+    a: [V; 3],
+    b: [V; 3],
+    c: [V; 3],
+}
+
+#[inline(always)]
+fn affine<V: Lane>(x: &[V; 3], c: V, s: V) -> V {
+    x[0] + x[1] * c + x[2] * s
+}
+
+/// `|x0| + |x1 c| + |x2 s|`: the size of the terms of [`affine`], to which
+/// its rounding error is proportional.
+#[inline(always)]
+fn affine_magnitude<V: Lane>(x: &[V; 3], c: V, s: V) -> V {
+    x[0].abs() + (x[1] * c).abs() + (x[2] * s).abs()
+}
+
+#[inline(always)]
+fn affine_derivative<V: Lane>(x: &[V; 3], c: V, s: V) -> V {
+    -x[1] * s + x[2] * c
+}
+
+impl<V: Lane> EquationV<V> {
+    /// `LinkConstants::equation`, lane by lane.
+    #[inline(always)]
+    fn new(k: &LinkConstants, x: V, y: V, z: V) -> Self {
+        let [mx, my, _] = k.m;
+        let vz = z + V::splat(k.dz);
+        let two_a = 2.0 * k.a;
+        let tx = V::splat(k.cos_theta) * x + V::splat(k.sin_theta) * y;
+        let ty = V::splat(-k.sin_theta) * x + V::splat(k.cos_theta) * y;
+        let [mrx, mry] = k.m_rot;
+        EquationV {
+            a: [
+                V::splat(k.k0) + x * x + y * y + vz * vz,
+                V::splat(2.0) * (x * V::splat(mx) + y * V::splat(my)),
+                V::splat(2.0) * (y * V::splat(mx) - x * V::splat(my)),
+            ],
+            b: [
+                V::splat(-two_a) * ty,
+                V::splat(-two_a * mry),
+                V::splat(-two_a * mrx),
+            ],
+            c: [
+                V::splat(-two_a) * tx,
+                V::splat(-two_a * mrx),
+                V::splat(two_a * mry),
+            ],
+        }
+    }
+
+    #[inline(always)]
+    fn at(&self, c: V, s: V) -> AbcV<V> {
+        AbcV {
+            a: affine(&self.a, c, s),
+            b: affine(&self.b, c, s),
+            c: affine(&self.c, c, s),
+        }
+    }
+
+    /// The sizes of the terms of [`EquationV<V>::at`] (see [`affine_magnitude`]).
+    #[inline(always)]
+    fn magnitude_at(&self, c: V, s: V) -> AbcV<V> {
+        AbcV {
+            a: affine_magnitude(&self.a, c, s),
+            b: affine_magnitude(&self.b, c, s),
+            c: affine_magnitude(&self.c, c, s),
+        }
+    }
+
+    #[inline(always)]
+    fn derivative_at(&self, c: V, s: V) -> AbcV<V> {
+        AbcV {
+            a: affine_derivative(&self.a, c, s),
+            b: affine_derivative(&self.b, c, s),
+            c: affine_derivative(&self.c, c, s),
+        }
+    }
+}
+
+/// `CoupledValue` in the lanes.
+struct ValueV<V> {
+    e: V,
+    de: V,
+    ns: V,
+    nc: V,
+    d: V,
+    j: AbcV<V>,
+    k: AbcV<V>,
+    dj: AbcV<V>,
+    dk: AbcV<V>,
+}
+
+/// `Coupled::value`, lane by lane (same formulas, same order).
+#[inline(always)]
+fn value<V: Lane>(ej: &EquationV<V>, ek: &EquationV<V>, c: V, s: V) -> ValueV<V> {
+    let j = ej.at(c, s);
+    let k = ek.at(c, s);
+    let dj = ej.derivative_at(c, s);
+    let dk = ek.derivative_at(c, s);
+    let ns = k.a * j.c - j.a * k.c;
+    let nc = j.a * k.b - k.a * j.b;
+    let d = j.b * k.c - k.b * j.c;
+    let dns = dk.a * j.c + k.a * dj.c - dj.a * k.c - j.a * dk.c;
+    let dnc = dj.a * k.b + j.a * dk.b - dk.a * j.b - k.a * dj.b;
+    let dd = dj.b * k.c + j.b * dk.c - dk.b * j.c - k.b * dj.c;
+    ValueV {
+        e: ns * ns + nc * nc - d * d,
+        de: V::splat(2.0) * (ns * dns + nc * dnc - d * dd),
+        ns,
+        nc,
+        d,
+        j,
+        k,
+        dj,
+        dk,
+    }
+}
+
+/// A first-order bound, in units of ε, of the rounding error of φ at a root
+/// `v` of `E` at (cos φ, sin φ) = (`c`, `s`): the rounding error of `E`
+/// (from the sizes of the terms of `A`, `B`, `C` of both links, through the
+/// Cramer numerators and the determinant) over `|dE/dφ|`.
+#[inline(always)]
+fn yaw_noise<V: Lane>(ej: &EquationV<V>, ek: &EquationV<V>, v: &ValueV<V>, c: V, s: V) -> V {
+    let j = ej.magnitude_at(c, s);
+    let k = ek.magnitude_at(c, s);
+    let ns = k.a * j.c + j.a * k.c;
+    let nc = j.a * k.b + k.a * j.b;
+    let d = j.b * k.c + k.b * j.c;
+    let e = v.ns.abs() * ns + v.nc.abs() * nc + v.d.abs() * d;
+    V::splat(2.0) * e / v.de.abs()
+}
+
+/// `arm::wrap`, lane by lane: the angle in (−π, π].
+#[inline(always)]
+fn wrap<V: Lane>(angle: V) -> V {
+    use core::f64::consts::{PI, TAU};
+    let inside = angle.cmp_gt(V::splat(-PI)) & angle.cmp_le(V::splat(PI));
+    if bits(inside) == 0b1111 {
+        return angle;
+    }
+    // round half away from zero, as f64::round
+    let t = angle / V::splat(TAU);
+    let r = (t.abs() + V::splat(0.5)).floor().copysign(t);
+    let w = angle - V::splat(TAU) * r;
+    let w = w.cmp_le(V::splat(-PI)).blend(w + V::splat(TAU), w);
+    let w = w.cmp_gt(V::splat(PI)).blend(w - V::splat(TAU), w);
+    inside.blend(angle, w)
+}
+
+/// The seed table's yaw (`SeedTable::yaw`, else `Manipulator::reference_yaw`)
+/// for the four TCPs: radius and azimuth in the lanes, cells per lane.
+#[inline(always)]
+fn seeds<V: Lane>(m: &Manipulator, x: V, y: V, z: V) -> V {
+    let azimuth = y.atan2(x);
+    let t = &m.table;
+    let reference = wrap(azimuth + V::splat(m.yaw_offset));
+    if t.nr == 0 {
+        return reference;
+    }
+    let r = (x * x + y * y).sqrt();
+    let u = ((r - V::splat(t.r0)) / V::splat(t.dr)).to_array();
+    let v = ((z - V::splat(t.z0)) / V::splat(t.dz)).round().to_array();
+    let rows = t.cells.len() / t.nr;
+    let (az, mut phi) = (azimuth.to_array(), reference.to_array());
+    for lane in 0..LANES {
+        let (u, v) = (u[lane], v[lane]);
+        if !(u >= 0.0 && v >= 0.0 && u < t.nr as f64 && v < rows as f64) {
+            continue;
+        }
+        let (k, j) = (u.floor() as usize, v as usize);
+        let Some(row) = t.cells.get(j * t.nr..(j + 1) * t.nr) else {
+            continue;
+        };
+        let seed = match (
+            row.get(k).copied().flatten(),
+            row.get(k + 1).copied().flatten(),
+        ) {
+            (Some(a), Some(b)) => {
+                let f = u - k as f64;
+                Some(az[lane] + a.phi + f * crate::formulas::arm::wrap(b.phi - a.phi))
+            }
+            (Some(a), None) => Some(az[lane] + a.phi),
+            (None, Some(b)) => Some(az[lane] + b.phi),
+            (None, None) => None,
+        };
+        if let Some(s) = seed {
+            phi[lane] = s;
+        }
+    }
+    V::new(phi)
+}
+
+/// `newton_at` in the lanes, from `phi`: the lanes that settled (bit mask),
+/// and φ, cos φ, sin φ.
+#[inline(always)]
+fn newton<V: Lane>(
+    ej: &EquationV<V>,
+    ek: &EquationV<V>,
+    mut phi: V,
+    mut active: u32,
+) -> (u32, V, V, V) {
+    let (mut s, mut c) = phi.sin_cos();
+    let mut previous = V::splat(f64::INFINITY);
+    // lanes still iterating / settled on a root
+    let mut settled = 0u32;
+    for _ in 0..NEWTON_ITERATIONS {
+        if active == 0 {
+            break;
+        }
+        let v = value(ej, ek, c, s);
+        let zero = bits(v.e.cmp_eq(V::splat(0.0))) & active;
+        settled |= zero;
+        active &= !zero;
+        let bad = !bits(finite_nonzero(v.de) & v.e.is_finite());
+        active &= !bad;
+        if active == 0 {
+            break;
+        }
+        let step = (-v.e / v.de)
+            .max(V::splat(-MAX_STEP))
+            .min(V::splat(MAX_STEP));
+        let on = V::mask_of(active);
+        let step = on.blend(step, V::splat(0.0));
+        phi += step;
+        let small = step.abs().cmp_lt(V::splat(1e-2));
+        let d2 = step * step;
+        let cd = V::splat(1.0)
+            - d2 * (V::splat(0.5) - d2 * (V::splat(1.0 / 24.0) - d2 / V::splat(720.0)));
+        let sd = step
+            * (V::splat(1.0)
+                - d2 * (V::splat(1.0 / 6.0)
+                    - d2 * (V::splat(1.0 / 120.0) - d2 / V::splat(5040.0))));
+        let (c1, s1) = (c * cd - s * sd, s * cd + c * sd);
+        if bits(small) & active == active {
+            c = on.blend(c1, c);
+            s = on.blend(s1, s);
+        } else {
+            let (s2, c2) = phi.sin_cos();
+            c = on.blend(small.blend(c1, c2), c);
+            s = on.blend(small.blend(s1, s2), s);
+        }
+        let a = step.abs();
+        let stop = a.cmp_le(V::splat(1e-14) * (V::splat(1.0) + phi.abs()))
+            | (a.cmp_le(V::splat(1e-8)) & a.cmp_le(V::splat(1e-3) * previous));
+        let stop = bits(stop) & active;
+        settled |= stop;
+        active &= !stop;
+        previous = on.blend(a, previous);
+    }
+    // A lane that spent the budget (a near-double root, where convergence is
+    // only linear) is left to the scalar path.
+    (settled, phi, c, s)
+}
+
+/// `arm_direction` in the lanes for constraint `k`: `(cos ψ, sin ψ)` and the
+/// lanes where it is regular with margin (the others go to the scalar path).
+#[inline(always)]
+fn arm_direction<V: Lane>(k: &LinkConstants, p: [V; 3], vertical: V, scale: f64) -> (V, V, V) {
+    let r2 = p[0] * p[0] + p[1] * p[1];
+    let r = r2.sqrt();
+    let (a, l) = (k.a, k.l);
+    let mut ok = r.cmp_gt(V::splat(f64::EPSILON * scale));
+    let cos_qd = (r2 + vertical * vertical + V::splat(a * a - l * l)) / (V::splat(2.0 * a) * r);
+    // |cos q_d| ≤ 1 (the clamp within rounding is left to the scalar path)
+    ok &= cos_qd.abs().cmp_le(V::splat(1.0 - ACOS_ROUNDING));
+    let sin_qd = (V::splat(1.0) - cos_qd * cos_qd).max(V::splat(0.0)).sqrt();
+    ok &= sin_qd.cmp_ge(V::splat(CONDITIONED));
+    let (cm, sm) = (p[0] / r, p[1] / r);
+    let (cp, sp) = match k.mode {
+        WorkingMode::Right => (cm * cos_qd + sm * sin_qd, sm * cos_qd - cm * sin_qd),
+        WorkingMode::Left => (cm * cos_qd - sm * sin_qd, sm * cos_qd + cm * sin_qd),
+    };
+    (cp, sp, ok)
+}
+
+/// The lanes' solutions (valid where the returned mask is set).
+pub(super) struct LaneSolutions {
+    pub(super) ok: u32,
+    pub(super) phi: [f64; LANES],
+    pub(super) q: [[f64; LANES]; 3],
+}
+
+/// Steps 1–5 of the module docs on four TCPs.
+#[inline(always)]
+pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneSolutions {
+    let x = V::new([tcps[0][0], tcps[1][0], tcps[2][0], tcps[3][0]]);
+    let y = V::new([tcps[0][1], tcps[1][1], tcps[2][1], tcps[3][1]]);
+    let z = V::new([tcps[0][2], tcps[1][2], tcps[2][2], tcps[3][2]]);
+    let none = LaneSolutions {
+        ok: 0,
+        phi: [0.0; LANES],
+        q: [[0.0; LANES]; 3],
+    };
+    // 1. check_tcp, with the shortfall strictly negative by a margin
+    let mut ok = x.is_finite() & y.is_finite() & z.is_finite();
+    let r = (x * x + y * y).sqrt();
+    for k in &m.constraints {
+        let horizontal = r - V::splat(k.reach);
+        let vertical = (z + V::splat(k.dz)).abs() - V::splat(k.l);
+        let shortfall = horizontal.max(vertical);
+        ok &= shortfall.cmp_lt(V::splat(-MARGIN * m.scale));
+    }
+    let active = bits(ok);
+    if active == 0 {
+        return none;
+    }
+    // 2. seed; 3. Newton
+    let phi0 = seeds(m, x, y, z);
+    let ej = EquationV::new(&m.constraints[0], x, y, z);
+    let ek = EquationV::new(&m.constraints[1], x, y, z);
+    let (settled, phi, cos_phi, sin_phi) = newton(&ej, &ek, phi0, active);
+    if settled == 0 {
+        return none;
+    }
+    // 4. candidate_at: arm angle, closure, verdict
+    let v = value(&ej, &ek, cos_phi, sin_phi);
+    let n = (v.ns * v.ns + v.nc * v.nc).sqrt();
+    let magnitude = (v.k.a * v.j.c).abs()
+        + (v.j.a * v.k.c).abs()
+        + (v.j.a * v.k.b).abs()
+        + (v.k.a * v.j.b).abs();
+    let mut ok = V::mask_of(settled)
+        & n.cmp_gt(V::splat(0.0))
+        & !v.d.cmp_eq(V::splat(0.0))
+        & n.cmp_ge(V::splat(CRAMER_CONDITIONED) * magnitude);
+    ok &= yaw_noise(&ej, &ek, &v, cos_phi, sin_phi).cmp_le(V::splat(YAW_NOISE));
+    let sign = V::splat(1.0).copysign(v.d);
+    let sin_q = sign * v.ns / n;
+    let cos_q = sign * v.nc / n;
+    let tol = V::splat(1e-9 * m.scale * (1.0 - MARGIN));
+    let cj = &m.constraints[0];
+    let ck = &m.constraints[1];
+    let e_j = v.j.g(sin_q, cos_q).abs() / V::splat(2.0 * cj.l);
+    let e_k = v.k.g(sin_q, cos_q).abs() / V::splat(2.0 * ck.l);
+    ok &= e_j.cmp_le(tol) & e_k.cmp_le(tol);
+    let gq_j = v.j.g_q(sin_q, cos_q);
+    let gq_k = v.k.g_q(sin_q, cos_q);
+    let gphi_j = v.dj.g(sin_q, cos_q);
+    let gphi_k = v.dk.g(sin_q, cos_q);
+    let slope = -gphi_j / gq_j + gphi_k / gq_k;
+    let sqd_j = (gq_j / (v.j.b * v.j.b + v.j.c * v.j.c).sqrt()).abs();
+    let sqd_k = (gq_k / (v.k.b * v.k.b + v.k.c * v.k.c).sqrt()).abs();
+    let singular = V::splat(CONDITIONED.max(ARM_LINK_SINGULAR * (1.0 + MARGIN)));
+    ok &= sqd_j.cmp_ge(singular) & sqd_k.cmp_ge(singular);
+    ok &= match cj.mode {
+        WorkingMode::Right => gq_j.cmp_lt(V::splat(0.0)) & gq_k.cmp_lt(V::splat(0.0)),
+        WorkingMode::Left => gq_j.cmp_gt(V::splat(0.0)) & gq_k.cmp_gt(V::splat(0.0)),
+    };
+    ok &= slope
+        .abs()
+        .cmp_ge(V::splat(YAW_MERGE_SINGULAR * (1.0 + MARGIN)));
+    ok &= if m.branch {
+        slope.cmp_gt(V::splat(0.0))
+    } else {
+        slope.cmp_lt(V::splat(0.0))
+    };
+    if bits(ok) == 0 {
+        return none;
+    }
+    // 5. complete_at
+    let tcp = [x, y, z];
+    let mut rows = [[V::splat(0.0); 4]; 4];
+    let mut q = [V::splat(0.0); 3];
+    for (row, k) in m.constraints.iter().enumerate() {
+        let [mx, my, mz] = k.m;
+        let p = [
+            x + cos_phi * V::splat(mx) - sin_phi * V::splat(my),
+            y + sin_phi * V::splat(mx) + cos_phi * V::splat(my),
+            z + V::splat(mz),
+        ];
+        let vertical = z + V::splat(k.dz);
+        let (ct, st) = (V::splat(k.cos_theta), V::splat(k.sin_theta));
+        let (cp, sp) = if row < 2 {
+            (cos_q * ct - sin_q * st, sin_q * ct + cos_q * st)
+        } else {
+            let (cp, sp, regular) = arm_direction(k, p, vertical, m.scale);
+            ok &= regular;
+            q[k.arm] = wrap((sp * ct - cp * st).atan2(cp * ct + sp * st));
+            (cp, sp)
+        };
+        let d = [
+            p[0] - V::splat(k.a) * cp,
+            p[1] - V::splat(k.a) * sp,
+            vertical,
+        ];
+        let (rx, ry) = (p[0] - tcp[0], p[1] - tcp[1]);
+        let inv_l = V::splat(1.0 / k.l);
+        rows[row] = [
+            d[0] * inv_l,
+            d[1] * inv_l,
+            d[2] * inv_l,
+            (d[1] * rx - d[0] * ry) * inv_l / V::splat(m.scale),
+        ];
+    }
+    q[cj.arm] = wrap(sin_q.atan2(cos_q));
+    let det = det4(&rows);
+    ok &= det.abs().cmp_ge(V::splat(DIRECT_SINGULAR * (1.0 + MARGIN)));
+    ok &= if m.assembly {
+        det.cmp_gt(V::splat(0.0))
+    } else {
+        det.cmp_lt(V::splat(0.0))
+    };
+    LaneSolutions {
+        ok: bits(ok),
+        phi: wrap(phi).to_array(),
+        q: [q[0].to_array(), q[1].to_array(), q[2].to_array()],
+    }
+}
+
+impl LaneSolutions {
+    /// The lanes' solutions: `Some` where a lane solved its pose.
+    #[inline(always)]
+    pub(super) fn solutions(&self) -> [Option<IkSolution>; LANES] {
+        core::array::from_fn(|lane| {
+            (self.ok & (1 << lane) != 0).then(|| IkSolution {
+                q: [self.q[0][lane], self.q[1][lane], self.q[2][lane]],
+                phi: self.phi[lane],
+            })
+        })
+    }
+}
+
+/// `solve_slice` in lanes of type `V`: groups of four through [`lanes`],
+/// the lanes it leaves and a last group of fewer than four on the scalar
+/// path.
+#[inline(always)]
+pub(super) fn solve_slice<V: Lane>(
+    m: &Manipulator,
+    tcps: &[[f64; 3]],
+    out: &mut [Result<IkSolution, IkError>],
+) {
+    let mut groups = tcps.chunks_exact(LANES);
+    let mut slots = out.chunks_exact_mut(LANES);
+    for (group, slot) in (&mut groups).zip(&mut slots) {
+        let mut four = [[0.0; 3]; LANES];
+        four.copy_from_slice(group);
+        let solved = lanes::<V>(m, &four).solutions();
+        for ((o, s), &tcp) in slot.iter_mut().zip(solved).zip(&four) {
+            *o = match s {
+                Some(solution) => Ok(solution),
+                None => semi_numerical::solve(m, tcp, YawSeed::Reference),
+            };
+        }
+    }
+    let done = tcps.len().min(out.len()) / LANES * LANES;
+    for (o, &tcp) in out.iter_mut().zip(tcps).skip(done) {
+        *o = semi_numerical::solve(m, tcp, YawSeed::Reference);
+    }
+}
+
+#[cfg(all(test, feature = "std"))]
+pub(super) mod tests {
+    use super::*;
+    use crate::solvers::ik::lanes::lane::tests::rng;
+
+    /// The lanes' `wrap` against the scalar `arm::wrap`, to the bit.
+    #[inline(always)]
+    pub(in super::super) fn check_wrap<V: Lane>() {
+        let mut state = 5;
+        for _ in 0..10_000 {
+            let a: [f64; 4] = core::array::from_fn(|_| (rng(&mut state) - 0.5) * 100.0);
+            let w = wrap(V::new(a)).to_array();
+            for lane in 0..4 {
+                assert_eq!(
+                    w[lane].to_bits(),
+                    crate::formulas::arm::wrap(a[lane]).to_bits()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn portable_wrap_matches_scalar_wrap() {
+        check_wrap::<wide::f64x4>();
+    }
+}

@@ -1,0 +1,296 @@
+//! The semi-numerical method on four independent poses at once, in SIMD
+//! lanes (`wide::f64x4`: one AVX register, or two SSE2/NEON registers).
+//!
+//! Every pose starts from the reference seed ([`YawSeed::Reference`]), as
+//! [`semi_numerical::solve`] does for a cold pose. The lanes run together:
+//!
+//! 1. the TCP checks (finite, within the crude reach of every link);
+//! 2. the seed from the manipulator's seed table (its cells are read per
+//!    lane; the radius and azimuth are computed in the lanes);
+//! 3. Newton on the eliminated equation `E(φ)` of eq. (14)/(15), with masks:
+//!    a lane stops when its step is at rounding level or in the quadratic
+//!    regime, exactly as the scalar iteration does;
+//! 4. the arm angle of the coupled arm, the closure of both its links and the
+//!    verdict of home's branch (DESIGN §2);
+//! 5. the other arms (eq. 10–12 in vector form) and the assembly check
+//!    (DESIGN §3).
+//!
+//! A lane is finished on the scalar path ([`semi_numerical::solve`], from the
+//! start) whenever it needs anything else: a non-finite or unreachable TCP,
+//! a Newton iteration that does not settle, an ill-conditioned root φ
+//! ([`YAW_NOISE`]) or arm angle ([`CONDITIONED`], [`CRAMER_CONDITIONED`]), a
+//! verdict other than valid, a singular or out-of-reach arm, another
+//! assembly mode. So every error, and
+//! every branch rule, is the scalar solver's own.
+//!
+//! # Accuracy
+//!
+//! The lanes compute the same formulas as the scalar solver, in the same
+//! order; `sin_cos` and `atan2` come from `wide` (Cephes / VCL polynomials
+//! with Cody–Waite reduction, within an ulp or two of the platform's libm),
+//! `sqrt` is the hardware's. So a lane's φ and q agree with the scalar
+//! solver's to rounding (the property test `tests/simd.rs` checks ≤ 1e-12
+//! rad). A lane is accepted only when each of its tests passes with a
+//! relative margin of [`MARGIN`] past its threshold: within that margin, a
+//! rounding-level difference could flip the scalar solver's decision, and the
+//! lane is redone on the scalar path instead. The statuses are therefore the
+//! scalar solver's.
+//!
+//! # Determinism
+//!
+//! The result of a pose depends only on the pose, its position in its group
+//! of four (which lanes it shares is irrelevant: lanes do not mix), and the
+//! build's target features: the same on every run and thread count.
+//!
+//! ```
+//! use axisym::ik::{lanes, semi_numerical, YawSeed};
+//! let m = axisym::presets::get("tau-triangular").unwrap();
+//! let tcps = [[1.0, 0.2, 0.1], [1.3, -0.4, 0.0], [f64::NAN, 0.0, 0.0], [0.9, 0.5, -0.1]];
+//! let out = lanes::solve4(&m, &tcps);
+//! for (tcp, r) in tcps.iter().zip(&out) {
+//!     let scalar = semi_numerical::solve(&m, *tcp, YawSeed::Reference);
+//!     match (r, &scalar) {
+//!         (Ok(a), Ok(b)) => assert!((a.phi - b.phi).abs() < 1e-12),
+//!         (Err(a), Err(b)) => assert_eq!(a, b),
+//!         _ => panic!("statuses differ"),
+//!     }
+//! }
+//! ```
+
+mod kernel;
+mod lane;
+
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+mod avx2;
+
+use super::semi_numerical;
+use crate::manipulator::Manipulator;
+use crate::model::error::IkError;
+use crate::model::solution::{IkSolution, YawSeed};
+
+/// Number of lanes.
+pub const LANES: usize = 4;
+
+/// Relative margin past each threshold (closure, `|sin q_d|`, `|df/dφ|`,
+/// `|det J|`) a lane must clear to be accepted; closer lanes are redone on
+/// the scalar path.
+pub const MARGIN: f64 = 1e-6;
+
+/// Smallest `|sin q_d|` of a link the lanes accept. Near an arm–link
+/// singularity an arm angle is ill-conditioned (a rounding-level change of
+/// φ moves it by about `ε / |sin q_d|`), and there the lanes could differ
+/// from the scalar solver by more than 1e-12 rad; such poses (rare) run on
+/// the scalar path.
+pub const CONDITIONED: f64 = 1e-2;
+
+/// Smallest ratio the lanes accept of the Cramer numerator `hypot(N_s, N_c)`
+/// of the coupled arm's angle to the sum of the magnitudes of its terms.
+/// Two nearly parallel links of the coupled arm make the elimination cancel:
+/// the arm angle then carries a rounding error of about `ε / ratio`, and
+/// such poses run on the scalar path (which is the reference there). At
+/// 1e-3 the worst lane seen in a sweep of 1.4 M poses was 3.5e-13 rad off
+/// (the coupled arm's angle); at 3e-3, 1.3e-13 rad, for 0.5% more poses on
+/// the scalar path.
+pub const CRAMER_CONDITIONED: f64 = 3e-3;
+
+/// Largest rounding error of φ, in units of ε (the bound of `yaw_noise`),
+/// the lanes accept. Where the eliminated equation `E(φ)` is flat against
+/// the rounding of its terms (near a double root, or with large cancelling
+/// terms), the root is ill-conditioned: an ulp of difference in `sin_cos`
+/// moves it by `ε · noise`, and the lanes could land further than 1e-12 rad
+/// from the scalar solver's root. Such poses run on the scalar path.
+pub const YAW_NOISE: f64 = 1e3;
+
+/// The vector instructions the lanes run on.
+///
+/// [`try4`], [`solve4`] and [`solve_slice`] use [`Backend::detect`]: AVX2
+/// with FMA where the CPU has them (checked once per call, at run time), the
+/// portable `wide::f64x4` otherwise. Both give the scalar solver's statuses
+/// and agree with it to 1e-12 rad; they can differ from each other in the
+/// last bits (FMA rounds once where the portable path rounds twice), so a
+/// result is bit-identical on one machine, run after run and at any thread
+/// count, not across CPUs with different features.
+///
+/// ```
+/// use axisym::ik::lanes::Backend;
+/// let best = Backend::detect();
+/// assert!(best.is_available());
+/// assert!(Backend::Portable.is_available());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Backend {
+    /// `wide::f64x4`: one AVX register when the whole build targets AVX,
+    /// else two SSE2 (x86-64) or NEON (aarch64) registers; a scalar
+    /// emulation elsewhere.
+    Portable,
+    /// AVX2 and FMA on x86-64, in a kernel compiled for them and chosen at
+    /// run time (needs the `std` feature for the detection).
+    Avx2Fma,
+}
+
+impl Backend {
+    /// Every backend, in order of preference (fastest last).
+    pub const ALL: [Backend; 2] = [Backend::Portable, Backend::Avx2Fma];
+
+    /// The fastest backend this CPU and build can run.
+    ///
+    /// ```
+    /// let b = axisym::ik::lanes::Backend::detect();
+    /// println!("lanes on {b:?}");
+    /// ```
+    pub fn detect() -> Backend {
+        if Backend::Avx2Fma.is_available() {
+            Backend::Avx2Fma
+        } else {
+            Backend::Portable
+        }
+    }
+
+    /// Whether this CPU and build can run the backend.
+    ///
+    /// ```
+    /// use axisym::ik::lanes::Backend;
+    /// let usable: Vec<Backend> = Backend::ALL.into_iter().filter(|b| b.is_available()).collect();
+    /// assert_eq!(usable[0], Backend::Portable);
+    /// ```
+    pub fn is_available(self) -> bool {
+        match self {
+            Backend::Portable => true,
+            #[cfg(all(feature = "std", target_arch = "x86_64"))]
+            Backend::Avx2Fma => avx2::available(),
+            #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+            Backend::Avx2Fma => false,
+        }
+    }
+}
+
+/// The kernel on four TCPs, on `backend` if it is available, else on the
+/// portable one.
+#[inline]
+fn lanes_on(backend: Backend, m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> kernel::LaneSolutions {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if backend == Backend::Avx2Fma {
+        if let Some(s) = avx2::lanes(m, tcps) {
+            return s;
+        }
+    }
+    let _ = backend;
+    kernel::lanes::<wide::f64x4>(m, tcps)
+}
+
+/// The lanes alone on four poses: `Some` where a lane solved its pose,
+/// `None` where the pose needs the scalar path (see the module docs).
+/// Every `Some` agrees with [`semi_numerical::solve`] from the reference
+/// seed to rounding. Runs on [`Backend::detect`].
+///
+/// ```
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let h = m.home().tcp;
+/// let out = axisym::ik::lanes::try4(&m, &[h, h, [f64::NAN; 3], h]);
+/// assert!(out[0].is_some() && out[2].is_none());
+/// ```
+pub fn try4(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> [Option<IkSolution>; LANES] {
+    try4_on(Backend::detect(), m, tcps)
+}
+
+/// [`try4`] on a chosen backend (the portable one if `backend` is not
+/// available here).
+///
+/// ```
+/// use axisym::ik::lanes::{try4_on, Backend};
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let h = m.home().tcp;
+/// for b in Backend::ALL {
+///     assert!(try4_on(b, &m, &[h; 4]).iter().all(|s| s.is_some()));
+/// }
+/// ```
+pub fn try4_on(
+    backend: Backend,
+    m: &Manipulator,
+    tcps: &[[f64; 3]; LANES],
+) -> [Option<IkSolution>; LANES] {
+    lanes_on(backend, m, tcps).solutions()
+}
+
+/// Solves four independent poses, each from the reference seed: the lanes
+/// where they can, the scalar [`semi_numerical::solve`] for the others.
+/// Runs on [`Backend::detect`].
+///
+/// ```
+/// let m = axisym::presets::get("symmetric-quadrilateral").unwrap();
+/// let tcps = [[1.4, -0.3, 0.2], [1.2, 0.1, 0.0], [1e300, 0.0, 0.0], [1.3, 0.3, 0.1]];
+/// let out = axisym::ik::lanes::solve4(&m, &tcps);
+/// assert!(out[0].is_ok() && out[1].is_ok() && out[3].is_ok());
+/// assert!(matches!(out[2], Err(axisym::IkError::OutOfReach { .. })));
+/// ```
+pub fn solve4(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> [Result<IkSolution, IkError>; LANES] {
+    solve4_on(Backend::detect(), m, tcps)
+}
+
+/// [`solve4`] on a chosen backend (the portable one if `backend` is not
+/// available here).
+///
+/// ```
+/// use axisym::ik::lanes::{solve4_on, Backend};
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let out = solve4_on(Backend::Portable, &m, &[[1.0, 0.2, 0.1]; 4]);
+/// assert!(out.iter().all(|r| r.is_ok()));
+/// ```
+pub fn solve4_on(
+    backend: Backend,
+    m: &Manipulator,
+    tcps: &[[f64; 3]; LANES],
+) -> [Result<IkSolution, IkError>; LANES] {
+    let lanes = try4_on(backend, m, tcps);
+    core::array::from_fn(|lane| match lanes[lane] {
+        Some(solution) => Ok(solution),
+        None => semi_numerical::solve(m, tcps[lane], YawSeed::Reference),
+    })
+}
+
+/// Solves independent poses into `out` (as many slots as `tcps`; extra
+/// slots on either side are left alone), four at a time as [`solve4`]
+/// does; a last group of fewer than four runs on the scalar path.
+/// Allocates nothing. Runs on [`Backend::detect`], chosen once for the
+/// whole slice.
+///
+/// ```
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let tcps: Vec<[f64; 3]> = (0..10).map(|i| [0.8 + 0.05 * i as f64, 0.1, 0.0]).collect();
+/// let mut out = vec![Err(axisym::IkError::NoYaw { arm: 1 }); tcps.len()];
+/// axisym::ik::lanes::solve_slice(&m, &tcps, &mut out);
+/// assert!(out.iter().all(|r| r.is_ok()));
+/// ```
+pub fn solve_slice(m: &Manipulator, tcps: &[[f64; 3]], out: &mut [Result<IkSolution, IkError>]) {
+    solve_slice_on(Backend::detect(), m, tcps, out);
+}
+
+/// [`solve_slice`] on a chosen backend (the portable one if `backend` is
+/// not available here).
+///
+/// ```
+/// use axisym::ik::lanes::{solve_slice_on, Backend};
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let tcps = vec![[1.0, 0.2, 0.1]; 9];
+/// let mut a = vec![Err(axisym::IkError::NoYaw { arm: 1 }); 9];
+/// let mut b = a.clone();
+/// solve_slice_on(Backend::Portable, &m, &tcps, &mut a);
+/// solve_slice_on(Backend::detect(), &m, &tcps, &mut b);
+/// for (a, b) in a.iter().zip(&b) {
+///     assert!((a.as_ref().unwrap().phi - b.as_ref().unwrap().phi).abs() < 1e-12);
+/// }
+/// ```
+pub fn solve_slice_on(
+    backend: Backend,
+    m: &Manipulator,
+    tcps: &[[f64; 3]],
+    out: &mut [Result<IkSolution, IkError>],
+) {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if backend == Backend::Avx2Fma && avx2::solve_slice(m, tcps, out) {
+        return;
+    }
+    let _ = backend;
+    kernel::solve_slice::<wide::f64x4>(m, tcps, out);
+}
