@@ -39,9 +39,8 @@
 
 #![allow(unsafe_code)]
 
-use super::kernel::{self, LaneSolutions};
+use super::kernel::{self, LaneSolutions, LANES};
 use super::lane::Lane;
-use super::LANES;
 use crate::manipulator::Manipulator;
 use crate::model::error::IkError;
 use crate::model::solution::IkSolution;

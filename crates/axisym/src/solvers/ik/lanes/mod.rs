@@ -68,38 +68,7 @@ use crate::manipulator::Manipulator;
 use crate::model::error::IkError;
 use crate::model::solution::{IkSolution, YawSeed};
 
-/// Number of lanes.
-pub const LANES: usize = 4;
-
-/// Relative margin past each threshold (closure, `|sin q_d|`, `|df/dφ|`,
-/// `|det J|`) a lane must clear to be accepted; closer lanes are redone on
-/// the scalar path.
-pub const MARGIN: f64 = 1e-6;
-
-/// Smallest `|sin q_d|` of a link the lanes accept. Near an arm–link
-/// singularity an arm angle is ill-conditioned (a rounding-level change of
-/// φ moves it by about `ε / |sin q_d|`), and there the lanes could differ
-/// from the scalar solver by more than 1e-12 rad; such poses (rare) run on
-/// the scalar path.
-pub const CONDITIONED: f64 = 1e-2;
-
-/// Smallest ratio the lanes accept of the Cramer numerator `hypot(N_s, N_c)`
-/// of the coupled arm's angle to the sum of the magnitudes of its terms.
-/// Two nearly parallel links of the coupled arm make the elimination cancel:
-/// the arm angle then carries a rounding error of about `ε / ratio`, and
-/// such poses run on the scalar path (which is the reference there). At
-/// 1e-3 the worst lane seen in a sweep of 1.4 M poses was 3.5e-13 rad off
-/// (the coupled arm's angle); at 3e-3, 1.3e-13 rad, for 0.5% more poses on
-/// the scalar path.
-pub const CRAMER_CONDITIONED: f64 = 3e-3;
-
-/// Largest rounding error of φ, in units of ε (the bound of `yaw_noise`),
-/// the lanes accept. Where the eliminated equation `E(φ)` is flat against
-/// the rounding of its terms (near a double root, or with large cancelling
-/// terms), the root is ill-conditioned: an ulp of difference in `sin_cos`
-/// moves it by `ε · noise`, and the lanes could land further than 1e-12 rad
-/// from the scalar solver's root. Such poses run on the scalar path.
-pub const YAW_NOISE: f64 = 1e3;
+pub use kernel::{CONDITIONED, CRAMER_CONDITIONED, LANES, MARGIN, YAW_NOISE};
 
 /// The vector instructions the lanes run on.
 ///
