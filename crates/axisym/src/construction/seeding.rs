@@ -61,13 +61,6 @@ impl SeedTable {
                 }
             }
         }
-        SeedTable {
-            r0,
-            dr,
-            z0,
-            dz,
-            nr,
-            cells,
-        }
+        SeedTable::new(r0, dr, z0, dz, nr, cells)
     }
 }

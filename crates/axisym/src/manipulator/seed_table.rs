@@ -28,9 +28,46 @@ pub(crate) struct SeedTable {
     pub(crate) dz: f64,
     pub(crate) nr: usize,
     pub(crate) cells: Vec<Option<Anchor>>,
+    /// Per cell, the yaw seed's line in the radial fraction `t` of the cell:
+    /// `[base, slope]`, the seed being `azimuth + base + t · slope`; NaN
+    /// where the cell and its outer neighbour have no entry. Derived from
+    /// `cells` by [`SeedTable::new`].
+    pub(crate) lines: Vec<[f64; 2]>,
 }
 
 impl SeedTable {
+    /// The table of `cells` (`nr` per row, rows from `z0` in steps of `dz`,
+    /// cells from `r0` in steps of `dr`), with its [`lines`](Self::lines).
+    pub(crate) fn new(r0: f64, dr: f64, z0: f64, dz: f64, nr: usize, cells: Vec<Option<Anchor>>) -> Self {
+        let lines = cells
+            .iter()
+            .enumerate()
+            .map(|(i, a)| {
+                // the outer neighbour in the same row
+                let b = if (i + 1) % nr.max(1) == 0 {
+                    None
+                } else {
+                    cells.get(i + 1).copied().flatten()
+                };
+                match (a, b) {
+                    (Some(a), Some(b)) => [a.phi, crate::formulas::arm::wrap(b.phi - a.phi)],
+                    (Some(a), None) => [a.phi, 0.0],
+                    (None, Some(b)) => [b.phi, 0.0],
+                    (None, None) => [f64::NAN, 0.0],
+                }
+            })
+            .collect();
+        SeedTable {
+            r0,
+            dr,
+            z0,
+            dz,
+            nr,
+            cells,
+            lines,
+        }
+    }
+
     /// Home's branch yaw near a TCP: linear in r between the two nearest
     /// cells of the nearest row, rotated to the TCP's azimuth.
     #[inline]
@@ -48,20 +85,12 @@ impl SeedTable {
             return None;
         }
         let (k, j) = (u.floor() as usize, v as usize);
-        let row = self.cells.get(j * self.nr..(j + 1) * self.nr)?;
-        let azimuth = tcp[1].atan2(tcp[0]);
-        match (
-            row.get(k).copied().flatten(),
-            row.get(k + 1).copied().flatten(),
-        ) {
-            (Some(a), Some(b)) => {
-                let t = u - k as f64;
-                Some(azimuth + a.phi + t * crate::formulas::arm::wrap(b.phi - a.phi))
-            }
-            (Some(a), None) => Some(azimuth + a.phi),
-            (None, Some(b)) => Some(azimuth + b.phi),
-            (None, None) => None,
+        let [base, slope] = *self.lines.get(j * self.nr + k)?;
+        if base.is_nan() {
+            return None;
         }
+        let azimuth = tcp[1].atan2(tcp[0]);
+        Some(azimuth + base + (u - k as f64) * slope)
     }
 
     /// Every tabulated configuration.

@@ -239,7 +239,8 @@ fn wrap<V: Lane>(angle: V) -> V {
 }
 
 /// The seed table's yaw (`SeedTable::yaw`, else `Manipulator::reference_yaw`)
-/// for the four TCPs: radius and azimuth in the lanes, cells per lane.
+/// for the four TCPs: the cell's index and radial fraction in the lanes,
+/// its line (`SeedTable::lines`) read per lane.
 #[inline(always)]
 fn seeds<V: Lane>(m: &Manipulator, x: V, y: V, z: V) -> V {
     let azimuth = y.atan2(x);
@@ -249,36 +250,28 @@ fn seeds<V: Lane>(m: &Manipulator, x: V, y: V, z: V) -> V {
         return reference;
     }
     let r = (x * x + y * y).sqrt();
-    let u = ((r - V::splat(t.r0)) / V::splat(t.dr)).to_array();
-    let v = ((z - V::splat(t.z0)) / V::splat(t.dz)).round().to_array();
-    let rows = t.cells.len() / t.nr;
-    let (az, mut phi) = (azimuth.to_array(), reference.to_array());
-    for lane in 0..LANES {
-        let (u, v) = (u[lane], v[lane]);
-        if !(u >= 0.0 && v >= 0.0 && u < t.nr as f64 && v < rows as f64) {
-            continue;
-        }
-        let (k, j) = (u.floor() as usize, v as usize);
-        let Some(row) = t.cells.get(j * t.nr..(j + 1) * t.nr) else {
-            continue;
-        };
-        let seed = match (
-            row.get(k).copied().flatten(),
-            row.get(k + 1).copied().flatten(),
-        ) {
-            (Some(a), Some(b)) => {
-                let f = u - k as f64;
-                Some(az[lane] + a.phi + f * crate::formulas::arm::wrap(b.phi - a.phi))
-            }
-            (Some(a), None) => Some(az[lane] + a.phi),
-            (None, Some(b)) => Some(az[lane] + b.phi),
-            (None, None) => None,
-        };
-        if let Some(s) = seed {
-            phi[lane] = s;
-        }
-    }
-    V::new(phi)
+    let u = (r - V::splat(t.r0)) / V::splat(t.dr);
+    let v = ((z - V::splat(t.z0)) / V::splat(t.dz)).round();
+    let rows = (t.lines.len() / t.nr) as f64;
+    let zero = V::splat(0.0);
+    // beyond the table (or NaN): no entry
+    let inside = u.cmp_ge(zero)
+        & v.cmp_ge(zero)
+        & u.cmp_lt(V::splat(t.nr as f64))
+        & v.cmp_lt(V::splat(rows));
+    let k = u.floor();
+    // an integer below the table's size, exact in f64
+    let index = inside.blend(v * V::splat(t.nr as f64) + k, zero).to_array();
+    let line: [[f64; 2]; LANES] = core::array::from_fn(|lane| {
+        t.lines
+            .get(index[lane] as usize)
+            .copied()
+            .unwrap_or([f64::NAN, 0.0])
+    });
+    let base = V::new(core::array::from_fn(|lane| line[lane][0]));
+    let slope = V::new(core::array::from_fn(|lane| line[lane][1]));
+    let seed = azimuth + base + (u - k) * slope;
+    (inside & base.cmp_eq(base)).blend(seed, reference)
 }
 
 /// `newton_at` in the lanes, from `phi`: the lanes that settled (bit mask),
@@ -288,56 +281,58 @@ fn newton<V: Lane>(
     ej: &EquationV<V>,
     ek: &EquationV<V>,
     mut phi: V,
-    mut active: u32,
+    active: u32,
 ) -> (u32, V, V, V) {
     let (mut s, mut c) = phi.sin_cos();
     let mut previous = V::splat(f64::INFINITY);
-    // lanes still iterating / settled on a root
-    let mut settled = 0u32;
+    let zero = V::splat(0.0);
+    // lanes still iterating / settled on a root, as masks
+    let mut on = V::mask_of(active);
+    let mut settled = zero;
     for _ in 0..NEWTON_ITERATIONS {
-        if active == 0 {
-            break;
-        }
         let v = value(ej, ek, c, s);
-        let zero = bits(v.e.cmp_eq(V::splat(0.0))) & active;
-        settled |= zero;
-        active &= !zero;
-        let bad = !bits(finite_nonzero(v.de) & v.e.is_finite());
-        active &= !bad;
-        if active == 0 {
+        let root = v.e.cmp_eq(zero) & on;
+        settled = settled | root;
+        on = on & !root & finite_nonzero(v.de) & v.e.is_finite();
+        if bits(on) == 0 {
             break;
         }
         let step = (-v.e / v.de)
             .max(V::splat(-MAX_STEP))
             .min(V::splat(MAX_STEP));
-        let on = V::mask_of(active);
-        let step = on.blend(step, V::splat(0.0));
+        // the other lanes stand still: a zero step leaves φ, cos φ and
+        // sin φ exactly as they are
+        let step = on.blend(step, zero);
         phi += step;
         let small = step.abs().cmp_lt(V::splat(1e-2));
         let d2 = step * step;
         let cd = V::splat(1.0)
-            - d2 * (V::splat(0.5) - d2 * (V::splat(1.0 / 24.0) - d2 / V::splat(720.0)));
+            - d2 * (V::splat(0.5) - d2 * (V::splat(1.0 / 24.0) - d2 * V::splat(1.0 / 720.0)));
         let sd = step
             * (V::splat(1.0)
                 - d2 * (V::splat(1.0 / 6.0)
-                    - d2 * (V::splat(1.0 / 120.0) - d2 / V::splat(5040.0))));
+                    - d2 * (V::splat(1.0 / 120.0) - d2 * V::splat(1.0 / 5040.0))));
         let (c1, s1) = (c * cd - s * sd, s * cd + c * sd);
-        if bits(small) & active == active {
-            c = on.blend(c1, c);
-            s = on.blend(s1, s);
+        if bits(small) == 0b1111 {
+            c = c1;
+            s = s1;
         } else {
             let (s2, c2) = phi.sin_cos();
-            c = on.blend(small.blend(c1, c2), c);
-            s = on.blend(small.blend(s1, s2), s);
+            c = small.blend(c1, c2);
+            s = small.blend(s1, s2);
         }
         let a = step.abs();
-        let stop = a.cmp_le(V::splat(1e-14) * (V::splat(1.0) + phi.abs()))
-            | (a.cmp_le(V::splat(1e-8)) & a.cmp_le(V::splat(1e-3) * previous));
-        let stop = bits(stop) & active;
-        settled |= stop;
-        active &= !stop;
-        previous = on.blend(a, previous);
+        let stop = (a.cmp_le(V::splat(1e-14) * (V::splat(1.0) + phi.abs()))
+            | (a.cmp_le(V::splat(1e-8)) & a.cmp_le(V::splat(1e-3) * previous)))
+            & on;
+        settled = settled | stop;
+        on = on & !stop;
+        if bits(on) == 0 {
+            break;
+        }
+        previous = a;
     }
+    let settled = bits(settled);
     // A lane that spent the budget (a near-double root, where convergence is
     // only linear) is left to the scalar path.
     (settled, phi, c, s)
