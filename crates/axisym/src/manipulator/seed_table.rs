@@ -38,7 +38,14 @@ pub(crate) struct SeedTable {
 impl SeedTable {
     /// The table of `cells` (`nr` per row, rows from `z0` in steps of `dz`,
     /// cells from `r0` in steps of `dr`), with its [`lines`](Self::lines).
-    pub(crate) fn new(r0: f64, dr: f64, z0: f64, dz: f64, nr: usize, cells: Vec<Option<Anchor>>) -> Self {
+    pub(crate) fn new(
+        r0: f64,
+        dr: f64,
+        z0: f64,
+        dz: f64,
+        nr: usize,
+        cells: Vec<Option<Anchor>>,
+    ) -> Self {
         let lines = cells
             .iter()
             .enumerate()

@@ -206,19 +206,20 @@ fn value<V: Lane>(ej: &EquationV<V>, ek: &EquationV<V>, c: V, s: V) -> ValueV<V>
     }
 }
 
-/// A first-order bound, in units of ε, of the rounding error of φ at a root
-/// `v` of `E` at (cos φ, sin φ) = (`c`, `s`): the rounding error of `E`
-/// (from the sizes of the terms of `A`, `B`, `C` of both links, through the
-/// Cramer numerators and the determinant) over `|dE/dφ|`.
+/// The lanes where a first-order bound, in units of ε, of the rounding error
+/// of φ at a root `v` of `E` at (cos φ, sin φ) = (`c`, `s`) is at most
+/// [`YAW_NOISE`]: the rounding error of `E` (from the sizes of the terms of
+/// `A`, `B`, `C` of both links, through the Cramer numerators and the
+/// determinant) over `|dE/dφ|`, compared without dividing.
 #[inline(always)]
-fn yaw_noise<V: Lane>(ej: &EquationV<V>, ek: &EquationV<V>, v: &ValueV<V>, c: V, s: V) -> V {
+fn yaw_conditioned<V: Lane>(ej: &EquationV<V>, ek: &EquationV<V>, v: &ValueV<V>, c: V, s: V) -> V {
     let j = ej.magnitude_at(c, s);
     let k = ek.magnitude_at(c, s);
     let ns = k.a * j.c + j.a * k.c;
     let nc = j.a * k.b + k.a * j.b;
     let d = j.b * k.c + k.b * j.c;
     let e = v.ns.abs() * ns + v.nc.abs() * nc + v.d.abs() * d;
-    V::splat(2.0) * e / v.de.abs()
+    (V::splat(2.0) * e).cmp_le(V::splat(YAW_NOISE) * v.de.abs()) & finite_nonzero(v.de)
 }
 
 /// `arm::wrap`, lane by lane: the angle in (−π, π].
@@ -346,12 +347,13 @@ fn arm_direction<V: Lane>(k: &LinkConstants, p: [V; 3], vertical: V, scale: f64)
     let r = r2.sqrt();
     let (a, l) = (k.a, k.l);
     let mut ok = r.cmp_gt(V::splat(f64::EPSILON * scale));
-    let cos_qd = (r2 + vertical * vertical + V::splat(a * a - l * l)) / (V::splat(2.0 * a) * r);
+    let inv_r = V::splat(1.0) / r;
+    let cos_qd = (r2 + vertical * vertical + V::splat(a * a - l * l)) * (inv_r * V::splat(0.5 / a));
     // |cos q_d| ≤ 1 (the clamp within rounding is left to the scalar path)
     ok &= cos_qd.abs().cmp_le(V::splat(1.0 - ACOS_ROUNDING));
     let sin_qd = (V::splat(1.0) - cos_qd * cos_qd).max(V::splat(0.0)).sqrt();
     ok &= sin_qd.cmp_ge(V::splat(CONDITIONED));
-    let (cm, sm) = (p[0] / r, p[1] / r);
+    let (cm, sm) = (p[0] * inv_r, p[1] * inv_r);
     let (cp, sp) = match k.mode {
         WorkingMode::Right => (cm * cos_qd + sm * sin_qd, sm * cos_qd - cm * sin_qd),
         WorkingMode::Left => (cm * cos_qd - sm * sin_qd, sm * cos_qd + cm * sin_qd),
@@ -409,32 +411,36 @@ pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneS
         & n.cmp_gt(V::splat(0.0))
         & !v.d.cmp_eq(V::splat(0.0))
         & n.cmp_ge(V::splat(CRAMER_CONDITIONED) * magnitude);
-    ok &= yaw_noise(&ej, &ek, &v, cos_phi, sin_phi).cmp_le(V::splat(YAW_NOISE));
-    let sign = V::splat(1.0).copysign(v.d);
-    let sin_q = sign * v.ns / n;
-    let cos_q = sign * v.nc / n;
-    let tol = V::splat(1e-9 * m.scale * (1.0 - MARGIN));
+    ok &= yaw_conditioned(&ej, &ek, &v, cos_phi, sin_phi);
+    let inv_n = V::splat(1.0).copysign(v.d) / n;
+    let sin_q = v.ns * inv_n;
+    let cos_q = v.nc * inv_n;
+    // closure |g| / 2l within the tolerance
+    let tol = 1e-9 * m.scale * (1.0 - MARGIN);
     let cj = &m.constraints[0];
     let ck = &m.constraints[1];
-    let e_j = v.j.g(sin_q, cos_q).abs() / V::splat(2.0 * cj.l);
-    let e_k = v.k.g(sin_q, cos_q).abs() / V::splat(2.0 * ck.l);
-    ok &= e_j.cmp_le(tol) & e_k.cmp_le(tol);
+    ok &= v.j.g(sin_q, cos_q).abs().cmp_le(V::splat(tol * 2.0 * cj.l))
+        & v.k.g(sin_q, cos_q).abs().cmp_le(V::splat(tol * 2.0 * ck.l));
     let gq_j = v.j.g_q(sin_q, cos_q);
     let gq_k = v.k.g_q(sin_q, cos_q);
     let gphi_j = v.dj.g(sin_q, cos_q);
     let gphi_k = v.dk.g(sin_q, cos_q);
-    let slope = -gphi_j / gq_j + gphi_k / gq_k;
-    let sqd_j = (gq_j / (v.j.b * v.j.b + v.j.c * v.j.c).sqrt()).abs();
-    let sqd_k = (gq_k / (v.k.b * v.k.b + v.k.c * v.k.c).sqrt()).abs();
-    let singular = V::splat(CONDITIONED.max(ARM_LINK_SINGULAR * (1.0 + MARGIN)));
-    ok &= sqd_j.cmp_ge(singular) & sqd_k.cmp_ge(singular);
+    // |sin q_d| = |g_q| / hypot(B, C) of each link, squared
+    let singular = CONDITIONED.max(ARM_LINK_SINGULAR * (1.0 + MARGIN));
+    let singular = V::splat(singular * singular);
+    ok &= (gq_j * gq_j).cmp_ge(singular * (v.j.b * v.j.b + v.j.c * v.j.c))
+        & (gq_k * gq_k).cmp_ge(singular * (v.k.b * v.k.b + v.k.c * v.k.c));
     ok &= match cj.mode {
         WorkingMode::Right => gq_j.cmp_lt(V::splat(0.0)) & gq_k.cmp_lt(V::splat(0.0)),
         WorkingMode::Left => gq_j.cmp_gt(V::splat(0.0)) & gq_k.cmp_gt(V::splat(0.0)),
     };
+    // dq/dφ of the two links, −g_φj/g_qj + g_φk/g_qk, as a quotient over
+    // g_qj · g_qk, which is positive wherever the working modes passed
+    let slope = gphi_k * gq_j - gphi_j * gq_k;
+    let den = gq_j * gq_k;
     ok &= slope
         .abs()
-        .cmp_ge(V::splat(YAW_MERGE_SINGULAR * (1.0 + MARGIN)));
+        .cmp_ge(V::splat(YAW_MERGE_SINGULAR * (1.0 + MARGIN)) * den);
     ok &= if m.branch {
         slope.cmp_gt(V::splat(0.0))
     } else {
@@ -475,7 +481,7 @@ pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneS
             d[0] * inv_l,
             d[1] * inv_l,
             d[2] * inv_l,
-            (d[1] * rx - d[0] * ry) * inv_l / V::splat(m.scale),
+            (d[1] * rx - d[0] * ry) * V::splat(1.0 / (k.l * m.scale)),
         ];
     }
     q[cj.arm] = wrap(sin_q.atan2(cos_q));
