@@ -154,20 +154,6 @@ impl F64x4 {
         F64x4(unsafe { _mm256_xor_pd(self.0, other.0) })
     }
 
-    /// `self · b + c`, rounded once.
-    #[inline(always)]
-    fn mul_add(self, b: F64x4, c: F64x4) -> F64x4 {
-        // SAFETY: AVX2 + FMA (module docs)
-        F64x4(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
-    }
-
-    /// `c − self · b`, rounded once.
-    #[inline(always)]
-    fn mul_neg_add(self, b: F64x4, c: F64x4) -> F64x4 {
-        // SAFETY: AVX2 + FMA (module docs)
-        F64x4(unsafe { _mm256_fnmadd_pd(self.0, b.0, c.0) })
-    }
-
     /// The lanes' bits shifted left by `N` (as u64).
     #[inline(always)]
     fn shift_left<const N: i32>(self) -> F64x4 {
@@ -308,6 +294,18 @@ impl Lane for F64x4 {
     fn move_mask(self) -> u32 {
         // SAFETY: AVX2 + FMA (module docs)
         unsafe { _mm256_movemask_pd(self.0) as u32 }
+    }
+
+    #[inline(always)]
+    fn mul_add(self, b: F64x4, c: F64x4) -> F64x4 {
+        // SAFETY: AVX2 + FMA (module docs)
+        F64x4(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
+    }
+
+    #[inline(always)]
+    fn mul_neg_add(self, b: F64x4, c: F64x4) -> F64x4 {
+        // SAFETY: AVX2 + FMA (module docs)
+        F64x4(unsafe { _mm256_fnmadd_pd(self.0, b.0, c.0) })
     }
 
     /// Cody–Waite reduction by π/2 in three parts and the Cephes minimax

@@ -74,12 +74,12 @@ struct AbcV<V> {
 impl<V: Lane> AbcV<V> {
     #[inline(always)]
     fn g(&self, sin_q: V, cos_q: V) -> V {
-        self.a + self.b * sin_q + self.c * cos_q
+        self.c.mul_add(cos_q, self.b.mul_add(sin_q, self.a))
     }
 
     #[inline(always)]
     fn g_q(&self, sin_q: V, cos_q: V) -> V {
-        self.b * cos_q - self.c * sin_q
+        self.c.mul_neg_add(sin_q, self.b * cos_q)
     }
 }
 
@@ -94,7 +94,7 @@ struct EquationV<V> {
 
 #[inline(always)]
 fn affine<V: Lane>(x: &[V; 3], c: V, s: V) -> V {
-    x[0] + x[1] * c + x[2] * s
+    x[2].mul_add(s, x[1].mul_add(c, x[0]))
 }
 
 /// `|x0| + |x1 c| + |x2 s|`: the size of the terms of [`affine`], to which
@@ -106,7 +106,7 @@ fn affine_magnitude<V: Lane>(x: &[V; 3], c: V, s: V) -> V {
 
 #[inline(always)]
 fn affine_derivative<V: Lane>(x: &[V; 3], c: V, s: V) -> V {
-    -x[1] * s + x[2] * c
+    x[1].mul_neg_add(s, x[2] * c)
 }
 
 impl<V: Lane> EquationV<V> {
@@ -187,15 +187,20 @@ fn value<V: Lane>(ej: &EquationV<V>, ek: &EquationV<V>, c: V, s: V) -> ValueV<V>
     let k = ek.at(c, s);
     let dj = ej.derivative_at(c, s);
     let dk = ek.derivative_at(c, s);
-    let ns = k.a * j.c - j.a * k.c;
-    let nc = j.a * k.b - k.a * j.b;
-    let d = j.b * k.c - k.b * j.c;
-    let dns = dk.a * j.c + k.a * dj.c - dj.a * k.c - j.a * dk.c;
-    let dnc = dj.a * k.b + j.a * dk.b - dk.a * j.b - k.a * dj.b;
-    let dd = dj.b * k.c + j.b * dk.c - dk.b * j.c - k.b * dj.c;
+    // a·b − c·d as one product and one fused multiply-add (where the lane
+    // type has them), the sums of four products likewise
+    let ns = j.a.mul_neg_add(k.c, k.a * j.c);
+    let nc = k.a.mul_neg_add(j.b, j.a * k.b);
+    let d = k.b.mul_neg_add(j.c, j.b * k.c);
+    let dns =
+        j.a.mul_neg_add(dk.c, dj.a.mul_neg_add(k.c, k.a.mul_add(dj.c, dk.a * j.c)));
+    let dnc =
+        k.a.mul_neg_add(dj.b, dk.a.mul_neg_add(j.b, j.a.mul_add(dk.b, dj.a * k.b)));
+    let dd =
+        k.b.mul_neg_add(dj.c, dk.b.mul_neg_add(j.c, j.b.mul_add(dk.c, dj.b * k.c)));
     ValueV {
-        e: ns * ns + nc * nc - d * d,
-        de: V::splat(2.0) * (ns * dns + nc * dnc - d * dd),
+        e: d.mul_neg_add(d, nc.mul_add(nc, ns * ns)),
+        de: V::splat(2.0) * d.mul_neg_add(dd, nc.mul_add(dnc, ns * dns)),
         ns,
         nc,
         d,
@@ -275,28 +280,48 @@ fn seeds<V: Lane>(m: &Manipulator, x: V, y: V, z: V) -> V {
     (inside & base.cmp_eq(base)).blend(seed, reference)
 }
 
-/// `newton_at` in the lanes, from `phi`: the lanes that settled (bit mask),
-/// and φ, cos φ, sin φ.
-#[inline(always)]
-fn newton<V: Lane>(
-    ej: &EquationV<V>,
-    ek: &EquationV<V>,
-    mut phi: V,
-    active: u32,
-) -> (u32, V, V, V) {
-    let (mut s, mut c) = phi.sin_cos();
-    let mut previous = V::splat(f64::INFINITY);
-    let zero = V::splat(0.0);
-    // lanes still iterating / settled on a root, as masks
-    let mut on = V::mask_of(active);
-    let mut settled = zero;
-    for _ in 0..NEWTON_ITERATIONS {
+/// `newton_at` in the lanes: the iteration's state between steps.
+struct Newton<V> {
+    phi: V,
+    c: V,
+    s: V,
+    /// The previous step's size.
+    previous: V,
+    /// Lanes still iterating (a mask).
+    on: V,
+    /// Lanes settled on a root (a mask).
+    settled: V,
+}
+
+impl<V: Lane> Newton<V> {
+    /// The iteration from `phi` on the lanes in `active` (bits).
+    #[inline(always)]
+    fn new(phi: V, active: u32) -> Self {
+        let (s, c) = phi.sin_cos();
+        Newton {
+            phi,
+            c,
+            s,
+            previous: V::splat(f64::INFINITY),
+            on: V::mask_of(active),
+            settled: V::splat(0.0),
+        }
+    }
+
+    /// One step of the lanes still iterating; `false` once none is. A lane
+    /// stops when its step is at rounding level or in the quadratic regime,
+    /// as in the scalar iteration.
+    #[inline(always)]
+    fn step(&mut self, ej: &EquationV<V>, ek: &EquationV<V>) -> bool {
+        let zero = V::splat(0.0);
+        let (c, s) = (self.c, self.s);
         let v = value(ej, ek, c, s);
-        let root = v.e.cmp_eq(zero) & on;
-        settled = settled | root;
-        on = on & !root & finite_nonzero(v.de) & v.e.is_finite();
+        let root = v.e.cmp_eq(zero) & self.on;
+        self.settled = self.settled | root;
+        let on = self.on & !root & finite_nonzero(v.de) & v.e.is_finite();
+        self.on = on;
         if bits(on) == 0 {
-            break;
+            return false;
         }
         let step = (-v.e / v.de)
             .max(V::splat(-MAX_STEP))
@@ -304,7 +329,7 @@ fn newton<V: Lane>(
         // the other lanes stand still: a zero step leaves φ, cos φ and
         // sin φ exactly as they are
         let step = on.blend(step, zero);
-        phi += step;
+        self.phi += step;
         let small = step.abs().cmp_lt(V::splat(1e-2));
         let d2 = step * step;
         let cd = V::splat(1.0)
@@ -315,28 +340,22 @@ fn newton<V: Lane>(
                     - d2 * (V::splat(1.0 / 120.0) - d2 * V::splat(1.0 / 5040.0))));
         let (c1, s1) = (c * cd - s * sd, s * cd + c * sd);
         if bits(small) == 0b1111 {
-            c = c1;
-            s = s1;
+            self.c = c1;
+            self.s = s1;
         } else {
-            let (s2, c2) = phi.sin_cos();
-            c = small.blend(c1, c2);
-            s = small.blend(s1, s2);
+            let (s2, c2) = self.phi.sin_cos();
+            self.c = small.blend(c1, c2);
+            self.s = small.blend(s1, s2);
         }
         let a = step.abs();
-        let stop = (a.cmp_le(V::splat(1e-14) * (V::splat(1.0) + phi.abs()))
-            | (a.cmp_le(V::splat(1e-8)) & a.cmp_le(V::splat(1e-3) * previous)))
+        let stop = (a.cmp_le(V::splat(1e-14) * (V::splat(1.0) + self.phi.abs()))
+            | (a.cmp_le(V::splat(1e-8)) & a.cmp_le(V::splat(1e-3) * self.previous)))
             & on;
-        settled = settled | stop;
-        on = on & !stop;
-        if bits(on) == 0 {
-            break;
-        }
-        previous = a;
+        self.settled = self.settled | stop;
+        self.on = on & !stop;
+        self.previous = a;
+        bits(self.on) != 0
     }
-    let settled = bits(settled);
-    // A lane that spent the budget (a near-double root, where convergence is
-    // only linear) is left to the scalar path.
-    (settled, phi, c, s)
 }
 
 /// `arm_direction` in the lanes for constraint `k`: `(cos ψ, sin ψ)` and the
@@ -368,17 +387,33 @@ pub(super) struct LaneSolutions {
     pub(super) q: [[f64; LANES]; 3],
 }
 
-/// Steps 1–5 of the module docs on four TCPs.
+/// Four TCPs after steps 1–2, and their Newton iteration (step 3).
+struct Group<V> {
+    x: V,
+    y: V,
+    z: V,
+    ej: EquationV<V>,
+    ek: EquationV<V>,
+    newton: Newton<V>,
+}
+
+/// Groups of four whose Newton iterations [`solve_slice`] interleaves.
+const INTERLEAVED: usize = 2;
+
+/// No lane solved.
+const NONE: LaneSolutions = LaneSolutions {
+    ok: 0,
+    phi: [0.0; LANES],
+    q: [[0.0; LANES]; 3],
+};
+
+/// Steps 1–2 on four TCPs: `None` when no lane passes the TCP checks.
 #[inline(always)]
-pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneSolutions {
-    let x = V::new([tcps[0][0], tcps[1][0], tcps[2][0], tcps[3][0]]);
-    let y = V::new([tcps[0][1], tcps[1][1], tcps[2][1], tcps[3][1]]);
-    let z = V::new([tcps[0][2], tcps[1][2], tcps[2][2], tcps[3][2]]);
-    let none = LaneSolutions {
-        ok: 0,
-        phi: [0.0; LANES],
-        q: [[0.0; LANES]; 3],
-    };
+fn start<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]]) -> Option<Group<V>> {
+    let tcp = |i: usize, c: usize| tcps.get(i).map_or(f64::NAN, |t| t[c]);
+    let x = V::new(core::array::from_fn(|i| tcp(i, 0)));
+    let y = V::new(core::array::from_fn(|i| tcp(i, 1)));
+    let z = V::new(core::array::from_fn(|i| tcp(i, 2)));
     // 1. check_tcp, with the shortfall strictly negative by a margin
     let mut ok = x.is_finite() & y.is_finite() & z.is_finite();
     let r = (x * x + y * y).sqrt();
@@ -390,18 +425,85 @@ pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneS
     }
     let active = bits(ok);
     if active == 0 {
-        return none;
+        return None;
     }
-    // 2. seed; 3. Newton
+    // 2. seed
     let phi0 = seeds(m, x, y, z);
-    let ej = EquationV::new(&m.constraints[0], x, y, z);
-    let ek = EquationV::new(&m.constraints[1], x, y, z);
-    let (settled, phi, cos_phi, sin_phi) = newton(&ej, &ek, phi0, active);
-    if settled == 0 {
-        return none;
+    Some(Group {
+        x,
+        y,
+        z,
+        ej: EquationV::new(&m.constraints[0], x, y, z),
+        ek: EquationV::new(&m.constraints[1], x, y, z),
+        newton: Newton::new(phi0, active),
+    })
+}
+
+/// Steps 1–5 of the module docs on four TCPs.
+#[inline(always)]
+pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneSolutions {
+    let Some(mut g) = start::<V>(m, tcps) else {
+        return NONE;
+    };
+    for _ in 0..NEWTON_ITERATIONS {
+        if !g.newton.step(&g.ej, &g.ek) {
+            break;
+        }
     }
+    finish(m, &g)
+}
+
+/// [`lanes`] on `G` groups of four TCPs at once (`4 G` TCPs): their Newton
+/// iterations (a chain of dependent operations each) interleaved, so that
+/// one group's latency hides another's. Every lane's result is the one
+/// [`lanes`] gives it.
+#[inline(always)]
+pub(super) fn lanes_interleaved<V: Lane, const G: usize>(
+    m: &Manipulator,
+    tcps: &[[f64; 3]],
+) -> [LaneSolutions; G] {
+    // no closures around vector code: a closure is a function of its own,
+    // compiled without the caller's target features (see `avx2.rs`)
+    let mut groups: [Option<Group<V>>; G] = [const { None }; G];
+    let mut more = [false; G];
+    for g in 0..G {
+        groups[g] = start::<V>(m, tcps.get(g * LANES..).unwrap_or(&[]));
+        more[g] = groups[g].is_some();
+    }
+    for _ in 0..NEWTON_ITERATIONS {
+        let mut any = false;
+        for (group, more) in groups.iter_mut().zip(&mut more) {
+            if let (Some(g), true) = (group.as_mut(), *more) {
+                *more = g.newton.step(&g.ej, &g.ek);
+                any |= *more;
+            }
+        }
+        if !any {
+            break;
+        }
+    }
+    let mut solved = [NONE; G];
+    for (solved, group) in solved.iter_mut().zip(&groups) {
+        if let Some(g) = group {
+            *solved = finish(m, g);
+        }
+    }
+    solved
+}
+
+/// Steps 4–5 on a group whose Newton iteration has ended. A lane that spent
+/// the budget (a near-double root, where convergence is only linear) is
+/// left to the scalar path.
+#[inline(always)]
+fn finish<V: Lane>(m: &Manipulator, g: &Group<V>) -> LaneSolutions {
+    let settled = bits(g.newton.settled);
+    if settled == 0 {
+        return NONE;
+    }
+    let (x, y, z, ej, ek) = (g.x, g.y, g.z, &g.ej, &g.ek);
+    let (phi, cos_phi, sin_phi) = (g.newton.phi, g.newton.c, g.newton.s);
     // 4. candidate_at: arm angle, closure, verdict
-    let v = value(&ej, &ek, cos_phi, sin_phi);
+    let v = value(ej, ek, cos_phi, sin_phi);
     let n = (v.ns * v.ns + v.nc * v.nc).sqrt();
     let magnitude = (v.k.a * v.j.c).abs()
         + (v.j.a * v.k.c).abs()
@@ -411,7 +513,7 @@ pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneS
         & n.cmp_gt(V::splat(0.0))
         & !v.d.cmp_eq(V::splat(0.0))
         & n.cmp_ge(V::splat(CRAMER_CONDITIONED) * magnitude);
-    ok &= yaw_conditioned(&ej, &ek, &v, cos_phi, sin_phi);
+    ok &= yaw_conditioned(ej, ek, &v, cos_phi, sin_phi);
     let inv_n = V::splat(1.0).copysign(v.d) / n;
     let sin_q = v.ns * inv_n;
     let cos_q = v.nc * inv_n;
@@ -447,7 +549,7 @@ pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneS
         slope.cmp_lt(V::splat(0.0))
     };
     if bits(ok) == 0 {
-        return none;
+        return NONE;
     }
     // 5. complete_at
     let tcp = [x, y, z];
@@ -521,18 +623,37 @@ pub(super) fn solve_slice<V: Lane>(
     tcps: &[[f64; 3]],
     out: &mut [Result<IkSolution, IkError>],
 ) {
-    let mut groups = tcps.chunks_exact(LANES);
-    let mut slots = out.chunks_exact_mut(LANES);
-    for (group, slot) in (&mut groups).zip(&mut slots) {
-        let mut four = [[0.0; 3]; LANES];
-        four.copy_from_slice(group);
-        let solved = lanes::<V>(m, &four).solutions();
-        for ((o, s), &tcp) in slot.iter_mut().zip(solved).zip(&four) {
-            *o = match s {
-                Some(solution) => Ok(solution),
-                None => semi_numerical::solve(m, tcp, YawSeed::Reference),
-            };
+    let n = tcps.len().min(out.len());
+    let (tcps, out) = (&tcps[..n], &mut out[..n]);
+    let write =
+        |slot: &mut [Result<IkSolution, IkError>], group: &[[f64; 3]], s: &LaneSolutions| {
+            for ((o, s), &tcp) in slot.iter_mut().zip(s.solutions()).zip(group) {
+                *o = match s {
+                    Some(solution) => Ok(solution),
+                    None => semi_numerical::solve(m, tcp, YawSeed::Reference),
+                };
+            }
+        };
+    // INTERLEAVED groups at a time, then the groups left one by one
+    let mut blocks = tcps.chunks_exact(INTERLEAVED * LANES);
+    let mut slots = out.chunks_exact_mut(INTERLEAVED * LANES);
+    for (block, slot) in (&mut blocks).zip(&mut slots) {
+        let solved = lanes_interleaved::<V, INTERLEAVED>(m, block);
+        for ((slot, group), s) in slot
+            .chunks_exact_mut(LANES)
+            .zip(block.chunks_exact(LANES))
+            .zip(&solved)
+        {
+            write(slot, group, s);
         }
+    }
+    let (rest, rest_out) = (blocks.remainder(), slots.into_remainder());
+    for (slot, group) in rest_out
+        .chunks_exact_mut(LANES)
+        .zip(rest.chunks_exact(LANES))
+    {
+        let [solved] = lanes_interleaved::<V, 1>(m, group);
+        write(slot, group, &solved);
     }
     let done = tcps.len().min(out.len()) / LANES * LANES;
     for (o, &tcp) in out.iter_mut().zip(tcps).skip(done) {

@@ -61,6 +61,12 @@ pub(super) trait Lane:
     fn blend(self, t: Self, f: Self) -> Self;
     /// For a mask `self`: bit `i` set where lane `i` is.
     fn move_mask(self) -> u32;
+    /// `self · b + c`: fused (one rounding) where the type has FMA, else a
+    /// product and a sum.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `c − self · b`: fused (one rounding) where the type has FMA, else a
+    /// product and a difference.
+    fn mul_neg_add(self, b: Self, c: Self) -> Self;
     /// `(sin, cos)`, within an absolute 2 ε of libm for |x| up to a few
     /// thousand turns.
     fn sin_cos(self) -> (Self, Self);
@@ -153,6 +159,14 @@ impl Lane for f64x4 {
     #[inline(always)]
     fn move_mask(self) -> u32 {
         f64x4::move_mask(self) as u32
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        self * b + c
+    }
+    #[inline(always)]
+    fn mul_neg_add(self, b: Self, c: Self) -> Self {
+        c - self * b
     }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
