@@ -245,17 +245,16 @@ fn wrap<V: Lane>(angle: V) -> V {
 }
 
 /// The seed table's yaw (`SeedTable::yaw`, else `Manipulator::reference_yaw`)
-/// for the four TCPs: the cell's index and radial fraction in the lanes,
+/// for the four TCPs at radius `r` from the axis: the cell's index and radial fraction in the lanes,
 /// its line (`SeedTable::lines`) read per lane.
 #[inline(always)]
-fn seeds<V: Lane>(m: &Manipulator, x: V, y: V, z: V) -> V {
+fn seeds<V: Lane>(m: &Manipulator, x: V, y: V, z: V, r: V) -> V {
     let azimuth = y.atan2(x);
     let t = &m.table;
     let reference = wrap(azimuth + V::splat(m.yaw_offset));
     if t.nr == 0 {
         return reference;
     }
-    let r = (x * x + y * y).sqrt();
     let u = (r - V::splat(t.r0)) / V::splat(t.dr);
     let v = ((z - V::splat(t.z0)) / V::splat(t.dz)).round();
     let rows = (t.lines.len() / t.nr) as f64;
@@ -428,7 +427,7 @@ fn start<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]]) -> Option<Group<V>> {
         return None;
     }
     // 2. seed
-    let phi0 = seeds(m, x, y, z);
+    let phi0 = seeds(m, x, y, z, r);
     Some(Group {
         x,
         y,
