@@ -228,6 +228,44 @@ fn bit_identical_across_runs_and_thread_counts() {
     }
 }
 
+/// Lanes do not mix: a pose's result is the same wherever it sits in the
+/// slice (in an interleaved pair of groups, a lone group, the scalar tail)
+/// and whatever poses share its vector, to the bit, on every backend.
+#[test]
+fn a_pose_is_solved_the_same_in_any_company() {
+    let m = axisym::presets::get("tau-triangular").unwrap();
+    let mut rng = Rng(23);
+    let mut tcps = poses(&m, &mut rng, 45, 0.4);
+    poison(&mut tcps, &mut rng, 7);
+    let h = m.home().tcp;
+    for backend in backends() {
+        let mut out = vec![Err(IkError::NoYaw { arm: 0 }); tcps.len()];
+        lanes::solve_slice_on(backend, &m, &tcps, &mut out);
+        let mut reversed: Vec<[f64; 3]> = tcps.clone();
+        reversed.reverse();
+        let mut out_reversed = out.clone();
+        lanes::solve_slice_on(backend, &m, &reversed, &mut out_reversed);
+        out_reversed.reverse();
+        for (i, tcp) in tcps.iter().enumerate() {
+            for lane in 0..lanes::LANES {
+                let mut four = [h, [h[0] + 0.01, h[1], h[2]], [f64::NAN; 3], h];
+                four[lane] = *tcp;
+                let alone = lanes::solve4_on(backend, &m, &four);
+                assert_eq!(
+                    bits(&out[i..=i]),
+                    bits(&alone[lane..=lane]),
+                    "{backend:?}, pose {i} in lane {lane}"
+                );
+            }
+            assert_eq!(
+                bits(&out[i..=i]),
+                bits(&out_reversed[i..=i]),
+                "{backend:?}, pose {i}"
+            );
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
@@ -247,5 +285,50 @@ proptest! {
         compare(m, &tcps)?;
         poison(&mut tcps, &mut rng, 5);
         compare(m, &tcps)?;
+    }
+}
+
+/// The measured agreement bound, a longer sweep than the property tests:
+/// every preset (100,000 poses each) and 2,000 random manipulators (every
+/// clustering and size, 200 poses each), on every backend; prints the
+/// largest difference between a lane and the scalar solver and fails above
+/// [`AGREE`]. Run with
+/// `cargo test --release -p axisym --test simd -- --ignored --nocapture`.
+#[test]
+#[ignore = "a sweep of about 1.4 M poses; run it on purpose"]
+fn agreement_sweep() {
+    let worst = |backend: Backend, m: &Manipulator, tcps: &[[f64; 3]]| {
+        let mut out = vec![Err(IkError::NoYaw { arm: 0 }); tcps.len()];
+        lanes::solve_slice_on(backend, m, tcps, &mut out);
+        let mut worst = 0.0_f64;
+        for (tcp, got) in tcps.iter().zip(&out) {
+            let want = semi_numerical::solve(m, *tcp, YawSeed::Reference);
+            match (got, &want) {
+                (Ok(a), Ok(b)) => worst = worst.max(config_diff(a.q, a.phi, b.q, b.phi)),
+                (Err(a), Err(b)) => assert_eq!(a, b, "{tcp:?}"),
+                _ => panic!("{backend:?}, {tcp:?}: {got:?} vs scalar {want:?}"),
+            }
+        }
+        worst
+    };
+    for backend in backends() {
+        let mut rng = Rng(99);
+        let mut presets = 0.0_f64;
+        for name in axisym::presets::names() {
+            let m = axisym::presets::get(name).unwrap();
+            presets = presets.max(worst(backend, &m, &poses(&m, &mut rng, 100_000, 0.5)));
+        }
+        let mut random = 0.0_f64;
+        for seed in 0..2000u64 {
+            let scale = [1.0, 1e-3, 1e3][(seed % 3) as usize];
+            let clustering = CLUSTERINGS[(seed / 3 % 3) as usize];
+            let Some(g) = random_manipulator(seed, clustering, scale) else {
+                continue;
+            };
+            let m = &g.manipulator;
+            random = random.max(worst(backend, m, &poses(m, &mut rng, 200, 0.5)));
+        }
+        println!("{backend:?}: presets {presets:.2e} rad, random manipulators {random:.2e} rad");
+        assert!(presets <= AGREE && random <= AGREE);
     }
 }

@@ -441,18 +441,12 @@ fn start<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]]) -> Option<Group<V>> {
 /// Steps 1–5 of the module docs on four TCPs.
 #[inline(always)]
 pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneSolutions {
-    let Some(mut g) = start::<V>(m, tcps) else {
-        return NONE;
-    };
-    for _ in 0..NEWTON_ITERATIONS {
-        if !g.newton.step(&g.ej, &g.ek) {
-            break;
-        }
-    }
-    finish(m, &g)
+    let [solved] = lanes_interleaved::<V, 1>(m, tcps);
+    solved
 }
 
-/// [`lanes`] on `G` groups of four TCPs at once (`4 G` TCPs): their Newton
+/// [`lanes`] on `G` groups of four TCPs at once (`4 G` TCPs; missing ones
+/// are NaN lanes): their Newton
 /// iterations (a chain of dependent operations each) interleaved, so that
 /// one group's latency hides another's. Every lane's result is the one
 /// [`lanes`] gives it.
@@ -613,9 +607,8 @@ impl LaneSolutions {
     }
 }
 
-/// `solve_slice` in lanes of type `V`: groups of four through [`lanes`],
-/// the lanes it leaves and a last group of fewer than four on the scalar
-/// path.
+/// `solve_slice` in lanes of type `V`: groups of four through
+/// [`lanes_interleaved`], the lanes it leaves on the scalar path.
 #[inline(always)]
 pub(super) fn solve_slice<V: Lane>(
     m: &Manipulator,
@@ -647,16 +640,12 @@ pub(super) fn solve_slice<V: Lane>(
         }
     }
     let (rest, rest_out) = (blocks.remainder(), slots.into_remainder());
-    for (slot, group) in rest_out
-        .chunks_exact_mut(LANES)
-        .zip(rest.chunks_exact(LANES))
-    {
+    // the groups left one by one, the last padded with NaN lanes (they
+    // fail the TCP checks at once): so every pose goes through the lanes,
+    // and its result does not depend on where it sits in the slice
+    for (slot, group) in rest_out.chunks_mut(LANES).zip(rest.chunks(LANES)) {
         let [solved] = lanes_interleaved::<V, 1>(m, group);
         write(slot, group, &solved);
-    }
-    let done = tcps.len().min(out.len()) / LANES * LANES;
-    for (o, &tcp) in out.iter_mut().zip(tcps).skip(done) {
-        *o = semi_numerical::solve(m, tcp, YawSeed::Reference);
     }
 }
 

@@ -1,15 +1,19 @@
 //! The semi-numerical method on four independent poses at once, in SIMD
-//! lanes (`wide::f64x4`: one AVX register, or two SSE2/NEON registers).
+//! lanes: one AVX register of four f64 where the CPU has AVX2 and FMA
+//! (chosen at run time, [`Backend`]), else `wide::f64x4` (two SSE2 or NEON
+//! registers, or one AVX register when the whole build targets AVX).
 //!
 //! Every pose starts from the reference seed ([`YawSeed::Reference`]), as
 //! [`semi_numerical::solve`] does for a cold pose. The lanes run together:
 //!
 //! 1. the TCP checks (finite, within the crude reach of every link);
-//! 2. the seed from the manipulator's seed table (its cells are read per
-//!    lane; the radius and azimuth are computed in the lanes);
+//! 2. the seed from the manipulator's seed table (the cell's index and the
+//!    radial interpolation in the lanes, the cell's line read per lane);
 //! 3. Newton on the eliminated equation `E(φ)` of eq. (14)/(15), with masks:
 //!    a lane stops when its step is at rounding level or in the quadratic
-//!    regime, exactly as the scalar iteration does;
+//!    regime, exactly as the scalar iteration does. [`solve_slice`] runs
+//!    the iterations of two groups of four interleaved, so that the latency
+//!    of one group's chain of dependent operations hides the other's;
 //! 4. the arm angle of the coupled arm, the closure of both its links and the
 //!    verdict of home's branch (DESIGN §2);
 //! 5. the other arms (eq. 10–12 in vector form) and the assembly check
@@ -20,27 +24,35 @@
 //! a Newton iteration that does not settle, an ill-conditioned root φ
 //! ([`YAW_NOISE`]) or arm angle ([`CONDITIONED`], [`CRAMER_CONDITIONED`]), a
 //! verdict other than valid, a singular or out-of-reach arm, another
-//! assembly mode. So every error, and
-//! every branch rule, is the scalar solver's own.
+//! assembly mode. So every error, and every branch rule, is the scalar
+//! solver's own.
+//!
+//! Inside: `lane.rs` (what the kernel needs of a four-lane vector, and its
+//! portable implementation), `kernel.rs` (steps 1–5, generic over the lane
+//! type), `avx2.rs` (the AVX2 + FMA lane type and the run-time dispatch to
+//! it: the crate's only `unsafe` code, with its safety argument).
 //!
 //! # Accuracy
 //!
-//! The lanes compute the same formulas as the scalar solver, in the same
-//! order; `sin_cos` and `atan2` come from `wide` (Cephes / VCL polynomials
-//! with Cody–Waite reduction, within an ulp or two of the platform's libm),
-//! `sqrt` is the hardware's. So a lane's φ and q agree with the scalar
-//! solver's to rounding (the property test `tests/simd.rs` checks ≤ 1e-12
-//! rad). A lane is accepted only when each of its tests passes with a
-//! relative margin of [`MARGIN`] past its threshold: within that margin, a
-//! rounding-level difference could flip the scalar solver's decision, and the
-//! lane is redone on the scalar path instead. The statuses are therefore the
-//! scalar solver's.
+//! The lanes compute the scalar solver's formulas, in its order (on AVX2
+//! with fused multiply-adds where a product meets a sum); `sin_cos` and
+//! `atan2` are vector polynomials (Cephes / VCL, Cody–Waite reduction)
+//! within 2 ε and 2 ulp of the platform's libm, `sqrt` is the hardware's.
+//! So a lane's φ and q agree with the scalar solver's to rounding: the
+//! property tests in `tests/simd.rs` check ≤ 1e-12 rad on every preset and
+//! on random manipulators of every clustering and size, on every backend
+//! the machine runs. A lane is accepted only when each of its tests passes
+//! with a relative margin of [`MARGIN`] past its threshold: within that
+//! margin, a rounding-level difference could flip the scalar solver's
+//! decision, and the lane is redone on the scalar path instead. The
+//! statuses are therefore the scalar solver's.
 //!
 //! # Determinism
 //!
-//! The result of a pose depends only on the pose, its position in its group
-//! of four (which lanes it shares is irrelevant: lanes do not mix), and the
-//! build's target features: the same on every run and thread count.
+//! Lanes do not mix: the result of a pose depends only on the pose and the
+//! [`Backend`] (not on the poses it shares a vector with, nor on its place
+//! in the slice), so it is the same on every run and at every thread count.
+//! The two backends can differ from each other in the last bits.
 //!
 //! ```
 //! use axisym::ik::{lanes, semi_numerical, YawSeed};
@@ -220,7 +232,8 @@ pub fn solve4_on(
 
 /// Solves independent poses into `out` (as many slots as `tcps`; extra
 /// slots on either side are left alone), four at a time as [`solve4`]
-/// does; a last group of fewer than four runs on the scalar path.
+/// does (a last group of fewer than four is padded with NaN lanes), so a
+/// pose's result is the one [`solve4`] gives it, to the bit.
 /// Allocates nothing. Runs on [`Backend::detect`], chosen once for the
 /// whole slice.
 ///
