@@ -1,7 +1,8 @@
 //! Structured fuzzing: an arbitrary manipulator description (any number of
 //! arms and links, any f64) and arbitrary poses and joint angles; every IK
-//! method, the all-solutions solver, FK and the analysis. No panic; every
-//! `Ok` finite and closing all links to 1e-9 × scale.
+//! method, the all-solutions solver, the SIMD lanes on every backend, FK
+//! and the analysis. No panic; every `Ok` finite and closing all links to
+//! 1e-9 × scale; the lanes' statuses those of the scalar solver.
 #![no_main]
 
 use axisym::fk::{self, FkSeed};
@@ -23,7 +24,7 @@ struct FuzzLink {
 struct Input {
     /// When set, start from this preset and overwrite one number.
     preset: Option<(u8, u8, u8, u8, f64)>,
-    arms: Vec<(bool, Vec<FuzzLink>)>,
+    arms: Vec<(bool, f64, Vec<FuzzLink>)>,
     home: [f64; 4],
     poses: Vec<[f64; 3]>,
     angles: Vec<[f64; 3]>,
@@ -58,8 +59,9 @@ fn spec(input: &Input) -> ManipulatorSpec {
         arms: input
             .arms
             .iter()
-            .map(|(left, links)| Arm {
+            .map(|(left, offset, links)| Arm {
                 mode: if *left { WorkingMode::Left } else { WorkingMode::Right },
+                offset: *offset,
                 links: links
                     .iter()
                     .map(|l| Link { a: l.a, h: l.h, l: l.l, p: l.p, theta: l.theta })
@@ -93,6 +95,18 @@ fuzz_target!(|input: Input| {
             }
         }
         let _ = axisym::analysis::analyze(&m, tcp);
+    }
+    let poses: Vec<[f64; 3]> = input.poses.iter().take(8).copied().collect();
+    let mut out = vec![Err(axisym::IkError::OtherAssembly); poses.len()];
+    for backend in ik::lanes::Backend::ALL {
+        ik::lanes::solve_slice_on(backend, &m, &poses, &mut out);
+        for (&tcp, got) in poses.iter().zip(&out) {
+            let want = ik::semi_numerical::solve(&m, tcp, YawSeed::Reference);
+            assert_eq!(got.as_ref().err(), want.as_ref().err(), "{backend:?} {tcp:?}");
+            if let Ok(sol) = got {
+                check(&m, tcp, sol.q, sol.phi);
+            }
+        }
     }
     for &q in input.angles.iter().take(8) {
         if let Ok(f) = fk::solve(&m, q, FkSeed::Home) {

@@ -346,6 +346,15 @@ fn batch(c: &mut Criterion) {
             b.iter(|| pool.install(|| axisym::batch::ik_scalar(&m, &tcps, &mut out).unwrap()))
         });
     }
+    // the lanes on each backend this machine runs, one thread, no batching
+    for backend in axisym::ik::lanes::Backend::ALL {
+        if backend.is_available() {
+            let id = BenchmarkId::new("lanes", format!("{backend:?}"));
+            g.bench_function(id, |b| {
+                b.iter(|| axisym::ik::lanes::solve_slice_on(backend, &m, &tcps, &mut out))
+            });
+        }
+    }
     g.finish();
 }
 

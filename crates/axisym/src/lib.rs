@@ -23,7 +23,16 @@
 //!   workspace scan, calibration and design synthesis, and the platform's
 //!   libm. Without it the crate is
 //!   `#![no_std]` with `alloc`: every solver, the presets, the analysis of
-//!   one pose, with its math from the [`libm`] crate.
+//!   one pose, with its math from the [`libm`] crate. The SIMD lanes'
+//!   run-time choice of AVX2 needs `std` (its CPU-feature detection);
+//!   without it they run on the portable backend.
+//!
+//! # Unsafe code
+//!
+//! One module: the AVX2 + FMA lanes (`solvers/ik/lanes/avx2.rs`), whose
+//! intrinsics run only after the CPU was found to have both features (its
+//! module docs give the argument). Everything else is safe Rust, and
+//! `unsafe_code` is denied crate-wide.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(unsafe_code)]
 

@@ -105,6 +105,11 @@ fn single_pose_calls_do_not_allocate() {
                 let _ = std::hint::black_box(ik::lanes::try4(&m, &four));
             }
             ik::lanes::solve_slice(&m, &poses, &mut out);
+            for backend in ik::lanes::Backend::ALL {
+                ik::lanes::solve_slice_on(backend, &m, &poses, &mut out);
+                let four: [[f64; 3]; 4] = core::array::from_fn(|i| poses[i]);
+                let _ = std::hint::black_box(ik::lanes::solve4_on(backend, &m, &four));
+            }
         });
         assert_eq!(n, 0, "{name}: {n} heap allocations in the SIMD lanes");
         assert!(out.iter().filter(|r| r.is_ok()).count() > 100, "{name}");
