@@ -29,12 +29,7 @@ fn main() {
     let Some(m) = axisym::presets::get("tau-triangular") else {
         return;
     };
-    let tcps: Vec<[f64; 3]> = (0..n)
-        .map(|i| {
-            let a = i as f64 * std::f64::consts::TAU / 2513.0;
-            [1.2 + 0.4 * a.cos(), 0.4 * a.sin(), 0.1 * (3.0 * a).sin()]
-        })
-        .collect();
+    let tcps = poses(n);
     let mut out = vec![Err(IkError::NoYaw { arm: 1 }); n];
     if mode == "scalar" {
         for (o, &t) in out.iter_mut().zip(&tcps) {
@@ -53,12 +48,7 @@ fn time(runs: usize) {
         return;
     };
     let n = 100_000;
-    let tcps: Vec<[f64; 3]> = (0..n)
-        .map(|i| {
-            let a = i as f64 * std::f64::consts::TAU / 2513.0;
-            [1.2 + 0.4 * a.cos(), 0.4 * a.sin(), 0.1 * (3.0 * a).sin()]
-        })
-        .collect();
+    let tcps = poses(n);
     let mut out = vec![Err(IkError::NoYaw { arm: 1 }); n];
     let mut per_pose: Vec<f64> = (0..runs.max(1))
         .map(|_| {
@@ -77,4 +67,14 @@ fn time(runs: usize) {
         per_pose[0],
         per_pose[per_pose.len() / 2]
     );
+}
+
+/// The batch benchmark's poses: `n` points of a spiral around (1.2, 0, 0).
+fn poses(n: usize) -> Vec<[f64; 3]> {
+    (0..n)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::TAU / 2513.0;
+            [1.2 + 0.4 * a.cos(), 0.4 * a.sin(), 0.1 * (3.0 * a).sin()]
+        })
+        .collect()
 }

@@ -10,8 +10,6 @@ use crate::formulas::coupled::{MAX_STEP, NEWTON_ITERATIONS};
 use crate::formulas::determinant::det4;
 use crate::formulas::length_equation::LinkConstants;
 use crate::manipulator::Manipulator;
-#[cfg(not(feature = "std"))]
-use crate::math::Float as _;
 use crate::model::error::IkError;
 use crate::model::link::WorkingMode;
 use crate::model::singularity::{ARM_LINK_SINGULAR, DIRECT_SINGULAR, YAW_MERGE_SINGULAR};
