@@ -2,7 +2,7 @@
 //! `no_std` build.
 //!
 //! With the default `std` feature the solvers call `f64`'s own methods (the
-//! platform's libm), and this module is empty. Without it, [`Float`] gives
+//! platform's libm), and this module is empty. Without it, `Float` gives
 //! `f64` the same method names through the pure-Rust [`libm`] crate, so the
 //! formulas read the same in both builds; a file brings it in with
 //! `#[cfg(not(feature = "std"))] use crate::math::Float as _;`. `libm`'s

@@ -2,7 +2,7 @@
 
 use crate::{FkError, ModelError};
 
-/// Why [`identify`](super::identify) or [`plan`](super::plan) failed.
+/// Why [`identify`](fn@super::identify) or [`plan`](fn@super::plan) failed.
 /// Rows count from 1, in the order the measurements were given.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]

@@ -6,13 +6,13 @@
 //! ([`crate::Arm::offset`]). The two links of a vertical parallelogram share
 //! their parameters, so the parallelogram stays exact, as the model requires.
 //!
-//! [`identify`] fits the parameters to measurements ([`Measurement`]: joint
+//! [`identify`](fn@identify) fits the parameters to measurements ([`Measurement`]: joint
 //! readings and the TCP measured in the base frame F) by Levenberg–Marquardt
 //! on the TCP residuals `fk(q; p) − x`, with the identification Jacobian
 //! from implicit differentiation of the closure equations
 //! ([`jacobian::identification`]). Directions of the parameter space that no
 //! TCP measurement can see ([`Gauge`]) are fixed at their nominal values and
-//! reported by name. [`plan`] chooses the joint configurations to measure.
+//! reported by name. [`plan`](fn@plan) chooses the joint configurations to measure.
 //!
 //! ```
 //! use axisym::calibration::{self, Measurement, Options};

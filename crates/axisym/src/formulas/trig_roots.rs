@@ -1,6 +1,6 @@
 //! Every real root of a trigonometric polynomial of degree ≤ 4 over one
 //! period, without an initial guess: the root finder of the forward
-//! kinematics' eliminated equation (see [`super::elimination`]).
+//! kinematics' eliminated equation (see `solvers/fk/elimination.rs`).
 //!
 //! A trigonometric polynomial
 //!
@@ -208,8 +208,7 @@ impl TrigRoots {
         &self.phi[..self.len]
     }
 
-    /// The roots with their `(cos φ, sin φ)`, in the order of
-    /// [`Self::as_slice`].
+    /// The roots with their `(cos φ, sin φ)`, in increasing order of φ.
     pub(crate) fn with_cos_sin(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {
         self.phi[..self.len]
             .iter()
@@ -416,7 +415,7 @@ impl TrigPoly {
         (value, slope, curvature)
     }
 
-    /// [`Self::eval_cs`] for degree `N` (≥ the polynomial's): the loop
+    /// `eval_cs` (the tests' reference evaluation) for degree `N` (≥ the polynomial's): the loop
     /// unrolled.
     #[inline(always)]
     fn eval_cs_n<const N: usize>(&self, c: f64, s: f64) -> (f64, f64) {

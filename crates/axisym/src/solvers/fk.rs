@@ -301,7 +301,7 @@ fn branch(
 
 /// Newton on the four length equations; `Err(residual)` if it does not
 /// converge. Returns the solution and the scaled Jacobian rows there (as
-/// [`residuals`] gives them).
+/// [`residuals`](crate::solvers::residuals::residuals) gives them).
 fn newton(
     m: &Manipulator,
     q: [f64; 3],

@@ -96,7 +96,7 @@ pub(crate) fn no_valid_root(m: &Manipulator, coupled: &Coupled) -> bool {
 }
 
 /// The fallback: every real root of E (no initial guess, see
-/// [`crate::yaw_roots`]), the valid one nearest the seed.
+/// [`crate::formulas::yaw_roots`]), the valid one nearest the seed.
 pub(crate) fn nearest_valid_root(
     m: &Manipulator,
     coupled: &Coupled,

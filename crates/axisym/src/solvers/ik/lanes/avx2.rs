@@ -3,7 +3,7 @@
 //!
 //! `wide` picks its vector width when it is compiled, so a default build
 //! (x86-64 with SSE2) runs its `f64x4` as two 128-bit halves even on a CPU
-//! with AVX2. This module instead compiles the [kernel](super::kernel) a
+//! with AVX2. This module instead compiles the [kernel] a
 //! second time, inside functions with `#[target_feature(enable =
 //! "avx2,fma")]`, on a four-lane type of its own ([`F64x4`]: one `__m256d`
 //! register, its operations the AVX/AVX2/FMA intrinsics), and enters them
