@@ -1,7 +1,9 @@
 //! The lane kernel: steps 1–5 of the [module docs](super) on four TCPs, in
 //! any [`Lane`] type. Every function is `#[inline(always)]`, so that the
 //! whole kernel is compiled inside its caller, with the caller's target
-//! features (see `avx2.rs`).
+//! features (see `avx2.rs`). For the same reason no vector operation sits
+//! in a closure (a closure is a function of its own, compiled without the
+//! caller's features: a kernel built that way ran 20× slower).
 
 use super::super::semi_numerical;
 use super::lane::Lane;
@@ -40,8 +42,8 @@ pub const CONDITIONED: f64 = 1e-2;
 /// the scalar path.
 pub const CRAMER_CONDITIONED: f64 = 3e-3;
 
-/// Largest rounding error of φ, in units of ε (the bound of `yaw_noise`),
-/// the lanes accept. Where the eliminated equation `E(φ)` is flat against
+/// Largest rounding error of φ, in units of ε (the bound `yaw_conditioned`
+/// computes), the lanes accept. Where the eliminated equation `E(φ)` is flat against
 /// the rounding of its terms (near a double root, or with large cancelling
 /// terms), the root is ill-conditioned: an ulp of difference in `sin_cos`
 /// moves it by `ε · noise`, and the lanes could land further than 1e-12 rad
@@ -487,8 +489,7 @@ pub(super) fn lanes_interleaved<V: Lane, const G: usize>(
 /// left to the scalar path.
 #[inline(always)]
 fn finish<V: Lane>(m: &Manipulator, g: &Group<V>) -> LaneSolutions {
-    let settled = bits(g.newton.settled);
-    if settled == 0 {
+    if bits(g.newton.settled) == 0 {
         return NONE;
     }
     let (x, y, z, ej, ek) = (g.x, g.y, g.z, &g.ej, &g.ek);
@@ -500,7 +501,7 @@ fn finish<V: Lane>(m: &Manipulator, g: &Group<V>) -> LaneSolutions {
         + (v.j.a * v.k.c).abs()
         + (v.j.a * v.k.b).abs()
         + (v.k.a * v.j.b).abs();
-    let mut ok = V::mask_of(settled)
+    let mut ok = g.newton.settled
         & n.cmp_gt(V::splat(0.0))
         & !v.d.cmp_eq(V::splat(0.0))
         & n.cmp_ge(V::splat(CRAMER_CONDITIONED) * magnitude);
