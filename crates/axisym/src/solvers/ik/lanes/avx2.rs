@@ -39,7 +39,7 @@
 
 #![allow(unsafe_code)]
 
-use super::kernel::{self, LaneSolutions, LANES};
+use super::kernel::{self, LaneSolutions};
 use super::lane::Lane;
 use crate::manipulator::Manipulator;
 use crate::model::error::IkError;
@@ -54,10 +54,10 @@ pub(super) fn available() -> bool {
     std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
 }
 
-/// The kernel on four TCPs in AVX2 lanes, or `None` where the CPU lacks
+/// The kernel on up to four TCPs in AVX2 lanes, or `None` where the CPU lacks
 /// AVX2 or FMA.
 #[inline]
-pub(super) fn lanes(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> Option<LaneSolutions> {
+pub(super) fn lanes(m: &Manipulator, tcps: &[[f64; 3]]) -> Option<LaneSolutions> {
     if !available() {
         return None;
     }
@@ -82,7 +82,7 @@ pub(super) fn solve_slice(
 }
 
 #[target_feature(enable = "avx2,fma")]
-fn lanes_avx2(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneSolutions {
+fn lanes_avx2(m: &Manipulator, tcps: &[[f64; 3]]) -> LaneSolutions {
     kernel::lanes::<F64x4>(m, tcps)
 }
 

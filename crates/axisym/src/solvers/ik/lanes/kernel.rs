@@ -180,7 +180,8 @@ struct ValueV<V> {
     dk: AbcV<V>,
 }
 
-/// `Coupled::value`, lane by lane (same formulas, same order).
+/// `Coupled::value`, lane by lane: the same formulas in the same order (on a
+/// lane type with FMA, a product meeting a sum is fused).
 #[inline(always)]
 fn value<V: Lane>(ej: &EquationV<V>, ek: &EquationV<V>, c: V, s: V) -> ValueV<V> {
     let j = ej.at(c, s);
@@ -438,18 +439,33 @@ fn start<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]]) -> Option<Group<V>> {
     })
 }
 
-/// Steps 1–5 of the module docs on four TCPs.
+/// Steps 1–5 of the module docs on up to four TCPs (missing ones are NaN
+/// lanes).
 #[inline(always)]
-pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]; LANES]) -> LaneSolutions {
+pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]]) -> LaneSolutions {
     let [solved] = lanes_interleaved::<V, 1>(m, tcps);
     solved
 }
 
+/// A lane's result, or the scalar solver's from the reference seed where
+/// the lane left its pose: the one rule by which every lane path finishes.
+#[inline(always)]
+pub(super) fn or_scalar(
+    m: &Manipulator,
+    tcp: [f64; 3],
+    lane: Option<IkSolution>,
+) -> Result<IkSolution, IkError> {
+    match lane {
+        Some(solution) => Ok(solution),
+        None => semi_numerical::solve(m, tcp, YawSeed::Reference),
+    }
+}
+
 /// [`lanes`] on `G` groups of four TCPs at once (`4 G` TCPs; missing ones
-/// are NaN lanes): their Newton
-/// iterations (a chain of dependent operations each) interleaved, so that
-/// one group's latency hides another's. Every lane's result is the one
-/// [`lanes`] gives it.
+/// are NaN lanes): their Newton iterations (a chain of dependent operations
+/// each) interleaved, so that one group's latency hides another's (two
+/// groups: 81.4 against 85.5 ns per pose, BENCHMARKS.md). Every lane's
+/// result is the one [`lanes`] gives it.
 #[inline(always)]
 pub(super) fn lanes_interleaved<V: Lane, const G: usize>(
     m: &Manipulator,
@@ -530,15 +546,15 @@ fn finish<V: Lane>(m: &Manipulator, g: &Group<V>) -> LaneSolutions {
     };
     // dq/dφ of the two links, −g_φj/g_qj + g_φk/g_qk, as a quotient over
     // g_qj · g_qk, which is positive wherever the working modes passed
-    let slope = gphi_k * gq_j - gphi_j * gq_k;
+    let slope_times_den = gphi_k * gq_j - gphi_j * gq_k;
     let den = gq_j * gq_k;
-    ok &= slope
+    ok &= slope_times_den
         .abs()
         .cmp_ge(V::splat(YAW_MERGE_SINGULAR * (1.0 + MARGIN)) * den);
     ok &= if m.branch {
-        slope.cmp_gt(V::splat(0.0))
+        slope_times_den.cmp_gt(V::splat(0.0))
     } else {
-        slope.cmp_lt(V::splat(0.0))
+        slope_times_den.cmp_lt(V::splat(0.0))
     };
     if bits(ok) == 0 {
         return NONE;
@@ -619,10 +635,7 @@ pub(super) fn solve_slice<V: Lane>(
     let write =
         |slot: &mut [Result<IkSolution, IkError>], group: &[[f64; 3]], s: &LaneSolutions| {
             for ((o, s), &tcp) in slot.iter_mut().zip(s.solutions()).zip(group) {
-                *o = match s {
-                    Some(solution) => Ok(solution),
-                    None => semi_numerical::solve(m, tcp, YawSeed::Reference),
-                };
+                *o = or_scalar(m, tcp, s);
             }
         };
     // INTERLEAVED groups at a time, then the groups left one by one
@@ -643,8 +656,7 @@ pub(super) fn solve_slice<V: Lane>(
     // fail the TCP checks at once): so every pose goes through the lanes,
     // and its result does not depend on where it sits in the slice
     for (slot, group) in rest_out.chunks_mut(LANES).zip(rest.chunks(LANES)) {
-        let [solved] = lanes_interleaved::<V, 1>(m, group);
-        write(slot, group, &solved);
+        write(slot, group, &lanes::<V>(m, group));
     }
 }
 

@@ -75,10 +75,13 @@ mod lane;
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 mod avx2;
 
+#[cfg(doc)]
 use super::semi_numerical;
 use crate::manipulator::Manipulator;
 use crate::model::error::IkError;
-use crate::model::solution::{IkSolution, YawSeed};
+use crate::model::solution::IkSolution;
+#[cfg(doc)]
+use crate::model::solution::YawSeed;
 
 pub use kernel::{CONDITIONED, CRAMER_CONDITIONED, LANES, MARGIN, YAW_NOISE};
 
@@ -224,10 +227,7 @@ pub fn solve4_on(
     tcps: &[[f64; 3]; LANES],
 ) -> [Result<IkSolution, IkError>; LANES] {
     let lanes = try4_on(backend, m, tcps);
-    core::array::from_fn(|lane| match lanes[lane] {
-        Some(solution) => Ok(solution),
-        None => semi_numerical::solve(m, tcps[lane], YawSeed::Reference),
-    })
+    core::array::from_fn(|lane| kernel::or_scalar(m, tcps[lane], lanes[lane]))
 }
 
 /// Solves independent poses into `out` (as many slots as `tcps`; extra
