@@ -69,6 +69,8 @@ fn spec(input: &Input) -> ManipulatorSpec {
             })
             .collect(),
         limits: Default::default(),
+        drives: Default::default(),
+        mass: None,
     }
 }
 

@@ -104,6 +104,8 @@ fn start(ratio: f64) -> Option<ManipulatorSpec> {
         },
         arms: vec![a1, a2, a3],
         limits: Default::default(),
+        drives: Default::default(),
+        mass: None,
     })
 }
 

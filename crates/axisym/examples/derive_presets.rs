@@ -63,6 +63,8 @@ fn layout(name: &str, q_deg: [f64; 3], arms: [(WorkingMode, &[J]); 3]) -> Manipu
         },
         arms,
         limits: Default::default(),
+        drives: Default::default(),
+        mass: None,
     }
 }
 

@@ -640,6 +640,8 @@ fn degenerate_robot_files_give_the_specific_error() {
         home: Home { tcp, yaw: 0.0 },
         arms,
         limits: Default::default(),
+        drives: Default::default(),
+        mass: None,
     };
     assert_eq!(
         check(&spec, "parallel planes"),

@@ -72,6 +72,8 @@ fn spec() -> impl Strategy<Value = ManipulatorSpec> {
                 })
                 .collect(),
             limits: Default::default(),
+            drives: Default::default(),
+            mass: None,
         })
 }
 

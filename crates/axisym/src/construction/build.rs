@@ -12,7 +12,9 @@ use crate::manipulator::seed_table::SeedTable;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
+use crate::model::drives::Drives;
 use crate::model::error::{LinkField, ModelError};
+use crate::model::mass::MassModel;
 use crate::model::singularity::DIRECT_SINGULAR;
 use crate::model::spec::{Limits, ManipulatorSpec, STRUCTURE_TOLERANCE};
 use crate::solvers::residuals::residuals;
@@ -155,7 +157,80 @@ fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
     if !spec.home.yaw.is_finite() {
         return Err(ModelError::NonFiniteHome { field: "yaw" });
     }
-    check_limits(&spec.limits)
+    check_limits(&spec.limits)?;
+    check_drives(&spec.drives)?;
+    match &spec.mass {
+        Some(mass) => {
+            let links = spec.arms.iter().map(|arm| arm.links.len()).sum();
+            check_mass(mass, links)
+        }
+        None => Ok(()),
+    }
+}
+
+/// Every given drive limit is a positive finite number.
+fn check_drives(drives: &Drives) -> Result<(), ModelError> {
+    for (field, values) in drives.fields() {
+        for (arm, value) in values.iter().flatten().enumerate() {
+            if !(value.is_finite() && *value > 0.0) {
+                return Err(ModelError::InvalidDrive {
+                    field,
+                    arm: arm + 1,
+                    value: *value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every mass-model value is finite and not negative; `link_mass` has one
+/// value or one per link.
+fn check_mass(mass: &MassModel, links: usize) -> Result<(), ModelError> {
+    let scalars = [
+        ("gravity", mass.gravity),
+        ("platform_mass", mass.platform_mass),
+        ("platform_inertia_z", mass.platform_inertia_z),
+        ("payload", mass.payload),
+    ];
+    for (field, value) in scalars {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(ModelError::InvalidMass {
+                field,
+                index: None,
+                value,
+            });
+        }
+    }
+    let arrays: [(&'static str, &[f64]); 2] = [
+        ("arm_inertia", &mass.arm_inertia),
+        ("link_mass", &mass.link_mass),
+    ];
+    for (field, values) in arrays {
+        for (i, value) in values.iter().enumerate() {
+            if !(value.is_finite() && *value >= 0.0) {
+                return Err(ModelError::InvalidMass {
+                    field,
+                    index: Some(i + 1),
+                    value: *value,
+                });
+            }
+        }
+    }
+    for (i, value) in mass.platform_com.iter().enumerate() {
+        if !value.is_finite() {
+            return Err(ModelError::InvalidMass {
+                field: "platform_com",
+                index: Some(i + 1),
+                value: *value,
+            });
+        }
+    }
+    let given = mass.link_mass.len();
+    if given > 1 && given != links {
+        return Err(ModelError::LinkMassCount { given, links });
+    }
+    Ok(())
 }
 
 fn check_limits(limits: &Limits) -> Result<(), ModelError> {

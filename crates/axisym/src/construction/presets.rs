@@ -305,6 +305,8 @@ fn build(
         home: Home { tcp, yaw },
         arms,
         limits: Default::default(),
+        drives: Default::default(),
+        mass: None,
     }
 }
 

@@ -11,8 +11,10 @@
 //! ```
 
 use crate::manipulator::Manipulator;
+use crate::model::drives::Drives;
 use crate::model::error::{LinkField, ModelError};
 use crate::model::link::{Link, WorkingMode};
+use crate::model::mass::{MassModel, STANDARD_GRAVITY};
 use crate::model::spec::{Arm, Home, Limits, ManipulatorSpec};
 use core::ops::Range;
 use serde::Deserialize;
@@ -48,6 +50,50 @@ struct FileDoc {
     arm: Vec<Spanned<ArmDoc>>,
     #[serde(default)]
     limits: Option<Spanned<LimitsDoc>>,
+    #[serde(default)]
+    drives: Option<Spanned<DrivesDoc>>,
+    #[serde(default)]
+    mass: Option<Spanned<MassDoc>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DrivesDoc {
+    #[serde(default)]
+    velocity: Option<Spanned<[f64; 3]>>,
+    #[serde(default)]
+    acceleration: Option<Spanned<[f64; 3]>>,
+    #[serde(default)]
+    jerk: Option<Spanned<[f64; 3]>>,
+    #[serde(default)]
+    torque: Option<Spanned<[f64; 3]>>,
+}
+
+/// `link_mass`: one number for all links, or an array of one per link.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum LinkMassDoc {
+    One(f64),
+    Each(Vec<f64>),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MassDoc {
+    #[serde(default)]
+    gravity: Option<Spanned<f64>>,
+    #[serde(default)]
+    arm_inertia: Option<Spanned<[f64; 3]>>,
+    #[serde(default)]
+    link_mass: Option<Spanned<LinkMassDoc>>,
+    #[serde(default)]
+    platform_mass: Option<Spanned<f64>>,
+    #[serde(default)]
+    platform_com: Option<Spanned<[f64; 3]>>,
+    #[serde(default)]
+    platform_inertia_z: Option<Spanned<f64>>,
+    #[serde(default)]
+    payload: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -163,6 +209,38 @@ fn to_spec(doc: &FileDoc) -> ManipulatorSpec {
                 joint_cone: l.joint_cone.as_ref().map(|v| *v.get_ref()),
             }
         }),
+        drives: doc.drives.as_ref().map_or(Drives::default(), |d| {
+            let d = d.get_ref();
+            let get = |v: &Option<Spanned<[f64; 3]>>| v.as_ref().map(|v| *v.get_ref());
+            Drives {
+                velocity: get(&d.velocity),
+                acceleration: get(&d.acceleration),
+                jerk: get(&d.jerk),
+                torque: get(&d.torque),
+            }
+        }),
+        mass: doc.mass.as_ref().map(|m| {
+            let m = m.get_ref();
+            let get = |v: &Option<Spanned<f64>>| v.as_ref().map_or(0.0, |v| *v.get_ref());
+            let get3 =
+                |v: &Option<Spanned<[f64; 3]>>| v.as_ref().map_or([0.0; 3], |v| *v.get_ref());
+            MassModel {
+                gravity: m
+                    .gravity
+                    .as_ref()
+                    .map_or(STANDARD_GRAVITY, |v| *v.get_ref()),
+                arm_inertia: get3(&m.arm_inertia),
+                link_mass: match m.link_mass.as_ref().map(Spanned::get_ref) {
+                    None => Vec::new(),
+                    Some(LinkMassDoc::One(v)) => alloc::vec![*v],
+                    Some(LinkMassDoc::Each(v)) => v.clone(),
+                },
+                platform_mass: get(&m.platform_mass),
+                platform_com: get3(&m.platform_com),
+                platform_inertia_z: get(&m.platform_inertia_z),
+                payload: get(&m.payload),
+            }
+        }),
     }
 }
 
@@ -254,6 +332,54 @@ fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String) {
                 .unwrap_or(0..0);
             (span, format!("limits.{field}"))
         }
+        ModelError::InvalidDrive { field, .. } => {
+            let table = doc.drives.as_ref();
+            let value = table.and_then(|t| {
+                let t = t.get_ref();
+                match *field {
+                    "velocity" => t.velocity.as_ref(),
+                    "acceleration" => t.acceleration.as_ref(),
+                    "jerk" => t.jerk.as_ref(),
+                    _ => t.torque.as_ref(),
+                }
+            });
+            let span = value
+                .map(Spanned::span)
+                .or_else(|| table.map(Spanned::span))
+                .unwrap_or(0..0);
+            (span, format!("drives.{field}"))
+        }
+        ModelError::InvalidMass { field, index, .. } => {
+            let table = doc.mass.as_ref();
+            let span = table.and_then(|t| {
+                let t = t.get_ref();
+                let scalar = |v: &Option<Spanned<f64>>| v.as_ref().map(Spanned::span);
+                let array = |v: &Option<Spanned<[f64; 3]>>| v.as_ref().map(Spanned::span);
+                match *field {
+                    "gravity" => scalar(&t.gravity),
+                    "platform_mass" => scalar(&t.platform_mass),
+                    "platform_inertia_z" => scalar(&t.platform_inertia_z),
+                    "payload" => scalar(&t.payload),
+                    "arm_inertia" => array(&t.arm_inertia),
+                    "platform_com" => array(&t.platform_com),
+                    _ => t.link_mass.as_ref().map(Spanned::span),
+                }
+                .or(Some(table?.span()))
+            });
+            let path = match index {
+                Some(i) => format!("mass.{field}[{i}]"),
+                None => format!("mass.{field}"),
+            };
+            (span.unwrap_or(0..0), path)
+        }
+        ModelError::LinkMassCount { .. } => {
+            let table = doc.mass.as_ref();
+            let span = table
+                .and_then(|t| t.get_ref().link_mass.as_ref().map(Spanned::span))
+                .or_else(|| table.map(Spanned::span))
+                .unwrap_or(0..0);
+            (span, "mass.link_mass".into())
+        }
         ModelError::ArmCount { .. }
         | ModelError::ConstraintCount { .. }
         | ModelError::TooFewParallelograms { .. } => match doc.arm.first() {
@@ -299,6 +425,26 @@ pub fn to_toml(spec: &ManipulatorSpec) -> String {
         if let Some(c) = spec.limits.joint_cone {
             let _ = writeln!(out, "joint_cone = {}", f(c));
         }
+    }
+    if !spec.drives.is_empty() {
+        let _ = writeln!(out, "\n[drives]");
+        for (field, values) in spec.drives.fields() {
+            if let Some(v) = values {
+                let _ = writeln!(out, "{field} = {}", v3(v));
+            }
+        }
+    }
+    if let Some(mass) = &spec.mass {
+        let _ = writeln!(out, "\n[mass]\ngravity = {}", f(mass.gravity));
+        let _ = writeln!(out, "arm_inertia = {}", v3(mass.arm_inertia));
+        if !mass.link_mass.is_empty() {
+            let values: Vec<String> = mass.link_mass.iter().map(|v| f(*v)).collect();
+            let _ = writeln!(out, "link_mass = [{}]", values.join(", "));
+        }
+        let _ = writeln!(out, "platform_mass = {}", f(mass.platform_mass));
+        let _ = writeln!(out, "platform_com = {}", v3(mass.platform_com));
+        let _ = writeln!(out, "platform_inertia_z = {}", f(mass.platform_inertia_z));
+        let _ = writeln!(out, "payload = {}", f(mass.payload));
     }
     for arm in &spec.arms {
         let _ = writeln!(out, "\n[[arm]]\nmode = \"{}\"", arm.mode);
@@ -420,6 +566,81 @@ mod tests {
         let text = preset_text().replacen("h = 0.0\n", "h = 0.0\nheight = 1.0\n", 1);
         let err = parse(&text).unwrap_err();
         assert!(err.message.contains("unknown field `height`"), "{err}");
+    }
+
+    #[test]
+    fn drives_and_mass_round_trip_and_bad_entries_point_at_the_field() {
+        let mut spec = crate::presets::spec("tau-triangular").unwrap();
+        spec.drives = Drives {
+            velocity: Some([3.0, 3.5, 4.0]),
+            acceleration: Some([30.0, 30.0, 30.0]),
+            jerk: None,
+            torque: Some([40.0, 40.0, 40.0]),
+        };
+        spec.mass = Some(MassModel {
+            arm_inertia: [0.1, 0.2, 0.3],
+            link_mass: alloc::vec![0.4],
+            platform_mass: 2.0,
+            platform_com: [0.0, 0.01, -0.02],
+            platform_inertia_z: 0.01,
+            payload: 0.5,
+            ..MassModel::default()
+        });
+        let text = to_toml(&spec);
+        assert!(
+            text.contains("[drives]\nvelocity = [3.0, 3.5, 4.0]\n"),
+            "{text}"
+        );
+        assert_eq!(parse_spec(&text).unwrap(), spec);
+        let m = parse(&text).unwrap();
+        assert_eq!(m.spec().drives, spec.drives);
+        assert_eq!(m.spec().mass, spec.mass);
+
+        let line_of =
+            |text: &str, start: &str| text.lines().position(|l| l.starts_with(start)).unwrap() + 1;
+        let bad = text.replace("torque = [40.0, 40.0, 40.0]", "torque = [40.0, -1.0, 40.0]");
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "drives.torque");
+        assert_eq!(err.line, line_of(&bad, "torque"));
+        assert!(err.message.contains("arm 2"), "{err}");
+        let bad = text.replace("velocity = [3.0, 3.5, 4.0]", "velocity = [nan, 3.5, 4.0]");
+        assert_eq!(parse(&bad).unwrap_err().field, "drives.velocity");
+        let bad = text.replace("velocity = [3.0, 3.5, 4.0]", "velocity = [3.0, 3.5]");
+        assert!(parse(&bad).is_err());
+
+        let bad = text.replace("payload = 0.5", "payload = -0.5");
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "mass.payload");
+        assert_eq!(err.line, line_of(&bad, "payload"));
+        let bad = text.replace(
+            "arm_inertia = [0.1, 0.2, 0.3]",
+            "arm_inertia = [0.1, inf, 0.3]",
+        );
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "mass.arm_inertia[2]");
+        let bad = text.replace("link_mass = [0.4]", "link_mass = [0.4, 0.4]");
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(err.field, "mass.link_mass");
+        assert!(err.message.contains("one per link (6)"), "{err}");
+        // one number for all links is accepted as written
+        let one = text.replace("link_mass = [0.4]", "link_mass = 0.4");
+        assert_eq!(parse_spec(&one).unwrap().mass, spec.mass);
+        let six = text.replace("link_mass = [0.4]", "link_mass = [1, 2, 3, 4, 5, 6]");
+        assert_eq!(
+            parse(&six)
+                .unwrap()
+                .spec()
+                .mass
+                .as_ref()
+                .unwrap()
+                .link_mass_of(5, 6),
+            6.0
+        );
+        let unknown = text.replace("payload = 0.5", "payload_mass = 0.5");
+        assert!(parse(&unknown)
+            .unwrap_err()
+            .message
+            .contains("unknown field"));
     }
 
     #[test]

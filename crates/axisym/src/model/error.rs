@@ -190,6 +190,37 @@ pub enum ModelError {
         /// What it must be.
         rule: &'static str,
     },
+    /// A drive limit (`[drives]`) is not a positive finite number.
+    #[error("drives: `{field}` of arm {arm} must be a positive finite number, it is {value}")]
+    InvalidDrive {
+        /// `velocity`, `acceleration`, `jerk` or `torque`.
+        field: &'static str,
+        /// The arm (from 1).
+        arm: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// A mass-model value (`[mass]`) is negative or not finite.
+    #[error("mass: `{field}`{at} must be a finite number ≥ 0, it is {value}", at = match index { Some(i) => alloc::format!("[{i}]"), None => String::new() })]
+    InvalidMass {
+        /// The field: `gravity`, `arm_inertia`, `link_mass`, `platform_mass`,
+        /// `platform_com`, `platform_inertia_z` or `payload`.
+        field: &'static str,
+        /// The entry of an array field (from 1), if it is one.
+        index: Option<usize>,
+        /// The value given.
+        value: f64,
+    },
+    /// `[mass] link_mass` has neither one value nor one per link.
+    #[error(
+        "mass: `link_mass` has {given} values: give one for all links or one per link ({links})"
+    )]
+    LinkMassCount {
+        /// How many values were given.
+        given: usize,
+        /// How many links the manipulator has.
+        links: usize,
+    },
 }
 
 /// Why an inverse-kinematics call gave no solution. Arms and links count from 1.

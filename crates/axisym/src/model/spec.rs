@@ -1,7 +1,9 @@
-//! What a robot file says: arms, home, limits. Plain data, not yet checked;
+//! What a robot file says: arms, home, limits, drives, mass. Plain data, not yet checked;
 //! [`crate::Manipulator::new`] validates it.
 
+use super::drives::Drives;
 use super::link::{Link, WorkingMode};
+use super::mass::MassModel;
 use alloc::string::String;
 use alloc::vec::Vec;
 use serde::{Deserialize, Serialize};
@@ -90,6 +92,14 @@ pub struct ManipulatorSpec {
     /// Workspace limits (optional `[limits]` table; default: none).
     #[serde(default, skip_serializing_if = "Limits::is_unlimited")]
     pub limits: Limits,
+    /// The drives' limits (optional `[drives]` table; default: none). The
+    /// kinematics ignore them; `axisym::motion` times paths under them.
+    #[serde(default, skip_serializing_if = "Drives::is_empty")]
+    pub drives: Drives,
+    /// The mass model (optional `[mass]` table): what `axisym::dynamics`
+    /// needs. `None`: no torques are computed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<MassModel>,
 }
 
 /// The home configuration, solved to machine precision.

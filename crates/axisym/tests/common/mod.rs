@@ -197,6 +197,8 @@ pub fn random_manipulator(seed: u64, clustering: Clustering, scale: f64) -> Opti
         home: Home { tcp, yaw: phi },
         arms,
         limits: Default::default(),
+        drives: Default::default(),
+        mass: None,
     };
     let manipulator = Manipulator::new(spec).ok()?;
     Some(Generated {
