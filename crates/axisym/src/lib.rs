@@ -59,6 +59,7 @@ pub mod batch;
 pub mod calibration;
 #[cfg(feature = "std")]
 pub mod design;
+pub mod motion;
 
 pub use construction::presets;
 #[cfg(feature = "std")]

@@ -569,6 +569,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::float_cmp)] // the values round-trip exactly
     fn drives_and_mass_round_trip_and_bad_entries_point_at_the_field() {
         let mut spec = crate::presets::spec("tau-triangular").unwrap();
         spec.drives = Drives {

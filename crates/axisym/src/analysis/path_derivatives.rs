@@ -1,0 +1,259 @@
+//! The arm angles and the yaw along a TCP path, to second order: `q'(s)`,
+//! `φ'(s)`, `q''(s)`, `φ''(s)` from the path's `p'(s)`, `p''(s)`, exactly
+//! (implicit differentiation of the length equations, no finite
+//! differences). The motion planner (`axisym::motion`) needs them: with a
+//! time law `s(t)`, `q̇ = q' ṡ` and `q̈ = q' s̈ + q'' ṡ²`.
+//!
+//! Row `k` of the four independent length equations (eq. 6) is
+//! `r_k = (|d_k|² − l_k²)/(2 l_k) = 0` with
+//!
+//! ```text
+//! d_k = p + Rz(φ)·m_k − [a cos ψ, a sin ψ, −dz],   ψ = q_i + θ_k
+//! ```
+//!
+//! (`m_k` the platform joint in the tool frame, `dz` the height term).
+//! Along the path `r_k(s) = 0` for every s, so both of its derivatives vanish:
+//!
+//! ```text
+//! r_k'  = d_k·d_k'/l_k = 0                                           (P1)
+//! r_k'' = (|d_k'|² + d_k·d_k'')/l_k = 0                              (P2)
+//! d_k'  = p' + ∂_φd φ' + ∂_ψd q_i'
+//! d_k'' = p'' + ∂_φd φ'' + ∂_ψd q_i'' + ∂²_φd φ'² + ∂²_ψd q_i'²
+//! ∂_φd  = [−r_y, r_x, 0]        ∂²_φd = [−r_x, −r_y, 0]     (r = Rz(φ)·m_k)
+//! ∂_ψd  = [a sin ψ, −a cos ψ, 0]  ∂²_ψd = [a cos ψ, a sin ψ, 0]
+//! ```
+//!
+//! (P1) is `C·(q', φ') = −A_xyz·p'` and (P2) is
+//! `C·(q'', φ'') = −A_xyz·p'' − w` with the matrices of
+//! [`super::jacobian`] (`C = [B | A_φ]`) and
+//! `w_k = (|d_k'|² + d_k·(∂²_φd φ'² + ∂²_ψd q_i'²))/l_k`, the part of
+//! `r_k''` that does not involve the second derivatives of the unknowns.
+//! One LU factorisation of `C` serves both.
+
+use super::configuration::{AnalysisError, Configuration};
+use super::differentials::differentials;
+use super::jacobian::ik_from;
+use crate::manipulator::Manipulator;
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
+use nalgebra::{Matrix3, Vector4};
+
+/// `q`, `φ` and their first two derivatives along a path, at one point.
+///
+/// ```
+/// use axisym::analysis::{path_derivatives, Configuration};
+/// let m = axisym::presets::get("tau-quadrilateral").unwrap();
+/// // a circle of radius 0.2 m in the plane z = 0, parametrised by arc length
+/// let p = |s: f64| [1.2 + 0.2 * (s / 0.2).cos(), 0.2 * (s / 0.2).sin(), 0.0];
+/// let (s, h) = (0.3, 1e-4);
+/// let tcp = p(s);
+/// let c = Configuration::new(tcp, axisym::ik::solve(&m, tcp).unwrap());
+/// let dp = [-(s / 0.2).sin(), (s / 0.2).cos(), 0.0];
+/// let ddp = [-(s / 0.2).cos() / 0.2, -(s / 0.2).sin() / 0.2, 0.0];
+/// let d = path_derivatives(&m, &c, dp, ddp).unwrap();
+/// // against central differences of the IK
+/// let q = |s: f64| axisym::ik::solve(&m, p(s)).unwrap().q;
+/// let (qm, q0, qp) = (q(s - h), q(s), q(s + h));
+/// for i in 0..3 {
+///     assert!((d.dq[i] - (qp[i] - qm[i]) / (2.0 * h)).abs() < 1e-6);
+///     assert!((d.ddq[i] - (qp[i] - 2.0 * q0[i] + qm[i]) / (h * h)).abs() < 1e-3);
+/// }
+/// # Ok::<(), axisym::analysis::AnalysisError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathDerivatives {
+    /// `dq/ds` (rad per unit of s).
+    pub dq: [f64; 3],
+    /// `dφ/ds`.
+    pub dphi: f64,
+    /// `d²q/ds²`.
+    pub ddq: [f64; 3],
+    /// `d²φ/ds²`.
+    pub ddphi: f64,
+    /// The IK Jacobian `∂q/∂(x, y, z)` there (rad/m).
+    pub dq_dx: Matrix3<f64>,
+}
+
+impl PathDerivatives {
+    /// A cheap upper bound of the condition number of the IK Jacobian:
+    /// `‖J‖_F ‖J⁻¹‖_F`, which lies between `κ₂` and `3 κ₂`; infinite when
+    /// `J` is not invertible.
+    ///
+    /// ```
+    /// use axisym::analysis::{jacobian, merit::Conditioning, path_derivatives, Configuration};
+    /// let m = axisym::presets::get("tau-triangular").unwrap();
+    /// let c = Configuration::from(m.home());
+    /// let d = path_derivatives(&m, &c, [1.0, 0.0, 0.0], [0.0; 3]).unwrap();
+    /// let k2 = Conditioning::of(&jacobian::ik_jacobian(&m, &c).unwrap()).unwrap().condition;
+    /// assert!(d.condition_bound() >= k2 && d.condition_bound() <= 3.0 * k2);
+    /// ```
+    pub fn condition_bound(&self) -> f64 {
+        match self.dq_dx.try_inverse() {
+            Some(inv) => {
+                let k = self.dq_dx.norm() * inv.norm();
+                if k.is_finite() {
+                    k
+                } else {
+                    f64::INFINITY
+                }
+            }
+            None => f64::INFINITY,
+        }
+    }
+}
+
+/// `q'`, `φ'`, `q''`, `φ''` at a closed configuration of a path whose TCP
+/// has derivatives `dp = p'(s)` and `ddp = p''(s)` there (see the module
+/// docs for the equations).
+///
+/// # Errors
+///
+/// As [`super::jacobian::ik_jacobian`]: a non-finite input, or an inverse
+/// singularity (where `q'` does not exist).
+pub fn path_derivatives(
+    m: &Manipulator,
+    c: &Configuration,
+    dp: [f64; 3],
+    ddp: [f64; 3],
+) -> Result<PathDerivatives, AnalysisError> {
+    c.check()?;
+    if !dp.iter().chain(ddp.iter()).all(|v| v.is_finite()) {
+        return Err(AnalysisError::NonFinite {
+            what: "path derivative",
+        });
+    }
+    let d = differentials(m, c);
+    // The singular case goes through `ik_from` for its diagnosis (which arm,
+    // or merging yaw roots); the regular one needs no SVD.
+    let singular = || match ik_from(m, c, &d, 0.0) {
+        Err(e) => e,
+        Ok(_) => AnalysisError::NonFinite {
+            what: "path derivative",
+        },
+    };
+    let lu = d.inverse_matrix().lu();
+    let a_xyz = d.pose.fixed_view::<4, 3>(0, 0);
+    let rhs: nalgebra::Matrix4x3<f64> = -a_xyz;
+    let jac = lu.solve(&rhs).ok_or_else(singular)?;
+    let dq_dx: Matrix3<f64> = jac.fixed_view::<3, 3>(0, 0).into_owned();
+    let u1 = jac * nalgebra::Vector3::from(dp);
+    let dq = [u1[0], u1[1], u1[2]];
+    let dphi = u1[3];
+    // w of (P2), link by link
+    let (s, co) = c.phi.sin_cos();
+    let mut w = Vector4::zeros();
+    for (row, k) in m.constraints.iter().enumerate() {
+        let [mx, my, _] = k.m;
+        let rx = co * mx - s * my;
+        let ry = s * mx + co * my;
+        let (sp, cp) = (c.q[k.arm] + k.theta).sin_cos();
+        let dvec = [
+            c.tcp[0] + rx - k.a * cp,
+            c.tcp[1] + ry - k.a * sp,
+            c.tcp[2] + k.dz,
+        ];
+        let qi = dq[k.arm];
+        let d1 = [
+            dp[0] - ry * dphi + k.a * sp * qi,
+            dp[1] + rx * dphi - k.a * cp * qi,
+            dp[2],
+        ];
+        let phi2 = dphi * dphi;
+        let q2 = qi * qi;
+        let dd0 = [-rx * phi2 + k.a * cp * q2, -ry * phi2 + k.a * sp * q2];
+        let norm2 = d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2];
+        w[row] = (norm2 + dvec[0] * dd0[0] + dvec[1] * dd0[1]) / k.l;
+    }
+    let second = -(a_xyz * nalgebra::Vector3::from(ddp)) - w;
+    let u2 = lu.solve(&second).ok_or_else(singular)?;
+    let out = PathDerivatives {
+        dq,
+        dphi,
+        ddq: [u2[0], u2[1], u2[2]],
+        ddphi: u2[3],
+        dq_dx,
+    };
+    if out.dq.iter().chain(out.ddq.iter()).all(|v| v.is_finite())
+        && out.dphi.is_finite()
+        && out.ddphi.is_finite()
+        && out.dq_dx.iter().all(|v| v.is_finite())
+    {
+        Ok(out)
+    } else {
+        Err(singular())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::Uniform;
+
+    /// On every preset, along random smooth paths through the workspace box
+    /// near home: the derivatives match central differences of the IK.
+    #[test]
+    fn derivatives_match_finite_differences_of_the_ik_on_every_preset() {
+        let mut rng = Uniform::new(7);
+        let mut checked = 0;
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let h0 = m.home();
+            for _ in 0..20 {
+                let c0 = [
+                    h0.tcp[0] + 0.1 * (rng.next() - 0.5),
+                    h0.tcp[1] + 0.1 * (rng.next() - 0.5),
+                    h0.tcp[2] + 0.1 * (rng.next() - 0.5),
+                ];
+                let v = [rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5];
+                let acc = [rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5];
+                let p = |s: f64| {
+                    [
+                        c0[0] + v[0] * s + 0.5 * acc[0] * s * s,
+                        c0[1] + v[1] * s + 0.5 * acc[1] * s * s,
+                        c0[2] + v[2] * s + 0.5 * acc[2] * s * s,
+                    ]
+                };
+                let s = 0.05;
+                let tcp = p(s);
+                let Ok(sol) = crate::ik::solve(&m, tcp) else {
+                    continue;
+                };
+                let c = Configuration::new(tcp, sol);
+                let dp = [v[0] + acc[0] * s, v[1] + acc[1] * s, v[2] + acc[2] * s];
+                let Ok(d) = path_derivatives(&m, &c, dp, acc) else {
+                    continue;
+                };
+                let h = 1e-4;
+                let mut seed = crate::ik::PathIk::new(&m);
+                let solve = |seed: &mut crate::ik::PathIk, s: f64| seed.solve(p(s)).unwrap();
+                let _ = seed.solve(tcp);
+                let qm = solve(&mut seed, s - h);
+                let qp = solve(&mut seed, s + h);
+                for i in 0..3 {
+                    let fd1 = (qp.q[i] - qm.q[i]) / (2.0 * h);
+                    let fd2 = (qp.q[i] - 2.0 * sol.q[i] + qm.q[i]) / (h * h);
+                    let scale = 1.0 + d.dq[i].abs();
+                    assert!((d.dq[i] - fd1).abs() < 1e-6 * scale, "{name}: dq {i}");
+                    let scale2 = 1.0 + d.ddq[i].abs();
+                    assert!(
+                        (d.ddq[i] - fd2).abs() < 2e-3 * scale2,
+                        "{name}: ddq {i} {} {fd2}",
+                        d.ddq[i]
+                    );
+                }
+                let fd1 = (qp.phi - qm.phi) / (2.0 * h);
+                let fd2 = (qp.phi - 2.0 * sol.phi + qm.phi) / (h * h);
+                assert!(
+                    (d.dphi - fd1).abs() < 1e-6 * (1.0 + fd1.abs()),
+                    "{name}: dphi"
+                );
+                assert!(
+                    (d.ddphi - fd2).abs() < 2e-3 * (1.0 + fd2.abs()),
+                    "{name}: ddphi"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 10 * crate::presets::names().count(), "{checked}");
+    }
+}

@@ -1,0 +1,510 @@
+//! The planner: path → joint path → time-optimal timing → (jerk pass) →
+//! samples at the servo period, each a solved pose, checked against every
+//! limit.
+
+use super::error::MotionError;
+use super::joint_path::{grid, point, GridPoint};
+use super::limits::{MotionLimits, PlanOptions, MAX_SAMPLES};
+use super::path::Path;
+use super::time_law::TimeLaw;
+use super::topp::{time_optimal, Scale, TorqueRows};
+use super::trajectory::{BindingRun, Peaks, Sample, Summary, Trajectory};
+use super::Binding;
+use crate::analysis::Configuration;
+use crate::ik::PathIk;
+use crate::manipulator::Manipulator;
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
+use alloc::vec::Vec;
+
+/// Inverse dynamics for the torque limits and columns: the drive torques at
+/// a closed configuration with joint rates and accelerations (N·m), `None`
+/// where they cannot be computed (a singular pose).
+pub trait InverseDynamics {
+    /// `τ(q, q̇, q̈)` at the configuration `c`.
+    fn torque(
+        &self,
+        m: &Manipulator,
+        c: &Configuration,
+        qd: [f64; 3],
+        qdd: [f64; 3],
+    ) -> Option<[f64; 3]>;
+}
+
+/// Gridpoints over the whole path when none is asked for, before the
+/// refinement where the path or the joint path turns.
+const AUTO_GRID: usize = 1000;
+/// One more gridpoint per this much turning of the TCP path (rad).
+const TURN_PER_POINT: f64 = 1.0_f64.to_radians();
+
+/// How far above a limit a sample may be before the trajectory is stretched
+/// (relative): rounding only.
+const HOLD: f64 = 1e-6;
+/// The same for values from finite differences of the samples.
+const HOLD_DIFFERENCES: f64 = 2e-4;
+/// Jerk passes at most before the uniform stretch takes what is left.
+const JERK_PASSES: usize = 12;
+
+struct Stretch {
+    points: Vec<GridPoint>,
+    law: TimeLaw,
+    binding: Vec<Binding>,
+    jerk_passes: usize,
+}
+
+fn torque_rows(
+    m: &Manipulator,
+    points: &[GridPoint],
+    dynamics: &dyn InverseDynamics,
+) -> Result<Vec<TorqueRows>, MotionError> {
+    points
+        .iter()
+        .map(|p| {
+            let c = p.configuration();
+            let g = dynamics.torque(m, &c, [0.0; 3], [0.0; 3]);
+            let a = dynamics.torque(m, &c, [0.0; 3], p.dq);
+            let b = dynamics.torque(m, &c, p.dq, p.ddq);
+            match (g, a, b) {
+                (Some(g), Some(a), Some(b)) => Ok(TorqueRows {
+                    a: [a[0] - g[0], a[1] - g[1], a[2] - g[2]],
+                    b: [b[0] - g[0], b[1] - g[1], b[2] - g[2]],
+                    g,
+                }),
+                _ => Err(MotionError::Infeasible { s: p.s }),
+            }
+        })
+        .collect()
+}
+
+/// How much the TCP path turns over `[from, to]` (∫ |p''| ds, sampled).
+fn turning(path: &Path, from: f64, to: f64) -> f64 {
+    let n = 256;
+    let h = (to - from) / n as f64;
+    (0..n)
+        .map(|j| {
+            let p = path.at(from + (j as f64 + 0.5) * h);
+            (p.ddp[0] * p.ddp[0] + p.ddp[1] * p.ddp[1] + p.ddp[2] * p.ddp[2]).sqrt() * h
+        })
+        .sum()
+}
+
+/// Interpolates `q'`, `q''` of the grid linearly at `s` (for the jerk
+/// pass's fast estimate; the output uses exact values).
+fn grid_derivatives(points: &[GridPoint], s: f64) -> ([f64; 3], [f64; 3]) {
+    let i = points
+        .partition_point(|p| p.s <= s)
+        .clamp(1, points.len() - 1);
+    let (a, b) = (&points[i - 1], &points[i]);
+    let f = ((s - a.s) / (b.s - a.s)).clamp(0.0, 1.0);
+    let mut dq = [0.0; 3];
+    let mut ddq = [0.0; 3];
+    for k in 0..3 {
+        dq[k] = a.dq[k] + f * (b.dq[k] - a.dq[k]);
+        ddq[k] = a.ddq[k] + f * (b.ddq[k] - a.ddq[k]);
+    }
+    (dq, ddq)
+}
+
+/// One jerk pass over a stretch: samples the smoothed law at the period
+/// with the grid's derivatives, and tightens the limits around every
+/// sample where the velocity, acceleration or jerk exceeds its limit.
+/// Returns the largest excess ratio found.
+fn tighten(
+    stretch: &Stretch,
+    limits: &MotionLimits,
+    jerk: [f64; 3],
+    period: f64,
+    scales: &mut [Scale],
+) -> f64 {
+    let law = &stretch.law;
+    let n = (law.duration() / period).ceil() as usize;
+    let mut worst = 1.0_f64;
+    let mut previous: Option<[f64; 3]> = None;
+    let grid_s = law.s_grid();
+    // this pass's factors, applied at its end (each gridpoint once)
+    let mut factors = alloc::vec![Scale::default(); scales.len()];
+    for k in 0..=n {
+        let t = k as f64 * period;
+        let st = law.at(t);
+        let (dq, ddq) = grid_derivatives(&stretch.points, st.s);
+        let mut qdd = [0.0; 3];
+        let mut ratio_v = 1.0_f64;
+        let mut ratio_a = 1.0_f64;
+        let mut ratio_j = 1.0_f64;
+        // whether the jerk comes from the path's shape at speed (q'' ṡ s̈,
+        // q''' ṡ³: slow down) rather than from the timing's s⃛ (accelerate
+        // more gently)
+        let mut from_speed = false;
+        for i in 0..3 {
+            qdd[i] = dq[i] * st.sdd + ddq[i] * st.sd * st.sd;
+            if let Some(v) = limits.velocity {
+                ratio_v = ratio_v.max((dq[i] * st.sd).abs() / v[i]);
+            }
+            if let Some(a) = limits.acceleration {
+                ratio_a = ratio_a.max(qdd[i].abs() / a[i]);
+            }
+            if let Some(prev) = previous {
+                let total = (qdd[i] - prev[i]) / period;
+                let r = total.abs() / jerk[i];
+                if r > ratio_j {
+                    ratio_j = r;
+                    from_speed = (total - dq[i] * st.sddd).abs() > 0.5 * total.abs();
+                }
+            }
+        }
+        previous = Some(qdd);
+        let ratio = ratio_v.max(ratio_a).max(ratio_j);
+        if ratio > 1.0 + 1e-4 {
+            worst = worst.max(ratio);
+            // the window's reach in s, and a little beyond
+            let lo = law.raw_s(t - law.window() * law.stretch() - 2.0 * period);
+            let hi = law.raw_s(t + period);
+            let first = grid_s.partition_point(|s| *s < lo).saturating_sub(1);
+            let last = grid_s.partition_point(|s| *s <= hi).min(grid_s.len());
+            for factor in &mut factors[first..last] {
+                if ratio_v > 1.0 + 1e-4 {
+                    factor.speed = factor.speed.min(1.0 / ratio_v / 1.01);
+                }
+                if ratio_j > 1.0 + 1e-4 && from_speed {
+                    factor.speed = factor.speed.min(1.0 / ratio_j.cbrt() / 1.01);
+                } else if ratio_a.max(ratio_j) > 1.0 + 1e-4 {
+                    let accel = ratio_a.max(ratio_j);
+                    factor.acceleration = factor.acceleration.min(1.0 / accel / 1.01);
+                }
+            }
+        }
+    }
+    for (scale, factor) in scales.iter_mut().zip(&factors) {
+        scale.speed *= factor.speed;
+        scale.acceleration *= factor.acceleration;
+    }
+    worst
+}
+
+/// Times a path under the limits and samples it at the period.
+///
+/// The steps, each documented in its module: the path is split at its
+/// stops (sharp corners); on each stretch the IK runs on a grid of `s`
+/// (chosen from the path's and the joint path's curvature, or
+/// `options.grid` points over the whole path) with the exact `q'`, `q''`
+/// ([`crate::analysis::path_derivatives`]); TOPP-RA gives the time-optimal
+/// `ṡ(s)` under the velocity, acceleration, TCP and torque limits; with
+/// jerk limits, a moving average of width `max_k a_k/j_k` makes `s̈`
+/// continuous and jerk passes tighten the limits locally wherever a sample
+/// exceeds one, re-running the timing; the whole is stretched uniformly so
+/// that it lasts a whole number of periods; then every sample is solved by
+/// the IK and checked, and if any limit is exceeded on the samples the
+/// trajectory is stretched uniformly by exactly what it needs (velocity
+/// scales as `1/λ`, acceleration `1/λ²`, jerk `1/λ³`) and sampled again.
+///
+/// ```
+/// use axisym::motion::{plan, MotionLimits, Path, PlanOptions};
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let path = Path::spline(&[[1.0, 0.0, 0.0], [1.3, 0.2, 0.05], [1.6, 0.0, 0.0]]).unwrap();
+/// let limits = MotionLimits {
+///     velocity: Some([2.0; 3]),
+///     acceleration: Some([20.0; 3]),
+///     ..Default::default()
+/// };
+/// let traj = plan(&m, &path, &limits, &PlanOptions::default(), None).unwrap();
+/// let first = traj.samples.first().unwrap();
+/// let last = traj.samples.last().unwrap();
+/// assert_eq!((first.t, first.qd), (0.0, [0.0; 3]));
+/// assert!((last.t - traj.summary.duration).abs() < 1e-12 && last.qd == [0.0; 3]);
+/// assert!(traj.summary.peaks.velocity.iter().all(|f| *f <= 1.0 + 1e-6));
+/// # Ok::<(), axisym::motion::MotionError>(())
+/// ```
+///
+/// # Errors
+///
+/// Bad limits or options ([`MotionError::InvalidLimit`],
+/// [`MotionError::MissingLimit`], [`MotionError::InvalidOption`],
+/// [`MotionError::GridSize`], [`MotionError::NoMassModel`]); a path the
+/// robot cannot follow ([`MotionError::is_path_error`]: out of reach, near a
+/// singularity, changing assembly, or a limit not met even at rest), with
+/// where along it.
+pub fn plan(
+    m: &Manipulator,
+    path: &Path,
+    limits: &MotionLimits,
+    options: &PlanOptions,
+    dynamics: Option<&dyn InverseDynamics>,
+) -> Result<Trajectory, MotionError> {
+    limits.validate()?;
+    options.validate()?;
+    if limits.torque.is_some() && dynamics.is_none() {
+        return Err(MotionError::NoMassModel);
+    }
+    let length = path.length();
+    let mut bounds = Vec::new();
+    let mut from = 0.0;
+    for stop in path.stops() {
+        bounds.push((from, stop));
+        from = stop;
+    }
+    bounds.push((from, length));
+    let max_points = super::limits::GRID_RANGE.1;
+    let total = options.grid.unwrap_or(AUTO_GRID);
+    let mut stretches = Vec::with_capacity(bounds.len());
+    for &(a, b) in &bounds {
+        let share = ((total as f64) * (b - a) / length).round() as usize;
+        let intervals = if options.grid.is_some() {
+            share.max(2)
+        } else {
+            let turn = turning(path, a, b);
+            (share + (turn / TURN_PER_POINT).ceil() as usize).clamp(8, max_points / bounds.len())
+        };
+        let points = grid(
+            m,
+            path,
+            (a, b),
+            intervals,
+            options.grid.is_none(),
+            options.max_condition,
+            max_points / bounds.len(),
+        )?;
+        let torque = match dynamics {
+            Some(d) if limits.torque.is_some() => Some(torque_rows(m, &points, d)?),
+            _ => None,
+        };
+        let mut scales = alloc::vec![Scale::default(); points.len()];
+        let profile = time_optimal(&points, limits, torque.as_deref(), &scales)?;
+        let mut stretch = Stretch {
+            law: TimeLaw::new(&profile)?,
+            binding: profile.binding,
+            points,
+            jerk_passes: 0,
+        };
+        if let (Some(jerk), Some(accel)) = (limits.jerk, limits.acceleration) {
+            let window = (0..3).map(|k| accel[k] / jerk[k]).fold(0.0_f64, f64::max);
+            stretch.law = stretch.law.smoothed(window);
+            for _ in 0..JERK_PASSES {
+                let worst = tighten(&stretch, limits, jerk, options.period, &mut scales);
+                if worst <= 1.0 + 1e-4 {
+                    break;
+                }
+                stretch.jerk_passes += 1;
+                let profile = time_optimal(&stretch.points, limits, torque.as_deref(), &scales)?;
+                stretch.law = TimeLaw::new(&profile)?.smoothed(window);
+                stretch.binding = profile.binding;
+            }
+        }
+        stretches.push(stretch);
+    }
+    sample_and_check(m, path, limits, options, dynamics, stretches)
+}
+
+fn sample_and_check(
+    m: &Manipulator,
+    path: &Path,
+    limits: &MotionLimits,
+    options: &PlanOptions,
+    dynamics: Option<&dyn InverseDynamics>,
+    mut stretches: Vec<Stretch>,
+) -> Result<Trajectory, MotionError> {
+    let period = options.period;
+    let optimal: f64 = stretches.iter().map(|s| s.law.optimal_duration()).sum();
+    let jerk_window = stretches.first().map_or(0.0, |s| s.law.window());
+    let mut lambda = 1.0;
+    let mut samples = Vec::new();
+    let mut peaks = Peaks::default();
+    for attempt in 0..6 {
+        // whole periods: stretch every part alike
+        let total: f64 = stretches.iter().map(|s| s.law.duration()).sum();
+        let count = (total / period * (1.0 - 1e-12)).ceil().max(1.0);
+        if count > MAX_SAMPLES as f64 {
+            return Err(MotionError::TooManySamples {
+                duration: total,
+                samples: count,
+                max: MAX_SAMPLES,
+            });
+        }
+        let rounding = count * period / total;
+        lambda *= rounding;
+        stretches = stretches
+            .into_iter()
+            .map(|s| Stretch {
+                law: s.law.stretched(rounding),
+                ..s
+            })
+            .collect();
+        samples = sample(m, path, &stretches, count as usize, period, dynamics)?;
+        let (p, need) = check(&samples, limits, period);
+        peaks = p;
+        if need <= 1.0 || attempt == 5 {
+            break;
+        }
+        stretches = stretches
+            .into_iter()
+            .map(|s| Stretch {
+                law: s.law.stretched(need),
+                ..s
+            })
+            .collect();
+        lambda *= need;
+    }
+    let mut binding: Vec<BindingRun> = Vec::new();
+    for s in &stretches {
+        for (i, b) in s.binding.iter().enumerate() {
+            // consecutive intervals share the gridpoint: equal to the bit
+            let (from, to) = (s.points[i].s, s.points[i + 1].s);
+            match binding.last_mut() {
+                Some(run) if run.binding == *b && run.to.to_bits() == from.to_bits() => run.to = to,
+                _ => binding.push(BindingRun {
+                    from,
+                    to,
+                    binding: *b,
+                }),
+            }
+        }
+    }
+    let duration = samples.last().map_or(0.0, |s| s.t);
+    Ok(Trajectory {
+        summary: Summary {
+            duration,
+            optimal_duration: optimal,
+            length: path.length(),
+            grid_points: stretches.iter().map(|s| s.points.len()).sum(),
+            jerk_window,
+            jerk_passes: stretches.iter().map(|s| s.jerk_passes).max().unwrap_or(0),
+            time_stretch: lambda,
+            binding,
+            peaks,
+        },
+        samples,
+    })
+}
+
+/// Samples the stretches one after the other at the period, each sample a
+/// pose solved by the IK with its exact derivatives.
+fn sample(
+    m: &Manipulator,
+    path: &Path,
+    stretches: &[Stretch],
+    count: usize,
+    period: f64,
+    dynamics: Option<&dyn InverseDynamics>,
+) -> Result<Vec<Sample>, MotionError> {
+    let mut out = Vec::with_capacity(count + 1);
+    let mut ik = PathIk::new(m);
+    let mut starts = Vec::with_capacity(stretches.len());
+    let mut t0 = 0.0;
+    for s in stretches {
+        starts.push(t0);
+        t0 += s.law.duration();
+    }
+    let last_s = path.length();
+    for k in 0..=count {
+        let t = k as f64 * period;
+        let j = starts.partition_point(|t0| *t0 <= t).saturating_sub(1);
+        let mut state = stretches[j].law.at(t - starts[j]);
+        if k == count {
+            state.s = last_s;
+            state.sd = 0.0;
+            state.sdd = 0.0;
+        }
+        let p = point(m, path, state.s, &mut ik, f64::INFINITY)?;
+        let mut qd = [0.0; 3];
+        let mut qdd = [0.0; 3];
+        for i in 0..3 {
+            qd[i] = p.dq[i] * state.sd;
+            qdd[i] = p.dq[i] * state.sdd + p.ddq[i] * state.sd * state.sd;
+        }
+        let tau = dynamics.and_then(|d| d.torque(m, &p.configuration(), qd, qdd));
+        let mut tcp_velocity = [0.0; 3];
+        let mut tcp_acceleration = [0.0; 3];
+        for i in 0..3 {
+            tcp_velocity[i] = p.dp[i] * state.sd;
+            tcp_acceleration[i] = p.dp[i] * state.sdd + p.ddp[i] * state.sd * state.sd;
+        }
+        out.push(Sample {
+            t,
+            s: state.s,
+            sd: state.sd,
+            sdd: state.sdd,
+            tcp: p.tcp,
+            tcp_velocity,
+            tcp_acceleration,
+            phi: p.phi,
+            q: p.q,
+            qd,
+            qdd,
+            tau,
+        });
+    }
+    // the ends at rest exactly
+    if let Some(first) = out.first_mut() {
+        first.qd = [0.0; 3];
+        first.qdd = [0.0; 3];
+        first.tcp_velocity = [0.0; 3];
+        first.tcp_acceleration = [0.0; 3];
+    }
+    Ok(out)
+}
+
+/// The peaks of every limit on the samples, and the uniform stretch `λ ≥ 1`
+/// that brings them all within their limits (1 when they already are).
+fn check(samples: &[Sample], limits: &MotionLimits, period: f64) -> (Peaks, f64) {
+    let mut peaks = Peaks::default();
+    let n = samples.len();
+    let mut need = 1.0_f64;
+    let mut fold = |value: f64, hold: f64, power: f64| {
+        if value > 1.0 + hold {
+            need = need.max(value.powf(1.0 / power) * (1.0 + 1e-5));
+        }
+    };
+    for (idx, s) in samples.iter().enumerate() {
+        for k in 0..3 {
+            if let Some(v) = limits.velocity {
+                let r = s.qd[k].abs() / v[k];
+                peaks.velocity[k] = peaks.velocity[k].max(r);
+                fold(r, HOLD, 1.0);
+                if idx > 0 && idx + 1 < n {
+                    let fd = (samples[idx + 1].q[k] - samples[idx - 1].q[k]) / (2.0 * period);
+                    let r = fd.abs() / v[k];
+                    peaks.velocity[k] = peaks.velocity[k].max(r);
+                    fold(r, HOLD_DIFFERENCES, 1.0);
+                }
+            }
+            if let Some(a) = limits.acceleration {
+                let r = s.qdd[k].abs() / a[k];
+                peaks.acceleration[k] = peaks.acceleration[k].max(r);
+                fold(r, HOLD, 2.0);
+                if idx > 0 && idx + 1 < n {
+                    let fd = (samples[idx + 1].q[k] - 2.0 * s.q[k] + samples[idx - 1].q[k])
+                        / (period * period);
+                    let r = fd.abs() / a[k];
+                    peaks.acceleration[k] = peaks.acceleration[k].max(r);
+                    fold(r, HOLD_DIFFERENCES, 2.0);
+                }
+            }
+            if let Some(j) = limits.jerk {
+                if idx + 1 < n {
+                    let fd = (samples[idx + 1].qdd[k] - s.qdd[k]) / period;
+                    let r = fd.abs() / j[k];
+                    peaks.jerk[k] = peaks.jerk[k].max(r);
+                    fold(r, HOLD_DIFFERENCES, 3.0);
+                }
+            }
+            if let (Some(limit), Some(tau)) = (limits.torque, s.tau) {
+                let r = tau[k].abs() / limit[k];
+                peaks.torque[k] = peaks.torque[k].max(r);
+                // the dynamic part scales as 1/λ², gravity does not: fold
+                // conservatively as an acceleration
+                fold(r, HOLD, 2.0);
+            }
+        }
+        let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        if let Some(feed) = limits.feed {
+            let r = norm(s.tcp_velocity) / feed;
+            peaks.feed = peaks.feed.max(r);
+            fold(r, HOLD, 1.0);
+        }
+        if let Some(limit) = limits.tcp_acceleration {
+            let r = norm(s.tcp_acceleration) / limit;
+            peaks.tcp_acceleration = peaks.tcp_acceleration.max(r);
+            fold(r, HOLD, 2.0);
+        }
+    }
+    (peaks, need)
+}

@@ -1,0 +1,115 @@
+//! The timed trajectory: samples at the servo period, each a solved pose,
+//! and the summary of the timing.
+
+use super::Binding;
+use alloc::vec::Vec;
+
+/// One output sample: a pose solved by the IK, and its time derivatives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time (s), a whole number of periods.
+    pub t: f64,
+    /// The path parameter (m).
+    pub s: f64,
+    /// `ṡ` (m/s).
+    pub sd: f64,
+    /// `s̈` (m/s²).
+    pub sdd: f64,
+    /// The TCP on the path (m).
+    pub tcp: [f64; 3],
+    /// The TCP's velocity `ṗ = p' ṡ` (m/s).
+    pub tcp_velocity: [f64; 3],
+    /// The TCP's acceleration `p̈ = p' s̈ + p'' ṡ²` (m/s²).
+    pub tcp_acceleration: [f64; 3],
+    /// The yaw φ (rad).
+    pub phi: f64,
+    /// Joint readings (rad), from the IK: the pose closes every link.
+    pub q: [f64; 3],
+    /// `q̇ = q' ṡ` (rad/s).
+    pub qd: [f64; 3],
+    /// `q̈ = q' s̈ + q'' ṡ²` (rad/s²).
+    pub qdd: [f64; 3],
+    /// Drive torques (N·m) when the robot has a mass model.
+    pub tau: Option<[f64; 3]>,
+}
+
+/// The largest fraction of each limit reached on the samples (0 where the
+/// limit is not set). Velocity and acceleration from the samples' `qd`,
+/// `qdd` and from finite differences of `q` at the period (the larger);
+/// jerk from differences of `qdd`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Peaks {
+    /// `max |q̇_k| / v_k`.
+    pub velocity: [f64; 3],
+    /// `max |q̈_k| / a_k`.
+    pub acceleration: [f64; 3],
+    /// `max |q⃛_k| / j_k`.
+    pub jerk: [f64; 3],
+    /// `max |τ_k| / τ_k,max`.
+    pub torque: [f64; 3],
+    /// `max |ṗ| / feed`.
+    pub feed: f64,
+    /// `max |p̈| / tcp_acceleration`.
+    pub tcp_acceleration: f64,
+}
+
+impl Peaks {
+    /// The largest fraction over every limit.
+    pub fn max(&self) -> f64 {
+        self.velocity
+            .iter()
+            .chain(&self.acceleration)
+            .chain(&self.jerk)
+            .chain(&self.torque)
+            .chain([&self.feed, &self.tcp_acceleration])
+            .fold(0.0_f64, |m, v| m.max(*v))
+    }
+}
+
+/// A stretch of the path and the limit that binds the time-optimal timing
+/// there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BindingRun {
+    /// Start (m of s).
+    pub from: f64,
+    /// End (m of s).
+    pub to: f64,
+    /// What binds.
+    pub binding: Binding,
+}
+
+/// What the timing found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// The trajectory's duration (s): a whole number of periods.
+    pub duration: f64,
+    /// The time-optimal duration under the velocity, acceleration (and
+    /// torque) limits on the grid, before jerk smoothing and rounding to the
+    /// period (s).
+    pub optimal_duration: f64,
+    /// The path's length (m of s).
+    pub length: f64,
+    /// Gridpoints of the timing.
+    pub grid_points: usize,
+    /// The smoothing window of the jerk pass (s; 0 without jerk limits).
+    pub jerk_window: f64,
+    /// Jerk passes run (0 without jerk limits).
+    pub jerk_passes: usize,
+    /// The uniform time stretch applied last (≥ 1: rounding to the period,
+    /// and whatever the checks on the samples asked for).
+    pub time_stretch: f64,
+    /// The limit that binds, stretch by stretch along the path.
+    pub binding: Vec<BindingRun>,
+    /// The largest fraction of each limit on the samples.
+    pub peaks: Peaks,
+}
+
+/// A timed trajectory: samples from rest at the start to rest at the end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The samples, one a period, the first at t = 0 and the last at
+    /// [`Summary::duration`].
+    pub samples: Vec<Sample>,
+    /// The summary.
+    pub summary: Summary,
+}
