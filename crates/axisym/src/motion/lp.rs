@@ -23,8 +23,8 @@ pub(crate) struct Row {
     pub alpha: f64,
     pub beta: f64,
     pub gamma: f64,
-    /// What the row stands for (the planner's [`super::Binding`]).
-    pub tag: super::Binding,
+    /// What the row stands for (the planner's [`super::binding::Binding`]).
+    pub tag: super::binding::Binding,
 }
 
 /// A closed interval `[lo, hi]`, with the row that sets `hi` (if any).
@@ -32,7 +32,7 @@ pub(crate) struct Row {
 pub(crate) struct Interval {
     pub lo: f64,
     pub hi: f64,
-    pub hi_tag: Option<super::Binding>,
+    pub hi_tag: Option<super::binding::Binding>,
 }
 
 /// The interval of `x` for which some `u` satisfies every row, or `None`
@@ -114,7 +114,7 @@ mod tests {
                 alpha,
                 beta,
                 gamma,
-                tag: crate::motion::Binding::Braking,
+                tag: crate::motion::binding::Binding::Braking,
             })
             .collect()
     }

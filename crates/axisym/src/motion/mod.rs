@@ -33,6 +33,7 @@
 // Per-arm loops index several arrays (limits, q', q'') with one k.
 #![allow(clippy::needless_range_loop)]
 
+mod binding;
 mod error;
 mod joint_path;
 mod limits;
@@ -43,43 +44,9 @@ mod time_law;
 mod topp;
 mod trajectory;
 
+pub use binding::Binding;
 pub use error::MotionError;
 pub use limits::{MotionLimits, PlanOptions, GRID_RANGE, MAX_SAMPLES};
 pub use path::{Path, PathPoint};
 pub use plan::{plan, InverseDynamics};
 pub use trajectory::{BindingRun, Peaks, Sample, Summary, Trajectory};
-
-/// What limits the timing on a stretch of the path (arms from 0 inside,
-/// shown from 1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum Binding {
-    /// The velocity limit of an arm.
-    Velocity(u8),
-    /// The acceleration limit of an arm.
-    Acceleration(u8),
-    /// The jerk limit of an arm.
-    Jerk(u8),
-    /// The torque limit of an arm.
-    Torque(u8),
-    /// The TCP speed limit.
-    Feed,
-    /// The TCP acceleration limit.
-    TcpAcceleration,
-    /// Braking for what comes later (the controllable set's edge).
-    Braking,
-}
-
-impl core::fmt::Display for Binding {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            Binding::Velocity(k) => write!(f, "velocity of arm {}", k + 1),
-            Binding::Acceleration(k) => write!(f, "acceleration of arm {}", k + 1),
-            Binding::Jerk(k) => write!(f, "jerk of arm {}", k + 1),
-            Binding::Torque(k) => write!(f, "torque of arm {}", k + 1),
-            Binding::Feed => f.write_str("TCP feed"),
-            Binding::TcpAcceleration => f.write_str("TCP acceleration"),
-            Binding::Braking => f.write_str("braking ahead"),
-        }
-    }
-}

@@ -9,7 +9,7 @@ use super::path::Path;
 use super::time_law::TimeLaw;
 use super::topp::{time_optimal, Scale, TorqueRows};
 use super::trajectory::{BindingRun, Peaks, Sample, Summary, Trajectory};
-use super::Binding;
+use super::binding::Binding;
 use crate::analysis::Configuration;
 use crate::ik::PathIk;
 use crate::manipulator::Manipulator;

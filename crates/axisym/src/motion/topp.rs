@@ -30,7 +30,7 @@ use super::error::MotionError;
 use super::joint_path::GridPoint;
 use super::limits::MotionLimits;
 use super::lp::{project_x, u_range, Interval, Row};
-use super::Binding;
+use super::binding::Binding;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
 use alloc::vec::Vec;

@@ -1,7 +1,7 @@
 //! The timed trajectory: samples at the servo period, each a solved pose,
 //! and the summary of the timing.
 
-use super::Binding;
+use super::binding::Binding;
 use alloc::vec::Vec;
 
 /// One output sample: a pose solved by the IK, and its time derivatives.
