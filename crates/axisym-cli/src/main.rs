@@ -101,6 +101,10 @@ enum Command {
     /// Calibration: identify the geometry and encoder offsets from measured
     /// TCP positions (q1,q2,q3,x,y,z), or plan the poses to measure (--plan N).
     Calibrate(commands::calibrate::Args),
+    /// Times a TCP path under the drives' limits (time-optimal, TOPP-RA;
+    /// jerk-limited with --jerk) and writes its samples at the servo period:
+    /// t,x,y,z,phi,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3.
+    Trajectory(Box<commands::trajectory::Args>),
     /// Chooses the joint layout for least parasitic yaw over a task region; writes the robot file.
     Design(Box<commands::design::Args>),
     /// Reproduces the paper's §VI: the radial sweep of three presets by the
@@ -170,6 +174,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             }
         }
         Command::Design(args) => commands::design::run(&args),
+        Command::Trajectory(args) => commands::trajectory::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Analyze { common } => {

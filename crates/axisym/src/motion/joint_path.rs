@@ -23,6 +23,8 @@ pub(crate) struct GridPoint {
     pub phi: f64,
     pub dq: [f64; 3],
     pub ddq: [f64; 3],
+    /// The path's own speed limit here (m/s), if any.
+    pub feed: Option<f64>,
 }
 
 impl GridPoint {
@@ -70,6 +72,7 @@ pub(crate) fn point(
         phi: sol.phi,
         dq: d.dq,
         ddq: d.ddq,
+        feed: path.feed_at(s),
     })
 }
 
@@ -99,27 +102,38 @@ fn check_continuity(a: &GridPoint, b: &GridPoint) -> Result<(), MotionError> {
 }
 
 /// The gridpoints of one stretch `[from, to]` of the path (between stops):
-/// `count` intervals, or chosen (uniform at `spacing`, more where the path
-/// turns), then refined by bisection where the joint tangent turns by more
-/// than 2 % between neighbours (three passes at most, `max_points` in all).
+/// `intervals` uniform intervals, plus every point of `extra` inside the
+/// stretch (where the path's own feed changes), then, with `refine`,
+/// refined by bisection where the joint tangent turns by more than 2 %
+/// between neighbours (three passes at most, `max_points` in all).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn grid(
     m: &Manipulator,
     path: &Path,
     (from, to): (f64, f64),
     intervals: usize,
+    extra: &[f64],
     refine: bool,
     max_condition: f64,
     max_points: usize,
 ) -> Result<Vec<GridPoint>, MotionError> {
     let mut ik = PathIk::new(m);
     let n = intervals.max(2);
-    let mut points = Vec::with_capacity(n + 1);
-    for j in 0..=n {
-        let s = if j == n {
-            to
-        } else {
-            from + (to - from) * j as f64 / n as f64
-        };
+    let mut s_values: Vec<f64> = (0..=n)
+        .map(|j| {
+            if j == n {
+                to
+            } else {
+                from + (to - from) * j as f64 / n as f64
+            }
+        })
+        .chain(extra.iter().copied().filter(|s| *s > from && *s < to))
+        .collect();
+    s_values.sort_by(f64::total_cmp);
+    let close = 1e-9 * (to - from).max(1e-9);
+    s_values.dedup_by(|b, a| *b - *a < close);
+    let mut points = Vec::with_capacity(s_values.len());
+    for s in s_values {
         let p = point(m, path, s, &mut ik, max_condition)?;
         if let Some(prev) = points.last() {
             check_continuity(prev, &p)?;

@@ -95,6 +95,8 @@ pub struct Path {
     /// Where each waypoint is reached, or passed nearest for a blended
     /// corner (s), in the waypoints' order.
     waypoint_s: Vec<f64>,
+    /// A TCP speed limit for each segment between waypoints (m/s), if any.
+    feeds: Option<Vec<f64>>,
 }
 
 /// Shortest segment between waypoints, relative to the path's extent: a
@@ -206,6 +208,7 @@ impl Path {
             pieces,
             length: start,
             waypoint_s,
+            feeds: None,
         })
     }
 
@@ -303,7 +306,67 @@ impl Path {
             pieces,
             length: s,
             waypoint_s,
+            feeds: None,
         })
+    }
+
+    /// The same path with a TCP speed limit on each segment between
+    /// waypoints (m/s; `f64::INFINITY` for none), on top of
+    /// [`MotionLimits::feed`](super::MotionLimits::feed): the programmed
+    /// feed of each G-code line, for example.
+    ///
+    /// ```
+    /// use axisym::motion::Path;
+    /// let path = Path::spline(&[[1.0, 0.0, 0.0], [1.2, 0.0, 0.0], [1.4, 0.0, 0.0]])?
+    ///     .with_feeds(vec![0.5, 0.1])?;
+    /// assert_eq!(path.feed_at(0.1), Some(0.5));
+    /// assert_eq!(path.feed_at(0.3), Some(0.1));
+    /// # Ok::<(), axisym::motion::MotionError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`MotionError::InvalidOption`] for a count that is not one per
+    /// segment, or a feed that is not positive.
+    pub fn with_feeds(mut self, feeds: Vec<f64>) -> Result<Path, MotionError> {
+        if feeds.len() + 1 != self.waypoint_s.len() {
+            return Err(MotionError::InvalidOption {
+                option: "feeds",
+                value: feeds.len() as f64,
+                rule: "one feed per segment between waypoints",
+            });
+        }
+        if let Some(bad) = feeds.iter().find(|f| !(**f > 0.0)) {
+            return Err(MotionError::InvalidOption {
+                option: "feed",
+                value: *bad,
+                rule: "a positive speed (m/s), or infinity for none",
+            });
+        }
+        self.feeds = Some(feeds);
+        Ok(self)
+    }
+
+    /// The segment (between waypoints `i` and `i + 1`, from 0) that `s` is on.
+    pub fn segment_at(&self, s: f64) -> usize {
+        self.waypoint_s
+            .partition_point(|w| *w <= s)
+            .saturating_sub(1)
+            .min(self.waypoint_s.len().saturating_sub(2))
+    }
+
+    /// Whether the path has speed limits of its own ([`Path::with_feeds`]).
+    pub fn has_feeds(&self) -> bool {
+        self.feeds.is_some()
+    }
+
+    /// The segment's own speed limit at `s`, if the path has feeds.
+    pub fn feed_at(&self, s: f64) -> Option<f64> {
+        let feeds = self.feeds.as_ref()?;
+        feeds
+            .get(self.segment_at(s))
+            .copied()
+            .filter(|f| f.is_finite())
     }
 
     /// The path's length in `s` (m).

@@ -2,6 +2,7 @@
 //! samples at the servo period, each a solved pose, checked against every
 //! limit.
 
+use super::binding::Binding;
 use super::error::MotionError;
 use super::joint_path::{grid, point, GridPoint};
 use super::limits::{MotionLimits, PlanOptions, MAX_SAMPLES};
@@ -9,7 +10,6 @@ use super::path::Path;
 use super::time_law::TimeLaw;
 use super::topp::{time_optimal, Scale, TorqueRows};
 use super::trajectory::{BindingRun, Peaks, Sample, Summary, Trajectory};
-use super::binding::Binding;
 use crate::analysis::Configuration;
 use crate::ik::PathIk;
 use crate::manipulator::Manipulator;
@@ -47,6 +47,8 @@ const JERK_PASSES: usize = 12;
 
 struct Stretch {
     points: Vec<GridPoint>,
+    /// `(s, ṡ_max, ṡ_opt)` of the first timing.
+    speed_curve: Vec<[f64; 3]>,
     law: TimeLaw,
     binding: Vec<Binding>,
     jerk_passes: usize,
@@ -254,11 +256,17 @@ pub fn plan(
             let turn = turning(path, a, b);
             (share + (turn / TURN_PER_POINT).ceil() as usize).clamp(8, max_points / bounds.len())
         };
+        let feed_changes: &[f64] = if path.has_feeds() {
+            path.waypoint_s()
+        } else {
+            &[]
+        };
         let points = grid(
             m,
             path,
             (a, b),
             intervals,
+            feed_changes,
             options.grid.is_none(),
             options.max_condition,
             max_points / bounds.len(),
@@ -269,7 +277,15 @@ pub fn plan(
         };
         let mut scales = alloc::vec![Scale::default(); points.len()];
         let profile = time_optimal(&points, limits, torque.as_deref(), &scales)?;
+        let speed_curve = profile
+            .s
+            .iter()
+            .zip(&profile.x_max)
+            .zip(&profile.x)
+            .map(|((s, x_max), x)| [*s, x_max.sqrt(), x.max(0.0).sqrt()])
+            .collect();
         let mut stretch = Stretch {
+            speed_curve,
             law: TimeLaw::new(&profile)?,
             binding: profile.binding,
             points,
@@ -329,7 +345,7 @@ fn sample_and_check(
             })
             .collect();
         samples = sample(m, path, &stretches, count as usize, period, dynamics)?;
-        let (p, need) = check(&samples, limits, period);
+        let (p, need) = check(&samples, limits, path, period);
         peaks = p;
         if need <= 1.0 || attempt == 5 {
             break;
@@ -370,6 +386,10 @@ fn sample_and_check(
             time_stretch: lambda,
             binding,
             peaks,
+            speed_curve: stretches
+                .iter()
+                .flat_map(|s| s.speed_curve.iter().copied())
+                .collect(),
         },
         samples,
     })
@@ -433,18 +453,22 @@ fn sample(
         });
     }
     // the ends at rest exactly
-    if let Some(first) = out.first_mut() {
-        first.qd = [0.0; 3];
-        first.qdd = [0.0; 3];
-        first.tcp_velocity = [0.0; 3];
-        first.tcp_acceleration = [0.0; 3];
+    for end in [0, out.len().saturating_sub(1)] {
+        if let Some(sample) = out.get_mut(end) {
+            sample.sd = 0.0;
+            sample.sdd = 0.0;
+            sample.qd = [0.0; 3];
+            sample.qdd = [0.0; 3];
+            sample.tcp_velocity = [0.0; 3];
+            sample.tcp_acceleration = [0.0; 3];
+        }
     }
     Ok(out)
 }
 
 /// The peaks of every limit on the samples, and the uniform stretch `λ ≥ 1`
 /// that brings them all within their limits (1 when they already are).
-fn check(samples: &[Sample], limits: &MotionLimits, period: f64) -> (Peaks, f64) {
+fn check(samples: &[Sample], limits: &MotionLimits, path: &Path, period: f64) -> (Peaks, f64) {
     let mut peaks = Peaks::default();
     let n = samples.len();
     let mut need = 1.0_f64;
@@ -495,7 +519,11 @@ fn check(samples: &[Sample], limits: &MotionLimits, period: f64) -> (Peaks, f64)
             }
         }
         let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        if let Some(feed) = limits.feed {
+        let feed = match (limits.feed, path.feed_at(s.s)) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        if let Some(feed) = feed {
             let r = norm(s.tcp_velocity) / feed;
             peaks.feed = peaks.feed.max(r);
             fold(r, HOLD, 1.0);

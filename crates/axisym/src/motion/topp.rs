@@ -26,11 +26,11 @@
 //! **Forward pass**: from `x_0 = 0` (rest at the start), the greatest `u_i`
 //! with `x_{i+1} ∈ K_{i+1}`. The result is time-optimal on the grid.
 
+use super::binding::Binding;
 use super::error::MotionError;
 use super::joint_path::GridPoint;
 use super::limits::MotionLimits;
 use super::lp::{project_x, u_range, Interval, Row};
-use super::binding::Binding;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
 use alloc::vec::Vec;
@@ -87,7 +87,11 @@ fn rows_at(
         }
     }
     let speed2 = p.dp.iter().map(|v| v * v).sum::<f64>();
-    if let Some(feed) = limits.feed {
+    let feed = match (limits.feed, p.feed) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    };
+    if let Some(feed) = feed {
         let bound = (feed * MARGIN * scale.speed).powi(2) / speed2;
         if bound < x_max {
             x_max = bound;
@@ -160,6 +164,9 @@ pub(crate) struct Profile {
     pub x: Vec<f64>,
     pub u: Vec<f64>,
     pub binding: Vec<Binding>,
+    /// The speed bound `ṡ² ≤ x_max` of the first-order limits (velocity,
+    /// feed) at each gridpoint.
+    pub x_max: Vec<f64>,
 }
 
 /// Rows of each interval (both ends), laid out flat, and each gridpoint's
@@ -288,5 +295,6 @@ pub(crate) fn time_optimal(
         x,
         u,
         binding,
+        x_max: iv.x_max.iter().map(|(x, _)| *x).collect(),
     })
 }

@@ -102,6 +102,11 @@ pub struct Summary {
     pub binding: Vec<BindingRun>,
     /// The largest fraction of each limit on the samples.
     pub peaks: Peaks,
+    /// Along the grid: `(s, ṡ_max, ṡ_opt)`: the path-speed bound of the
+    /// velocity and feed limits (m/s, infinite where there is none) and the
+    /// time-optimal path speed under all the limits, before the jerk pass
+    /// and the final stretch.
+    pub speed_curve: Vec<[f64; 3]>,
 }
 
 /// A timed trajectory: samples from rest at the start to rest at the end.
