@@ -37,14 +37,23 @@ impl GridPoint {
     }
 }
 
-/// Solves one point of the path: IK from the tracker, derivatives, the
-/// singularity bound.
+/// `q` unwrapped to within π of `near` (the IK gives angles in (−π, π]; a
+/// path's joint angles are continuous).
+pub(crate) fn unwrap_near(q: [f64; 3], near: Option<&GridPoint>) -> [f64; 3] {
+    let Some(near) = near else { return q };
+    let tau = 2.0 * core::f64::consts::PI;
+    core::array::from_fn(|k| q[k] + tau * ((near.q[k] - q[k]) / tau).round())
+}
+
+/// Solves one point of the path: IK from the tracker (angles continued from
+/// `near`), derivatives, the singularity bound.
 pub(crate) fn point(
     m: &Manipulator,
     path: &Path,
     s: f64,
     ik: &mut PathIk,
     max_condition: f64,
+    near: Option<&GridPoint>,
 ) -> Result<GridPoint, MotionError> {
     let at = path.at(s);
     let sol = ik.solve(at.p).map_err(|reason| MotionError::Unreachable {
@@ -52,6 +61,7 @@ pub(crate) fn point(
         tcp: at.p,
         reason,
     })?;
+    // the derivatives do not depend on the turn the angles are counted in
     let c = Configuration::new(at.p, sol);
     let d = path_derivatives(m, &c, at.dp, at.ddp)
         .map_err(|reason| MotionError::NoDerivative { s, reason })?;
@@ -68,8 +78,11 @@ pub(crate) fn point(
         tcp: at.p,
         dp: at.dp,
         ddp: at.ddp,
-        q: sol.q,
-        phi: sol.phi,
+        q: unwrap_near(sol.q, near),
+        phi: near.map_or(sol.phi, |n| {
+            let tau = 2.0 * core::f64::consts::PI;
+            sol.phi + tau * ((n.phi - sol.phi) / tau).round()
+        }),
         dq: d.dq,
         ddq: d.ddq,
         feed: path.feed_at(s),
@@ -99,6 +112,37 @@ fn check_continuity(a: &GridPoint, b: &GridPoint) -> Result<(), MotionError> {
         });
     }
     Ok(())
+}
+
+/// Deepest bisection of an interval where the IK's step is not what the
+/// derivatives predict: 2⁻¹⁶ of the grid's spacing.
+const BRIDGE_DEPTH: usize = 16;
+
+/// Where the step from `a` to `b` is not what the derivatives predict,
+/// bisects until it is (pushing the points in between), or until the
+/// interval is so short that the jump is real: then the path changes
+/// branch there, or meets the singularity that the solver reports first.
+fn bridge(
+    m: &Manipulator,
+    path: &Path,
+    a: &GridPoint,
+    b: &GridPoint,
+    max_condition: f64,
+    depth: usize,
+    out: &mut Vec<GridPoint>,
+) -> Result<(), MotionError> {
+    let Err(jump) = check_continuity(a, b) else {
+        return Ok(());
+    };
+    if depth == BRIDGE_DEPTH {
+        return Err(jump);
+    }
+    let mut ik = PathIk::new(m);
+    let _ = ik.solve(a.tcp);
+    let mid = point(m, path, 0.5 * (a.s + b.s), &mut ik, max_condition, Some(a))?;
+    bridge(m, path, a, &mid, max_condition, depth + 1, out)?;
+    out.push(mid);
+    bridge(m, path, &mid, b, max_condition, depth + 1, out)
 }
 
 /// The gridpoints of one stretch `[from, to]` of the path (between stops):
@@ -132,11 +176,11 @@ pub(crate) fn grid(
     s_values.sort_by(f64::total_cmp);
     let close = 1e-9 * (to - from).max(1e-9);
     s_values.dedup_by(|b, a| *b - *a < close);
-    let mut points = Vec::with_capacity(s_values.len());
+    let mut points: Vec<GridPoint> = Vec::with_capacity(s_values.len());
     for s in s_values {
-        let p = point(m, path, s, &mut ik, max_condition)?;
-        if let Some(prev) = points.last() {
-            check_continuity(prev, &p)?;
+        let p = point(m, path, s, &mut ik, max_condition, points.last())?;
+        if let Some(prev) = points.last().copied() {
+            bridge(m, path, &prev, &p, max_condition, 0, &mut points)?;
         }
         points.push(p);
     }
@@ -156,10 +200,17 @@ pub(crate) fn grid(
                 if turn > 0.02 * scale && points.len() + refined.len() < max_points {
                     // seed the midpoint's IK from its left neighbour
                     let _ = ik_mid.solve(a.tcp);
-                    let mid = point(m, path, 0.5 * (a.s + b.s), &mut ik_mid, max_condition)?;
-                    check_continuity(a, &mid)?;
-                    check_continuity(&mid, b)?;
+                    let mid = point(
+                        m,
+                        path,
+                        0.5 * (a.s + b.s),
+                        &mut ik_mid,
+                        max_condition,
+                        Some(a),
+                    )?;
+                    bridge(m, path, a, &mid, max_condition, 0, &mut refined)?;
                     refined.push(mid);
+                    bridge(m, path, &mid, b, max_condition, 0, &mut refined)?;
                     changed = true;
                 }
             }
@@ -173,4 +224,48 @@ pub(crate) fn grid(
         }
     }
     Ok(points)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(s: f64, q: [f64; 3], dq: [f64; 3]) -> GridPoint {
+        GridPoint {
+            s,
+            tcp: [0.0; 3],
+            dp: [1.0, 0.0, 0.0],
+            ddp: [0.0; 3],
+            q,
+            phi: 0.0,
+            dq,
+            ddq: [0.0; 3],
+            feed: None,
+        }
+    }
+
+    #[test]
+    fn a_step_the_derivatives_predict_is_continuous_and_a_jump_is_not() {
+        let a = at(0.0, [0.1, 0.2, 0.3], [1.0, -2.0, 0.5]);
+        let b = at(0.01, [0.11, 0.18, 0.305], [1.0, -2.0, 0.5]);
+        assert!(check_continuity(&a, &b).is_ok());
+        let jumped = at(0.01, [0.11, 0.18 + 0.05, 0.305], [1.0, -2.0, 0.5]);
+        match check_continuity(&a, &jumped) {
+            Err(MotionError::BranchChange { from, to, jump }) => {
+                assert_eq!((from, to), (0.0, 0.01));
+                assert!((jump - 0.05).abs() < 1e-12);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn angles_are_continued_across_the_wrap() {
+        let near = at(0.0, [3.1, -3.1, 0.0], [0.0; 3]);
+        let q = unwrap_near([-3.1, 3.1, 0.1], Some(&near));
+        let tau = 2.0 * core::f64::consts::PI;
+        assert!((q[0] - (tau - 3.1)).abs() < 1e-12);
+        assert!((q[1] - (3.1 - tau)).abs() < 1e-12);
+        assert!((q[2] - 0.1).abs() < 1e-15);
+    }
 }

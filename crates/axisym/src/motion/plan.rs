@@ -414,6 +414,7 @@ fn sample(
         t0 += s.law.duration();
     }
     let last_s = path.length();
+    let mut previous: Option<GridPoint> = None;
     for k in 0..=count {
         let t = k as f64 * period;
         let j = starts.partition_point(|t0| *t0 <= t).saturating_sub(1);
@@ -423,7 +424,8 @@ fn sample(
             state.sd = 0.0;
             state.sdd = 0.0;
         }
-        let p = point(m, path, state.s, &mut ik, f64::INFINITY)?;
+        let p = point(m, path, state.s, &mut ik, f64::INFINITY, previous.as_ref())?;
+        previous = Some(p);
         let mut qd = [0.0; 3];
         let mut qdd = [0.0; 3];
         for i in 0..3 {

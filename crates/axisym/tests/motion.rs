@@ -1,0 +1,377 @@
+//! The motion planner: every sample a solved pose on the path, rest at both
+//! ends, time in whole periods, every limit held on the samples (from the
+//! samples' derivatives and from finite differences of `q`), bad input named,
+//! a path the robot cannot follow refused with where; on presets and on
+//! random manipulators of every clustering.
+
+mod common;
+
+use axisym::motion::{plan, MotionError, MotionLimits, Path, PlanOptions, Trajectory};
+use axisym::Manipulator;
+use common::{random_manipulator, Clustering, CLUSTERINGS};
+use proptest::prelude::*;
+
+fn limits() -> MotionLimits {
+    MotionLimits {
+        velocity: Some([2.5, 3.0, 3.5]),
+        acceleration: Some([25.0, 30.0, 35.0]),
+        ..Default::default()
+    }
+}
+
+/// Checks the contract of a trajectory; returns the largest fraction of a
+/// limit seen, by kind: (velocity, acceleration, jerk).
+fn check(
+    m: &Manipulator,
+    path: &Path,
+    traj: &Trajectory,
+    limits: &MotionLimits,
+    period: f64,
+) -> [f64; 3] {
+    let s = &traj.samples;
+    assert!(s.len() >= 3);
+    let (first, last) = (&s[0], &s[s.len() - 1]);
+    assert_eq!(first.t, 0.0);
+    assert_eq!(
+        (first.qd, first.qdd, last.qd, last.qdd),
+        ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3])
+    );
+    assert_eq!(first.s, 0.0);
+    assert!((last.s - path.length()).abs() < 1e-12);
+    let mut worst = [0.0_f64; 3];
+    for (k, x) in s.iter().enumerate() {
+        // time in whole periods, strictly increasing
+        assert!(
+            (x.t - k as f64 * period).abs() < 1e-9 * (1.0 + x.t),
+            "t[{k}]"
+        );
+        // on the path, and a pose that closes
+        let on = path.at(x.s).p;
+        for i in 0..3 {
+            assert!((on[i] - x.tcp[i]).abs() < 1e-12);
+        }
+        assert!(m.max_closure_error(x.q, x.tcp, x.phi) < 1e-10 * m.scale());
+        for i in 0..3 {
+            if let Some(v) = limits.velocity {
+                worst[0] = worst[0].max(x.qd[i].abs() / v[i]);
+            }
+            if let Some(a) = limits.acceleration {
+                worst[1] = worst[1].max(x.qdd[i].abs() / a[i]);
+            }
+        }
+        if k > 0 && k + 1 < s.len() {
+            for i in 0..3 {
+                let (qm, q0, qp) = (s[k - 1].q[i], x.q[i], s[k + 1].q[i]);
+                if let Some(v) = limits.velocity {
+                    worst[0] = worst[0].max(((qp - qm) / (2.0 * period)).abs() / v[i]);
+                }
+                if let Some(a) = limits.acceleration {
+                    worst[1] =
+                        worst[1].max(((qp - 2.0 * q0 + qm) / (period * period)).abs() / a[i]);
+                }
+                // the derivatives are those of the samples
+                let fd = (qp - qm) / (2.0 * period);
+                let scale = limits.velocity.map_or(1.0, |v| v[i]);
+                assert!(
+                    (fd - x.qd[i]).abs() < 2e-2 * scale,
+                    "qd[{k}][{i}] {fd} vs {}",
+                    x.qd[i]
+                );
+            }
+        }
+        if let Some(j) = limits.jerk {
+            if k + 1 < s.len() {
+                for i in 0..3 {
+                    worst[2] = worst[2].max(((s[k + 1].qdd[i] - x.qdd[i]) / period).abs() / j[i]);
+                }
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_radial_sweep_is_timed_within_the_limits_on_every_preset() {
+    let waypoints: Vec<[f64; 3]> = (0..=15).map(|i| [0.6 + 0.1 * i as f64, 0.0, 0.0]).collect();
+    let path = Path::spline(&waypoints).unwrap();
+    for name in [
+        "tau-triangular",
+        "tau-quadrilateral",
+        "symmetric-parallel",
+        "triangular-411-a",
+    ] {
+        let m = axisym::presets::get(name).unwrap();
+        let limits = limits();
+        let traj = match plan(&m, &path, &limits, &PlanOptions::default(), None) {
+            Ok(t) => t,
+            // a preset whose workspace ends before 2.1 m refuses with where
+            Err(e) => {
+                assert!(e.is_path_error(), "{name}: {e}");
+                continue;
+            }
+        };
+        let worst = check(&m, &path, &traj, &limits, 1e-3);
+        assert!(worst[0] <= 1.001 && worst[1] <= 1.001, "{name}: {worst:?}");
+        // time-optimal: some limit is reached
+        assert!(worst[0].max(worst[1]) > 0.99, "{name}: {worst:?}");
+        assert!(traj.summary.duration >= traj.summary.optimal_duration);
+        assert!(
+            traj.summary.duration < traj.summary.optimal_duration + 2e-3,
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn jerk_limits_hold_on_the_samples_and_cost_time() {
+    let m = axisym::presets::get("tau-quadrilateral").unwrap();
+    let waypoints = [
+        [1.0, -0.4, -0.2],
+        [1.0, -0.4, -0.05],
+        [1.4, 0.5, -0.05],
+        [1.4, 0.5, -0.2],
+    ];
+    let path = Path::blended(&waypoints, 0.02).unwrap();
+    let second = plan(&m, &path, &limits(), &PlanOptions::default(), None).unwrap();
+    let jerk = MotionLimits {
+        jerk: Some([400.0, 500.0, 600.0]),
+        ..limits()
+    };
+    let third = plan(&m, &path, &jerk, &PlanOptions::default(), None).unwrap();
+    let worst = check(&m, &path, &third, &jerk, 1e-3);
+    assert!(
+        worst[0] <= 1.001 && worst[1] <= 1.001 && worst[2] <= 1.02,
+        "{worst:?}"
+    );
+    assert!(third.summary.duration > second.summary.duration);
+    assert!(third.summary.jerk_window > 0.0);
+    // the blended path passes within its tolerance of the corners
+    for corner in &waypoints[1..3] {
+        assert!(path.distance_to(*corner) <= 0.02 + 1e-12);
+    }
+}
+
+#[test]
+fn tcp_limits_and_feeds_hold() {
+    let m = axisym::presets::get("symmetric-parallel").unwrap();
+    let waypoints = [[1.0, 0.0, 0.0], [1.3, 0.2, 0.05], [1.6, 0.0, 0.0]];
+    let path = Path::spline(&waypoints)
+        .unwrap()
+        .with_feeds(vec![0.8, 0.3])
+        .unwrap();
+    let limits = MotionLimits {
+        feed: Some(1.0),
+        tcp_acceleration: Some(5.0),
+        ..limits()
+    };
+    let traj = plan(&m, &path, &limits, &PlanOptions::default(), None).unwrap();
+    check(&m, &path, &traj, &limits, 1e-3);
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let split = path.waypoint_s()[1];
+    for s in &traj.samples {
+        let feed = if s.s < split { 0.8 } else { 0.3 };
+        assert!(
+            norm(s.tcp_velocity) <= feed * (1.0 + 1e-6),
+            "{} at s = {}",
+            norm(s.tcp_velocity),
+            s.s
+        );
+        assert!(norm(s.tcp_acceleration) <= 5.0 * (1.0 + 1e-6));
+    }
+    assert!(traj.summary.peaks.feed > 0.29);
+}
+
+#[test]
+fn a_sharp_corner_is_taken_at_rest() {
+    let m = axisym::presets::get("tau-triangular").unwrap();
+    let waypoints = [[1.0, 0.0, 0.0], [1.3, 0.0, 0.0], [1.3, 0.3, 0.0]];
+    let path = Path::blended(&waypoints, 0.0).unwrap();
+    assert_eq!(path.stops().len(), 1);
+    let traj = plan(&m, &path, &limits(), &PlanOptions::default(), None).unwrap();
+    check(&m, &path, &traj, &limits(), 1e-3);
+    let corner = traj
+        .samples
+        .iter()
+        .min_by(|a, b| (a.s - 0.3).abs().total_cmp(&(b.s - 0.3).abs()))
+        .unwrap();
+    assert!(corner.sd < 0.05, "{}", corner.sd);
+}
+
+#[test]
+fn bad_input_is_named() {
+    let m = axisym::presets::get("tau-triangular").unwrap();
+    let path = Path::spline(&[[1.0, 0.0, 0.0], [1.2, 0.0, 0.0]]).unwrap();
+    let o = PlanOptions::default();
+    let bad = |l: MotionLimits| plan(&m, &path, &l, &o, None).unwrap_err();
+    assert!(matches!(
+        bad(MotionLimits::default()),
+        MotionError::MissingLimit { .. }
+    ));
+    let nan = MotionLimits {
+        velocity: Some([1.0, f64::NAN, 1.0]),
+        ..limits()
+    };
+    assert!(matches!(
+        bad(nan),
+        MotionError::InvalidLimit { field: "velocity", arm: Some(2), value } if value.is_nan()
+    ));
+    let zero = MotionLimits {
+        acceleration: Some([1.0, 1.0, 0.0]),
+        ..limits()
+    };
+    assert!(matches!(
+        bad(zero),
+        MotionError::InvalidLimit {
+            field: "acceleration",
+            arm: Some(3),
+            ..
+        }
+    ));
+    let neg = MotionLimits {
+        feed: Some(-1.0),
+        ..limits()
+    };
+    assert!(matches!(
+        bad(neg),
+        MotionError::InvalidLimit {
+            field: "feed",
+            arm: None,
+            ..
+        }
+    ));
+    let torque = MotionLimits {
+        torque: Some([1.0; 3]),
+        ..limits()
+    };
+    assert_eq!(bad(torque), MotionError::NoMassModel);
+    for period in [0.0, -1e-3, f64::NAN, 2.0] {
+        let e = plan(&m, &path, &limits(), &PlanOptions { period, ..o }, None).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                MotionError::InvalidOption {
+                    option: "period",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+    let e = plan(
+        &m,
+        &path,
+        &limits(),
+        &PlanOptions { grid: Some(3), ..o },
+        None,
+    )
+    .unwrap_err();
+    assert!(matches!(e, MotionError::GridSize { requested: 3, .. }));
+    let e = plan(
+        &m,
+        &path,
+        &limits(),
+        &PlanOptions {
+            grid: Some(usize::MAX),
+            ..o
+        },
+        None,
+    )
+    .unwrap_err();
+    assert!(matches!(e, MotionError::GridSize { .. }));
+    assert_eq!(
+        Path::spline(&[[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]).unwrap_err(),
+        MotionError::DuplicateWaypoint { row: 2 }
+    );
+    assert!(!MotionError::DuplicateWaypoint { row: 2 }.is_path_error());
+}
+
+#[test]
+fn a_path_out_of_reach_is_refused_with_where() {
+    let m = axisym::presets::get("tau-triangular").unwrap();
+    let path = Path::spline(&[[1.0, 0.0, 0.0], [5.0, 0.0, 0.0]]).unwrap();
+    let e = plan(&m, &path, &limits(), &PlanOptions::default(), None).unwrap_err();
+    assert!(e.is_path_error(), "{e}");
+    match e {
+        MotionError::Unreachable { s, tcp, .. } => {
+            assert!(s > 0.0 && s < 4.0);
+            assert!(tcp[0] > 1.0 && tcp[0] < 5.0);
+        }
+        MotionError::Singular { s, .. } | MotionError::NoDerivative { s, .. } => assert!(s > 0.0),
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn the_duration_converges_with_the_grid() {
+    let m = axisym::presets::get("tau-triangular").unwrap();
+    let path = Path::spline(&[[0.8, -0.3, 0.0], [1.2, 0.2, 0.1], [1.7, 0.0, -0.1]]).unwrap();
+    let duration = |n: usize| {
+        plan(
+            &m,
+            &path,
+            &limits(),
+            &PlanOptions {
+                grid: Some(n),
+                period: 1e-4,
+                ..Default::default()
+            },
+            None,
+        )
+        .unwrap()
+        .summary
+        .optimal_duration
+    };
+    let (d250, d1000, d4000) = (duration(250), duration(1000), duration(4000));
+    // from above (the constraints hold at both ends of every interval), and
+    // first order in the spacing
+    assert!(
+        d250 >= d1000 - 1e-9 && d1000 >= d4000 - 1e-9,
+        "{d250} {d1000} {d4000}"
+    );
+    assert!(
+        (d1000 - d4000) < 0.5 * (d250 - d1000) + 1e-6,
+        "{d250} {d1000} {d4000}"
+    );
+    assert!((d1000 - d4000) / d4000 < 2e-3);
+}
+
+fn clustering() -> impl Strategy<Value = Clustering> {
+    prop::sample::select(CLUSTERINGS.to_vec())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// On random manipulators of every clustering, a random smooth path
+    /// near home and random limits: the planner either refuses the path as
+    /// one the robot cannot follow, or every limit holds on the samples.
+    #[test]
+    fn random_manipulators_paths_and_limits(
+        seed in any::<u64>(), c in clustering(),
+        offsets in prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), 3),
+        v in 1.0f64..5.0, a in 5.0f64..60.0, jerk in prop::option::of(200.0f64..2000.0),
+    ) {
+        let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
+        let m = &g.manipulator;
+        let reach = 0.05 * m.scale();
+        let mut waypoints = vec![g.tcp];
+        for (dx, dy, dz) in &offsets {
+            let last = *waypoints.last().unwrap();
+            waypoints.push([last[0] + reach * dx, last[1] + reach * dy, last[2] + 0.5 * reach * dz]);
+        }
+        let Ok(path) = Path::spline(&waypoints) else { return Ok(()) };
+        let limits = MotionLimits {
+            velocity: Some([v, 1.2 * v, 0.8 * v]),
+            acceleration: Some([a, 0.7 * a, 1.3 * a]),
+            jerk: jerk.map(|j| [j, j, j]),
+            ..Default::default()
+        };
+        match plan(m, &path, &limits, &PlanOptions::default(), None) {
+            Ok(traj) => {
+                let worst = check(m, &path, &traj, &limits, 1e-3);
+                prop_assert!(worst[0] <= 1.001 && worst[1] <= 1.001 && worst[2] <= 1.02, "{:?}", worst);
+            }
+            Err(e) => prop_assert!(e.is_path_error(), "{}", e),
+        }
+    }
+}
