@@ -4,6 +4,10 @@
 //! a path the robot cannot follow refused with where; on presets and on
 //! random manipulators of every clustering.
 
+// Exact values are the point where compared exactly (t = 0 at the start,
+// rest exactly at the ends); per-arm loops index several arrays.
+#![allow(clippy::float_cmp, clippy::needless_range_loop)]
+
 mod common;
 
 use axisym::motion::{plan, MotionError, MotionLimits, Path, PlanOptions, Trajectory};
