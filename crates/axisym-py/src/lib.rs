@@ -14,6 +14,7 @@ pub mod batch;
 mod calibration;
 mod design;
 pub mod fk_all;
+mod motion;
 
 use axisym::ik::Method;
 use axisym::{presets, robot_file, Manipulator};
@@ -74,7 +75,10 @@ fn triples(py: Python<'_>, value: &Bound<'_, PyAny>, what: &str) -> PyResult<Tri
 
 /// `numpy.asarray(value, dtype=numpy.float64)`: its shape and its values in
 /// row-major order (one copy; any strides).
-fn float64(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<f64>)> {
+pub(crate) fn float64(
+    py: Python<'_>,
+    value: &Bound<'_, PyAny>,
+) -> PyResult<(Vec<usize>, Vec<f64>)> {
     let f = ASARRAY.get_or_try_init(py, || {
         Ok::<_, PyErr>(py.import("numpy")?.getattr("asarray")?.unbind())
     })?;
@@ -770,6 +774,7 @@ impl PyManipulator {
 fn _axisym(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyManipulator>()?;
     m.add_function(wrap_pyfunction!(design::design, m)?)?;
+    m.add_function(wrap_pyfunction!(motion::trajectory, m)?)?;
     m.add("STATUS", PyTuple::new(m.py(), STATUS_NAMES)?)?;
     m.add("METHODS", PyTuple::new(m.py(), batch::method_names())?)?;
     m.add("CHUNK", batch::CHUNK)?;

@@ -18,7 +18,7 @@ each row has a status (``r.status``, codes into ``axisym.STATUS``, and the
 See ``help(axisym.Manipulator.ik)``.
 """
 
-from ._axisym import CHUNK, METHODS, Manipulator, calibrate, design, plan_measurements
+from ._axisym import CHUNK, METHODS, Manipulator, calibrate, design, plan_measurements, trajectory
 from ._types import (
     STATUS,
     STATUS_CODES,
@@ -58,5 +58,6 @@ __all__ = [
     "Manipulator",
     "RobotFileError",
     "calibrate",
+    "trajectory",
     "plan_measurements",
 ]

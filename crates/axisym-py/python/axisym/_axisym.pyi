@@ -110,6 +110,27 @@ def plan_measurements(
 ) -> Dict[str, Any]:
     """Choose n joint configurations to measure: ``q``, ``tcp`` (n, 3), ``phi``, ``observability``, ``candidates``."""
 
+def trajectory(
+    robot: Manipulator,
+    waypoints: npt.ArrayLike,
+    *,
+    velocity: Optional[Sequence[float]] = None,
+    acceleration: Optional[Sequence[float]] = None,
+    jerk: Optional[Sequence[float]] = None,
+    torque: Optional[Sequence[float]] = None,
+    feed: Optional[float] = None,
+    tcp_acceleration: Optional[float] = None,
+    period: float = 1e-3,
+    blend: Optional[float] = None,
+    grid: Optional[int] = None,
+    max_condition: float = 1e3,
+) -> Dict[str, Any]:
+    """Times a TCP path (waypoints (n, 3), m) under the drives' limits (rad/s, rad/s², rad/s³,
+    N·m per arm; feed m/s, tcp_acceleration m/s²; missing ones from the robot file's [drives])
+    and samples it at the period. Returns a dict of arrays: t, s, tcp, phi, q, qd, qdd (tau with
+    a mass model) and summary (duration, optimal_duration, peaks, binding, ...). ValueError for
+    bad input and for a path the robot cannot follow."""
+
 def design(
     robot: Manipulator,
     region: Union[Sequence[float], npt.ArrayLike],

@@ -1,0 +1,142 @@
+//! `axisym.trajectory(...)`: the motion planner (`axisym::motion`) in one
+//! call, NumPy in and out.
+
+use crate::PyManipulator;
+use axisym::motion::{plan, MotionLimits, Path, PlanOptions};
+use numpy::{IntoPyArray, PyArray2, PyArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn rows<'py>(py: Python<'py>, v: Vec<[f64; 3]>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let n = v.len();
+    let flat: Vec<f64> = v.into_iter().flatten().collect();
+    flat.into_pyarray(py).reshape([n, 3])
+}
+
+/// Times a TCP path under the drives' limits and samples it at the servo
+/// period (the library's ``motion`` module: TOPP-RA, a jerk pass with
+/// ``jerk``, every sample a pose solved by the IK).
+///
+/// ``waypoints`` is an (n, 3) array of TCP positions (m), joined by the
+/// natural cubic spline (chord-length parameter), or with ``blend`` (m) by
+/// a polyline whose corners are rounded within that distance (0: stop at
+/// each corner). The limits are per arm, in rad/s, rad/s², rad/s³ and N·m
+/// (``velocity``, ``acceleration``, ``jerk``, ``torque``), and of the TCP
+/// (``feed`` in m/s, ``tcp_acceleration`` in m/s²); any not given comes
+/// from the robot file's ``[drives]``. ``grid`` is the number of
+/// gridpoints (default: chosen from the path), ``max_condition`` the bound
+/// on the IK Jacobian's condition number along the path.
+///
+/// Returns a dict of NumPy arrays, one row a sample: ``t`` (n,), ``s`` (n,),
+/// ``tcp`` (n, 3), ``phi`` (n,), ``q``, ``qd``, ``qdd`` (n, 3), ``tau``
+/// (n, 3, only with a mass model), and ``summary`` (a dict: ``duration``,
+/// ``optimal_duration``, ``grid_points``, ``jerk_window``, ``time_stretch``,
+/// ``peaks`` with the largest fraction of each limit, ``binding``).
+/// Raises ``ValueError`` for bad input (naming the waypoint or the limit)
+/// and for a path the robot cannot follow (saying where along it).
+#[pyfunction]
+#[pyo3(signature = (robot, waypoints, *, velocity = None, acceleration = None, jerk = None, torque = None, feed = None, tcp_acceleration = None, period = 1e-3, blend = None, grid = None, max_condition = 1e3))]
+#[allow(clippy::too_many_arguments)]
+pub fn trajectory<'py>(
+    py: Python<'py>,
+    robot: &PyManipulator,
+    waypoints: &Bound<'py, PyAny>,
+    velocity: Option<[f64; 3]>,
+    acceleration: Option<[f64; 3]>,
+    jerk: Option<[f64; 3]>,
+    torque: Option<[f64; 3]>,
+    feed: Option<f64>,
+    tcp_acceleration: Option<f64>,
+    period: f64,
+    blend: Option<f64>,
+    grid: Option<usize>,
+    max_condition: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (shape, values) = crate::float64(py, waypoints)?;
+    let points: Vec<[f64; 3]> = match shape.as_slice() {
+        [_, 3] => values.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "`waypoints` must be an (n, 3) array; got shape {shape:?}"
+            )))
+        }
+    };
+    let m = &robot.inner;
+    let drives = MotionLimits::from_drives(&m.spec().drives);
+    let limits = MotionLimits {
+        velocity: velocity.or(drives.velocity),
+        acceleration: acceleration.or(drives.acceleration),
+        jerk: jerk.or(drives.jerk),
+        torque: torque.or(drives.torque),
+        feed,
+        tcp_acceleration,
+    };
+    let options = PlanOptions {
+        grid,
+        period,
+        max_condition,
+    };
+    let traj = py
+        .detach(|| {
+            let path = match blend {
+                None => Path::spline(&points),
+                Some(tolerance) => Path::blended(&points, tolerance),
+            }?;
+            plan(m, &path, &limits, &options, None)
+        })
+        .map_err(value_error)?;
+    let s = &traj.samples;
+    let d = PyDict::new(py);
+    d.set_item(
+        "t",
+        s.iter().map(|x| x.t).collect::<Vec<_>>().into_pyarray(py),
+    )?;
+    d.set_item(
+        "s",
+        s.iter().map(|x| x.s).collect::<Vec<_>>().into_pyarray(py),
+    )?;
+    d.set_item("tcp", rows(py, s.iter().map(|x| x.tcp).collect())?)?;
+    d.set_item(
+        "phi",
+        s.iter().map(|x| x.phi).collect::<Vec<_>>().into_pyarray(py),
+    )?;
+    d.set_item("q", rows(py, s.iter().map(|x| x.q).collect())?)?;
+    d.set_item("qd", rows(py, s.iter().map(|x| x.qd).collect())?)?;
+    d.set_item("qdd", rows(py, s.iter().map(|x| x.qdd).collect())?)?;
+    if s.iter().all(|x| x.tau.is_some()) && !s.is_empty() {
+        d.set_item(
+            "tau",
+            rows(py, s.iter().map(|x| x.tau.unwrap_or_default()).collect())?,
+        )?;
+    }
+    let summary = PyDict::new(py);
+    let sm = &traj.summary;
+    summary.set_item("duration", sm.duration)?;
+    summary.set_item("optimal_duration", sm.optimal_duration)?;
+    summary.set_item("length", sm.length)?;
+    summary.set_item("grid_points", sm.grid_points)?;
+    summary.set_item("jerk_window", sm.jerk_window)?;
+    summary.set_item("jerk_passes", sm.jerk_passes)?;
+    summary.set_item("time_stretch", sm.time_stretch)?;
+    let peaks = PyDict::new(py);
+    peaks.set_item("velocity", sm.peaks.velocity.to_vec())?;
+    peaks.set_item("acceleration", sm.peaks.acceleration.to_vec())?;
+    peaks.set_item("jerk", sm.peaks.jerk.to_vec())?;
+    peaks.set_item("torque", sm.peaks.torque.to_vec())?;
+    peaks.set_item("feed", sm.peaks.feed)?;
+    peaks.set_item("tcp_acceleration", sm.peaks.tcp_acceleration)?;
+    summary.set_item("peaks", peaks)?;
+    let binding: Vec<(f64, f64, String)> = sm
+        .binding
+        .iter()
+        .map(|r| (r.from, r.to, r.binding.to_string()))
+        .collect();
+    summary.set_item("binding", binding)?;
+    d.set_item("summary", summary)?;
+    Ok(d)
+}
