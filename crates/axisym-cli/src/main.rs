@@ -6,6 +6,8 @@
 
 mod commands;
 mod csv_io;
+#[allow(dead_code)]
+mod gcode;
 mod robot;
 mod stream;
 
