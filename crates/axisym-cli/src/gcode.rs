@@ -27,6 +27,10 @@ const SAME_POINT: f64 = 1e-9;
 const MAX_CHORD_ANGLE: f64 = 5.0 * PI / 180.0;
 /// The smallest chord tolerance (metres) [`Program::polyline`] works with.
 const MIN_CHORD_TOLERANCE: f64 = 1e-7;
+/// The largest size of a word's value (program units): 1 km in mm.
+const MAX_VALUE: f64 = 1e6;
+/// The most turns (P) of one arc.
+const MAX_TURNS: f64 = 100.0;
 
 /// The kind of a move.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -161,8 +165,9 @@ impl Program {
     /// move's end; arcs subdivided into chords whose sagitta is at most
     /// `chord_tolerance` metres, and at most 5° each), with for each segment
     /// between consecutive points the index of the move it comes from.
-    /// Zero-length moves are dropped. A tolerance below 0.1 µm (or not a
-    /// number) is taken as 0.1 µm.
+    /// Zero-length moves are dropped, and consecutive points are at least
+    /// 1 nm apart. A tolerance below 0.1 µm (or not a number) is taken as
+    /// 0.1 µm.
     pub fn polyline(&self, chord_tolerance: f64) -> (Vec<[f64; 3]>, Vec<usize>) {
         let tolerance = if chord_tolerance >= MIN_CHORD_TOLERANCE {
             chord_tolerance
@@ -174,13 +179,28 @@ impl Program {
         if let Some(first) = self.moves.first() {
             points.push(first.start);
         }
+        let mut chords = Vec::new();
         for (index, m) in self.moves.iter().enumerate() {
             if m.length() < SAME_POINT {
                 continue;
             }
+            chords.clear();
+            m.push_points(tolerance, &mut chords);
             let before = points.len();
-            m.push_points(tolerance, &mut points);
-            segments.extend(std::iter::repeat_n(index, points.len() - before));
+            for (k, &p) in chords.iter().enumerate() {
+                let Some(&last) = points.last() else {
+                    break;
+                };
+                if distance(last, p) >= SAME_POINT {
+                    points.push(p);
+                    segments.push(index);
+                } else if k + 1 == chords.len() && points.len() > before {
+                    // The end, too close to the move's last chord point: the
+                    // end takes its place.
+                    let n = points.len();
+                    points[n - 1] = p;
+                }
+            }
         }
         (points, segments)
     }
@@ -191,6 +211,10 @@ impl Program {
 /// (metres). Errors name the source line, e.g. `line 12: G18 (plane XZ) is
 /// not supported: arcs in G17 only`; a program without moves is an error.
 pub fn read(text: &str, start: [f64; 3], origin: [f64; 3]) -> Result<Program> {
+    // Block delete (`/` at the start of a line) is off, as in LinuxCNC by
+    // default: the line runs. The parser does not take the `/`, so it becomes
+    // a space (the byte offsets stay those of the source).
+    let text = &block_delete_off(text);
     let parsed = ::gcode::parse(text).map_err(|diagnostics| match diagnostics.iter().next() {
         Some(d) => anyhow!(
             "line {}: cannot parse the G-code: {}",
@@ -217,7 +241,36 @@ pub fn read(text: &str, start: [f64; 3], origin: [f64; 3]) -> Result<Program> {
     if moves.is_empty() {
         bail!("the program has no moves (G0, G1, G2 or G3 with an axis word)");
     }
+    for m in &moves {
+        let numbers = m.start.iter().chain(&m.end).chain(&m.feed);
+        let arc = match &m.kind {
+            MoveKind::Arc { center, turns, .. } => {
+                center.iter().chain([turns]).all(|v| v.is_finite())
+            }
+            _ => true,
+        };
+        if !(arc && numbers.into_iter().all(|v| v.is_finite())) {
+            bail!("line {}: the move is out of range", m.line);
+        }
+    }
     Ok(Program { moves })
+}
+
+/// `text` with a `/` at the start of a line (after blanks) made a space.
+fn block_delete_off(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.split_inclusive('\n') {
+        let blanks = line.len() - line.trim_start_matches([' ', '\t']).len();
+        match line[blanks..].strip_prefix('/') {
+            Some(rest) => {
+                out.push_str(&line[..blanks]);
+                out.push(' ');
+                out.push_str(rest);
+            }
+            None => out.push_str(line),
+        }
+    }
+    out
 }
 
 /// The modal state of the interpreter.
@@ -332,10 +385,10 @@ fn number(text: &str, value: &::gcode::Value, span: ::gcode::core::Span) -> Resu
                 .and_then(|s| s.get(1..))
                 .and_then(|s| s.trim().parse::<f64>().ok());
             let v = source.unwrap_or(f64::from(*v));
-            if v.is_finite() {
+            if v.abs() <= MAX_VALUE {
                 Ok(v)
             } else {
-                bail!("is not a finite number")
+                bail!("{v} is out of range: at most {MAX_VALUE:e} in size")
             }
         }
         ::gcode::Value::Variable(_) => bail!("is a parameter (#): parameters are not supported"),
@@ -629,8 +682,8 @@ impl State {
             }
         };
         if let Some(p) = words.get('P') {
-            if !(p >= 1.0 && p.fract() == 0.0 && p <= 1e6) {
-                bail!("G{code} P{p}: the number of turns must be a positive integer");
+            if !(p >= 1.0 && p.fract() == 0.0 && p <= MAX_TURNS) {
+                bail!("G{code} P{p}: the number of turns must be an integer from 1 to {MAX_TURNS}");
             }
             sweep += TAU * (p - 1.0);
         }
@@ -676,6 +729,7 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use proptest::prelude::*;
 
     const ZERO: [f64; 3] = [0.0; 3];
 
@@ -1007,6 +1061,69 @@ mod tests {
         for q in points {
             assert!((0.9..=1.6).contains(&q[0]) && (-0.5..=0.5).contains(&q[1]));
             assert!((-0.3..=0.1).contains(&q[2]), "{q:?}");
+        }
+    }
+
+    #[test]
+    fn block_delete_is_off() {
+        let p = read("G1 X1 F100\n  /G1 X2\n/ X3 (still runs)\n", ZERO, ZERO).unwrap();
+        assert_eq!(p.moves.len(), 3);
+        assert_eq!(p.moves[2].line, 3);
+        assert_point(p.moves[2].end, [0.003, 0.0, 0.0]);
+    }
+
+    /// One line of a program in G91: a line, an arc by I,J (consistent, or
+    /// a full circle), by R, a modal code, or now and then something the
+    /// reader refuses or a zero-length move.
+    fn random_line() -> impl Strategy<Value = String> {
+        let v = || -200.0..200.0f64;
+        let arc = prop::sample::select(vec!["G2", "G3"]);
+        prop_oneof![
+            4 => (prop::sample::select(vec!["G0", "G1", ""]), v(), v(), v())
+                .prop_map(|(g, x, y, z)| format!("{g} X{x:.3} Y{y:.3} Z{z:.3}")),
+            1 => Just("G1 X0".to_string()),
+            3 => (arc.clone(), v(), v(), -PI..PI, v()).prop_map(|(g, i, j, a, z)| {
+                // The end: the start turned by `a` about the centre (i, j).
+                let (x, y) = (i - (i * a.cos() - j * a.sin()), j - (i * a.sin() + j * a.cos()));
+                format!("{g} X{x:.3} Y{y:.3} Z{z:.3} I{i:.3} J{j:.3}")
+            }),
+            2 => (arc.clone(), v(), v(), v(), 1..3u32)
+                .prop_map(|(g, i, j, z, p)| format!("{g} Z{z:.3} I{i:.3} J{j:.3} P{p}")),
+            2 => (arc, v(), v(), 50.0..400.0f64, prop::bool::ANY).prop_map(|(g, x, y, r, long)| {
+                format!("{g} X{x:.3} Y{y:.3} R{}{r:.3}", if long { "-" } else { "" })
+            }),
+            2 => prop::sample::select(vec!["G20", "G21", "F500", "F3000", "(comment) ; more", "N5 M3 S100"])
+                .prop_map(String::from),
+            1 => prop::sample::select(vec!["G18", "G17 K1", "G1 X#1", "G2 X1 I0 J0", "G92 X0"])
+                .prop_map(String::from),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+
+        /// Any text: an error or moves that join up, finite, with a polyline
+        /// of distinct consecutive points.
+        #[test]
+        fn random_programs_read_or_fail_cleanly(lines in prop::collection::vec(random_line(), 1..12)) {
+            let text = format!("G91 G1 F1000\n{}", lines.join("\n"));
+            let start = [1.2, 0.1, -0.1];
+            if let Ok(p) = read(&text, start, [1.0, 0.0, 0.0]) {
+                prop_assert!(!p.moves.is_empty());
+                assert_point(p.moves[0].start, start);
+                for pair in p.moves.windows(2) {
+                    assert_point(pair[1].start, pair[0].end);
+                }
+                for m in &p.moves {
+                    prop_assert!(m.length().is_finite());
+                    prop_assert!(m.feed.is_none_or(|f| f > 0.0));
+                }
+                let (points, segments) = p.polyline(1e-4);
+                prop_assert_eq!(segments.len() + 1, points.len());
+                for pair in points.windows(2) {
+                    prop_assert!(distance(pair[0], pair[1]) >= SAME_POINT);
+                }
+            }
         }
     }
 }
