@@ -18,7 +18,7 @@
 //! an axis that the first move does not name keeps its start value.
 
 use anyhow::{anyhow, bail, Result};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::{PI, SQRT_2, TAU};
 
 /// Points closer than this (metres) are the same point: an arc whose end is
 /// its start within it is a full circle, a move shorter than it has no length.
@@ -541,9 +541,12 @@ impl State {
         let dwell = words.has_g(4, 0);
         match self.motion {
             _ if dwell && has_axes => bail!("G4 (dwell) with an axis word"),
-            Some(2 | 3) => {
-                if has_axes || has_arc_words {
+            Some(arc @ (2 | 3)) => {
+                if has_axes {
                     self.arc(words, line, origin, moves)?;
+                } else if has_arc_words || words.has_g(arc, 0) {
+                    // As LinuxCNC: even a full circle names its end.
+                    bail!("G{arc} without an axis word (a full circle names its end, the start, with X, Y)");
                 }
             }
             Some(kind @ (0 | 1)) => {
@@ -627,7 +630,7 @@ impl State {
             let h2 = radius * radius - half * half;
             let h = if h2 >= 0.0 {
                 h2.sqrt()
-            } else if half - radius <= arc_tolerance(radius) {
+            } else if half - radius <= RADIUS_TOLERANCE {
                 0.0
             } else {
                 bail!(
@@ -659,10 +662,10 @@ impl State {
         };
         let r0 = (start[0] - center[0]).hypot(start[1] - center[1]);
         let r1 = (end[0] - center[0]).hypot(end[1] - center[1]);
-        if r0 < SAME_POINT {
-            bail!("G{code} with a zero radius (the centre is the start point)");
+        if r0 < RADIUS_TOLERANCE || r1 < RADIUS_TOLERANCE {
+            bail!("G{code} with a zero radius (the centre is the start or the end point)");
         }
-        if (r1 - r0).abs() > arc_tolerance(r0) {
+        if !radii_agree(r0, r1, self.unit > 1e-3) {
             bail!(
                 "G{code} radius to the end ({} mm) differs from the radius to the start ({} mm)",
                 r1 * 1e3,
@@ -706,10 +709,22 @@ impl State {
     }
 }
 
-/// How far (metres) the end radius of an arc may be from its start radius:
-/// 5 µm or 0.1 % of the radius, whichever is larger (about LinuxCNC's).
-fn arc_tolerance(radius: f64) -> f64 {
-    (5e-6f64).max(1e-3 * radius)
+/// LinuxCNC's radius tolerance (metres, 0.00005 inch): the smallest arc
+/// radius, and how much an R arc may fall short of reaching its end.
+const RADIUS_TOLERANCE: f64 = 0.00005 * 0.0254;
+
+/// Whether the end radius `r1` of an I,J arc is close enough to its start
+/// radius `r0`, by LinuxCNC's rule (`arc_data_ijk`): a mismatch up to `T`, or
+/// up to 0.1 % of the radius while at most `100 T`, with `T` its default
+/// `CENTER_ARC_RADIUS_TOLERANCE` (2·√2·0.01 mm, or 2·√2·0.001 inch in G20).
+fn radii_agree(r0: f64, r1: f64, inch: bool) -> bool {
+    let t = if inch {
+        2.0 * SQRT_2 * 0.001 * 0.0254
+    } else {
+        2.0 * SQRT_2 * 0.01 * 1e-3
+    };
+    let mismatch = (r1 - r0).abs();
+    mismatch <= t || (mismatch <= 100.0 * t && mismatch <= 1e-3 * r0.max(r1))
 }
 
 fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -914,6 +929,30 @@ mod tests {
     }
 
     #[test]
+    fn arc_end_radius_tolerance_is_linuxcnc_s() {
+        // From (r, 0) about the origin to a quarter turn, the end radius off by `d` mm.
+        let arc = |r: f64, d: f64, units: &str| {
+            read(
+                &format!("{units}\nG0 X{r}\nG3 X0 Y{} I-{r}\n", r + d),
+                ZERO,
+                ZERO,
+            )
+        };
+        assert!(arc(10.0, 0.02, "G21").is_ok(), "within 2√2·0.01 mm");
+        assert!(arc(10.0, 0.03, "G21").is_err(), "0.3 % of 10 mm");
+        assert!(arc(200.0, 0.15, "G21").is_ok(), "0.075 % of 200 mm");
+        assert!(arc(2000.0, 3.0, "G21").is_err(), "0.15 % of 2000 mm");
+        assert!(arc(2.0, 0.0025, "G20").is_ok(), "within 2√2·0.001 inch");
+        assert!(arc(2.0, 0.003, "G20").is_err(), "0.15 % of 2 inch");
+        // The polyline goes from the start radius to the end radius.
+        let p = arc(200.0, 0.15, "G21").unwrap();
+        let (points, _) = p.polyline(1e-6);
+        let radii: Vec<f64> = points[1..].iter().map(|q| q[0].hypot(q[1])).collect();
+        assert!(radii.windows(2).all(|w| w[1] > w[0]));
+        assert_relative_eq!(radii[radii.len() - 1], 0.20015, epsilon = 1e-12);
+    }
+
+    #[test]
     fn absolute_arc_centres() {
         let p = read("G90.1\nG0 X20 Y10\nG3 X10 Y20 I10 J10\n", ZERO, ZERO).unwrap();
         let MoveKind::Arc { center, turns, .. } = p.moves[1].kind else {
@@ -987,6 +1026,12 @@ mod tests {
             ("G0 X10\nG2 X0 Y5 I-10\n", "line 2: G2 radius to the end"),
             ("G2 X1 I0 J0\n", "line 1: G2 with a zero radius"),
             ("G2 X1\n", "line 1: G2 without I, J or R"),
+            ("G0 X10\nG2 I-10\n", "line 2: G2 without an axis word"),
+            (
+                "G0 X10\nG3 X10 Y0 I-10 F100\nI-10 J0\n",
+                "line 3: G3 without an axis word",
+            ),
+            ("G2 X10 Y0 I5 P0\n", "line 1: G2 P0: the number of turns"),
         ];
         for (text, message) in cases {
             let e = error(text);
