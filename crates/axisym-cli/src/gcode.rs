@@ -12,6 +12,12 @@
 //! M-codes, S and T words, dwells (G4) and path-control modes are ignored;
 //! M2 and M30 end the program.
 //!
+//! F is kept as written and read in the units in force at each move (so
+//! `F100` means 100 inch/min after a G20); a G1/G2/G3 before any F has no
+//! feed (`None`), one after F0 is an error. A `/` at the start of a line
+//! (block delete) is off: the line runs. Parameters (`#1`), O-word
+//! subroutines and extra axes (A, B, C, U, V, W) are errors.
+//!
 //! Positions: the program runs in its own coordinates, placed in the robot's
 //! frame by `origin` (metres): a robot point `p` is the program point
 //! `p - origin`. The first move starts from `start` (robot frame, metres), so
@@ -161,6 +167,12 @@ pub struct Program {
 }
 
 impl Program {
+    /// The length of the whole program (metres): the sum of
+    /// [`Move::length`].
+    pub fn length(&self) -> f64 {
+        self.moves.iter().map(Move::length).sum()
+    }
+
     /// The program as a polyline: the points in order (the start, then each
     /// move's end; arcs subdivided into chords whose sagitta is at most
     /// `chord_tolerance` metres, and at most 5° each), with for each segment
@@ -492,26 +504,6 @@ impl State {
                 groups.push((group, code));
             }
         }
-        for &(letter, _) in &words.values {
-            let allowed = match letter {
-                'X' | 'Y' | 'Z' | 'I' | 'J' | 'R' | 'F' | 'S' => true,
-                'P' => {
-                    words.has_g(2, 0)
-                        || words.has_g(3, 0)
-                        || words.has_g(4, 0)
-                        || words.has_g(64, 0)
-                }
-                'Q' => words.has_g(64, 0),
-                'K' => bail!("K (arc centre in Z) is not used in the XY plane (G17)"),
-                'A' | 'B' | 'C' | 'U' | 'V' | 'W' => {
-                    bail!("{letter}: only the X, Y and Z axes are supported")
-                }
-                _ => false,
-            };
-            if !allowed {
-                bail!("the {letter} word is not supported here");
-            }
-        }
         if let Some(f) = words.get('F') {
             if f < 0.0 {
                 bail!("F {f} is negative");
@@ -532,6 +524,23 @@ impl State {
                 (3, 0) => self.motion = Some(3),
                 (80, 0) => self.motion = None,
                 _ => {}
+            }
+        }
+        for &(letter, _) in &words.values {
+            let allowed = match letter {
+                'X' | 'Y' | 'Z' | 'I' | 'J' | 'R' | 'F' | 'S' => true,
+                'P' => {
+                    matches!(self.motion, Some(2 | 3)) || words.has_g(4, 0) || words.has_g(64, 0)
+                }
+                'Q' => words.has_g(64, 0),
+                'K' => bail!("K (arc centre in Z) is not used in the XY plane (G17)"),
+                'A' | 'B' | 'C' | 'U' | 'V' | 'W' => {
+                    bail!("{letter}: only the X, Y and Z axes are supported")
+                }
+                _ => false,
+            };
+            if !allowed {
+                bail!("the {letter} word is not supported here");
             }
         }
         let axes = ['X', 'Y', 'Z'].map(|a| words.get(a));
@@ -804,6 +813,7 @@ mod tests {
             p.moves.iter().map(|m| m.line).collect::<Vec<_>>(),
             [2, 3, 4, 5]
         );
+        assert_relative_eq!(p.length(), 0.04, epsilon = 1e-15);
         let (points, segments) = p.polyline(1e-5);
         assert_eq!(points.len(), 5);
         assert_eq!(segments, [0, 1, 2, 3]);
@@ -895,7 +905,7 @@ mod tests {
     #[test]
     fn helix_and_full_circle() {
         let p = read(
-            "G0 X10 Y0 Z0\nG2 I-10 Z-5 F3000\nG3 X10 Y0 I-10 P2\n",
+            "G0 X10 Y0 Z0\nG2 I-10 Z-5 F3000\nG3 X10 Y0 I-10\nX10 I-10 P2\n",
             ZERO,
             ZERO,
         )
@@ -919,13 +929,15 @@ mod tests {
             let t = k as f64 / (points.len() - 1) as f64;
             assert_relative_eq!(point[2], -0.005 * t, epsilon = 1e-12);
         }
-        // Two full turns with P2, at the helix's end height.
-        let MoveKind::Arc { center, turns, .. } = p.moves[2].kind else {
-            panic!("not an arc");
-        };
-        assert_point(center, [0.0, 0.0, -0.005]);
-        assert_relative_eq!(turns, 2.0 * TAU, epsilon = 1e-12);
-        check_arc(&p.moves[2], 1e-6);
+        // A full circle at the helix's end height, then (G3 modal) two with P2.
+        for (m, circles) in [(&p.moves[2], 1.0), (&p.moves[3], 2.0)] {
+            let MoveKind::Arc { center, turns, .. } = m.kind else {
+                panic!("not an arc");
+            };
+            assert_point(center, [0.0, 0.0, -0.005]);
+            assert_relative_eq!(turns, circles * TAU, epsilon = 1e-12);
+            check_arc(m, 1e-6);
+        }
     }
 
     #[test]
@@ -1032,6 +1044,8 @@ mod tests {
                 "line 3: G3 without an axis word",
             ),
             ("G2 X10 Y0 I5 P0\n", "line 1: G2 P0: the number of turns"),
+            ("G1 X1 P2\n", "line 1: the P word is not supported here"),
+            ("G1 X1 H2\n", "line 1: the H word is not supported here"),
         ];
         for (text, message) in cases {
             let e = error(text);
