@@ -988,6 +988,15 @@ mod tests {
     }
 
     #[test]
+    fn words_after_comments_and_m_codes_still_count() {
+        let text = "G1\tX1 (a) (b) Y2 F60\r\nM3 S100 X3 (c) Z4\r\n";
+        let p = read(text, ZERO, ZERO).unwrap();
+        assert_point(p.moves[0].end, [0.001, 0.002, 0.0]);
+        assert_point(p.moves[1].end, [0.003, 0.002, 0.004]);
+        assert_eq!(p.moves[1].line, 2);
+    }
+
+    #[test]
     fn values_at_full_precision() {
         let p = read("G1 X1234.5678\n", ZERO, ZERO).unwrap();
         // 1234.5678 as an f32 is 1234.5677490234375.
