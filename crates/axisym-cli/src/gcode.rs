@@ -73,6 +73,7 @@ impl MoveKind {
     }
 
     /// Whether the move is an arc (G2 or G3).
+    #[cfg(test)]
     pub fn is_arc(&self) -> bool {
         matches!(self, Self::Arc { .. })
     }
@@ -112,6 +113,7 @@ impl Move {
     }
 
     /// The radius of an arc at its start (metres), `None` for a line.
+    #[cfg(test)]
     pub fn radius(&self) -> Option<f64> {
         match self.kind {
             MoveKind::Arc { center, .. } => Some(self.radii(center).0),

@@ -6,7 +6,6 @@
 
 mod commands;
 mod csv_io;
-#[allow(dead_code)]
 mod gcode;
 mod robot;
 mod stream;

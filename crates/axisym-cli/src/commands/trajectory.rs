@@ -33,9 +33,22 @@ pub struct Args {
     /// tau1,tau2,tau3 with a mass model), default standard output.
     #[arg(short, long, value_name = "OUT")]
     pub output: Option<PathBuf>,
+    /// A G-code program (LinuxCNC dialect: G0/G1, G2/G3 in G17, F,
+    /// G20/G21, G90/G91) as the path, instead of waypoints: its programmed
+    /// feeds are the TCP speed limits, and a report per line says what feed
+    /// the joints allow there.
+    #[arg(long, value_name = "PROGRAM.ngc")]
+    pub gcode: Option<PathBuf>,
+    /// With --gcode: where the program's zero is in the robot's frame (m).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_triple, allow_hyphen_values = true)]
+    pub origin: Option<[f64; 3]>,
+    /// With --gcode: where the robot starts (m, robot frame; default home).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_triple, allow_hyphen_values = true)]
+    pub start: Option<[f64; 3]>,
     /// A polyline through the waypoints with every corner rounded by a blend
     /// that passes within this distance of it (m); 0 stops at each corner.
-    /// Without it, the natural cubic spline through the waypoints.
+    /// Without it, the natural cubic spline through the waypoints (with
+    /// --gcode: 0.5e-3).
     #[arg(long, value_name = "M")]
     pub blend: Option<f64>,
     /// Joint velocity limits v1,v2,v3 (rad/s, or deg/s with --degrees).
@@ -154,6 +167,9 @@ fn limits(m: &Manipulator, args: &Args) -> MotionLimits {
 /// Runs the command.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let m = crate::robot::resolve(&args.robot)?;
+    if let Some(program) = &args.gcode {
+        return run_gcode(&m, program, args);
+    }
     let name = csv_io::input_name(args.input.as_deref());
     let waypoints = read_waypoints(args.input.as_deref())?;
     let path = match args.blend {
@@ -162,6 +178,121 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     .map_err(|e| anyhow!("{name}: {e}"))?;
     time_and_write(&m, &path, args, None)
+}
+
+/// The default corner blend of a G-code program (m).
+const GCODE_BLEND: f64 = 0.5e-3;
+
+/// `--gcode`: the program as a polyline (arcs as chords within a tenth of
+/// the blend), corners blended, each segment's feed its line's F (rapids:
+/// the joints alone).
+fn run_gcode(m: &Manipulator, program: &FsPath, args: &Args) -> Result<ExitCode> {
+    let name = program.display().to_string();
+    let text = std::fs::read_to_string(program)
+        .with_context(|| format!("cannot read G-code program `{name}`"))?;
+    let start = args.start.unwrap_or(m.home().tcp);
+    let prog = crate::gcode::read(&text, start, args.origin.unwrap_or([0.0; 3]))
+        .map_err(|e| anyhow!("{name}, {e:#}"))?;
+    let blend = args.blend.unwrap_or(GCODE_BLEND);
+    let (points, owners) = prog.polyline((0.1 * blend).max(1e-6));
+    let feeds: Vec<f64> = owners
+        .iter()
+        .map(|&i| prog.moves[i].feed.unwrap_or(f64::INFINITY))
+        .collect();
+    let path = Path::blended(&points, blend)
+        .and_then(|p| p.with_feeds(feeds))
+        .map_err(|e| anyhow!("{name}: {e}"))?;
+    let lines = feed_report(m, &path, &prog, &owners, args);
+    let report = serde_json::json!({ "gcode": lines });
+    let code = time_and_write(m, &path, args, Some(report))?;
+    Ok(code)
+}
+
+/// Per G-code line: the programmed feed and the largest TCP speed the
+/// joints' velocity limits allow anywhere on its path (the smallest over the
+/// line, sampled), and which arm sets it; printed for the lines the joints
+/// slow down.
+fn feed_report(
+    m: &Manipulator,
+    path: &Path,
+    prog: &crate::gcode::Program,
+    owners: &[usize],
+    args: &Args,
+) -> Vec<serde_json::Value> {
+    let velocity = limits(m, args).velocity;
+    let mut out = Vec::new();
+    let mut slowed = Vec::new();
+    let bounds = path.waypoint_s();
+    let mut ik = axisym::ik::PathIk::new(m);
+    for (index, mv) in prog.moves.iter().enumerate() {
+        let segments: Vec<usize> = (0..owners.len()).filter(|&i| owners[i] == index).collect();
+        let (Some(&first), Some(&last)) = (segments.first(), segments.last()) else {
+            continue;
+        };
+        let (from, to) = (bounds[first], bounds[last + 1]);
+        let mut allowed = f64::INFINITY;
+        let mut arm = None;
+        if let Some(v) = velocity {
+            for j in 0..=32 {
+                let s = from + (to - from) * j as f64 / 32.0;
+                let p = path.at(s);
+                let Ok(sol) = ik.solve(p.p) else { continue };
+                let c = axisym::analysis::Configuration::new(p.p, sol);
+                let Ok(d) = axisym::analysis::path_derivatives(m, &c, p.dp, p.ddp) else {
+                    continue;
+                };
+                let speed = (p.dp[0] * p.dp[0] + p.dp[1] * p.dp[1] + p.dp[2] * p.dp[2]).sqrt();
+                for k in 0..3 {
+                    let bound = v[k] / d.dq[k].abs() * speed;
+                    if bound < allowed {
+                        allowed = bound;
+                        arm = Some(k + 1);
+                    }
+                }
+            }
+        }
+        let programmed = mv.feed.filter(|_| !matches!(mv.kind, crate::gcode::MoveKind::Rapid));
+        if let (Some(f), true) = (programmed, allowed.is_finite()) {
+            if allowed < f {
+                slowed.push(format!(
+                    "  line {}: {} programmed {:.0} mm/min, the joints allow {:.0} (arm {})",
+                    mv.line,
+                    mv.kind.code(),
+                    f * 60e3,
+                    allowed * 60e3,
+                    arm.unwrap_or(0)
+                ));
+            }
+        }
+        out.push(serde_json::json!({
+            "line": mv.line,
+            "code": mv.kind.code(),
+            "programmed_feed": programmed,
+            "allowed_feed": allowed.is_finite().then_some(allowed),
+            "limited_by_arm": arm,
+            "from": from,
+            "to": to,
+        }));
+    }
+    let mut text = format!(
+        "gcode: {} moves, {:.4} m of path\n",
+        prog.moves.len(),
+        prog.length()
+    );
+    if slowed.is_empty() {
+        text.push_str("gcode: the joints allow every programmed feed\n");
+    } else {
+        text.push_str(&format!(
+            "gcode: {} line(s) where the joints' velocity limits allow less than the programmed feed:\n",
+            slowed.len()
+        ));
+        for l in &slowed {
+            text.push_str(l);
+            text.push('\n');
+        }
+    }
+    let _ = std::io::stderr().write_all(text.as_bytes());
+    out
 }
 
 /// Times a path and writes the trajectory, the summary, report and plots.

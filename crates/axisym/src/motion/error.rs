@@ -28,13 +28,6 @@ pub enum MotionError {
         /// The repeated waypoint (from 1).
         row: usize,
     },
-    /// The path turns back on itself at a waypoint, where no blend can round
-    /// the corner.
-    #[error("waypoint {row}: the path turns back on itself (180°), no blend can round it")]
-    Reversal {
-        /// The waypoint (from 1).
-        row: usize,
-    },
     /// An option is out of its range.
     #[error("`{option}` = {value}: must be {rule}")]
     InvalidOption {

@@ -145,37 +145,20 @@ fn bridge(
     bridge(m, path, &mid, b, max_condition, depth + 1, out)
 }
 
-/// The gridpoints of one stretch `[from, to]` of the path (between stops):
-/// `intervals` uniform intervals, plus every point of `extra` inside the
-/// stretch (where the path's own feed changes), then, with `refine`,
-/// refined by bisection where the joint tangent turns by more than 2 %
-/// between neighbours (three passes at most, `max_points` in all).
-#[allow(clippy::too_many_arguments)]
+/// The gridpoints at `s_values` (sorted, within one stretch between stops),
+/// then, with `refine`, refined by bisection where the joint tangent turns
+/// by more than 2 % between neighbours (three passes at most, `max_points`
+/// in all). Where the IK's step between neighbours is not what the
+/// derivatives predict, the interval is bisected first ([`bridge`]).
 pub(crate) fn grid(
     m: &Manipulator,
     path: &Path,
-    (from, to): (f64, f64),
-    intervals: usize,
-    extra: &[f64],
+    s_values: Vec<f64>,
     refine: bool,
     max_condition: f64,
     max_points: usize,
 ) -> Result<Vec<GridPoint>, MotionError> {
     let mut ik = PathIk::new(m);
-    let n = intervals.max(2);
-    let mut s_values: Vec<f64> = (0..=n)
-        .map(|j| {
-            if j == n {
-                to
-            } else {
-                from + (to - from) * j as f64 / n as f64
-            }
-        })
-        .chain(extra.iter().copied().filter(|s| *s > from && *s < to))
-        .collect();
-    s_values.sort_by(f64::total_cmp);
-    let close = 1e-9 * (to - from).max(1e-9);
-    s_values.dedup_by(|b, a| *b - *a < close);
     let mut points: Vec<GridPoint> = Vec::with_capacity(s_values.len());
     for s in s_values {
         let p = point(m, path, s, &mut ik, max_condition, points.last())?;

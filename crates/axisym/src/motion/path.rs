@@ -216,13 +216,13 @@ impl Path {
     /// quintic blend that passes within `tolerance` (m) of it (closer where
     /// the adjacent segments are short: a blend takes at most half of each).
     /// `tolerance = 0` keeps sharp corners, which a robot can only take at
-    /// rest (the timing then stops there).
+    /// rest (the timing then stops there); a corner where the path turns
+    /// back on itself (180°, down and up again) is always one.
     ///
     /// # Errors
     ///
     /// As [`Path::spline`], and [`MotionError::InvalidOption`] for a negative
-    /// or non-finite tolerance, [`MotionError::Reversal`] for a corner that
-    /// turns back on itself with a blend asked for.
+    /// or non-finite tolerance.
     pub fn blended(waypoints: &[[f64; 3]], tolerance: f64) -> Result<Path, MotionError> {
         if !(tolerance.is_finite() && tolerance >= 0.0) {
             return Err(MotionError::InvalidOption {
@@ -245,11 +245,10 @@ impl Path {
         for i in 1..n - 1 {
             let (e1, e2) = (dirs[i - 1], dirs[i]);
             let cos = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
-            if tolerance == 0.0 || cos > 1.0 - 1e-12 {
-                continue; // no blend asked for, or no corner
-            }
-            if cos < -1.0 + 1e-9 {
-                return Err(MotionError::Reversal { row: i + 1 });
+            if tolerance == 0.0 || cos > 1.0 - 1e-12 || cos < -1.0 + 1e-9 {
+                // no blend asked for, no corner, or the path turns back on
+                // itself: the robot stops there and reverses
+                continue;
             }
             let ratio = blend_speed_ratio(e1, e2);
             let unit = blend_piece([0.0; 3], e1, e2, 1.0, ratio, 0.0);
@@ -360,13 +359,21 @@ impl Path {
         self.feeds.is_some()
     }
 
-    /// The segment's own speed limit at `s`, if the path has feeds.
+    /// The segment's own speed limit at `s`, if the path has feeds; at a
+    /// waypoint between two segments, the smaller of their two.
     pub fn feed_at(&self, s: f64) -> Option<f64> {
         let feeds = self.feeds.as_ref()?;
-        feeds
-            .get(self.segment_at(s))
-            .copied()
-            .filter(|f| f.is_finite())
+        let i = self.segment_at(s);
+        let here = feeds.get(i).copied()?;
+        let close = 1e-12 * self.length.max(1e-12);
+        let before = (i > 0 && (s - self.waypoint_s[i]).abs() <= close).then(|| feeds[i - 1]);
+        let after = self
+            .waypoint_s
+            .get(i + 1)
+            .filter(|w| (s - **w).abs() <= close)
+            .and_then(|_| feeds.get(i + 1).copied());
+        let feed = [before, after].into_iter().flatten().fold(here, f64::min);
+        feed.is_finite().then_some(feed)
     }
 
     /// The path's length in `s` (m).
@@ -632,11 +639,9 @@ mod tests {
             Path::blended(&nan, 0.0).unwrap_err(),
             MotionError::NonFiniteWaypoint { row: 2 }
         );
+        // turning back is a stop, blended or not
         let back = [[1.0, 0.0, 0.0], [1.1, 0.0, 0.0], [1.0, 0.0, 0.0]];
-        assert_eq!(
-            Path::blended(&back, 1e-3).unwrap_err(),
-            MotionError::Reversal { row: 2 }
-        );
-        assert!(Path::blended(&back, 0.0).is_ok());
+        assert_eq!(Path::blended(&back, 1e-3).unwrap().stops().len(), 1);
+        assert!(Path::blended(&[[1.0, 0.0, 0.0], [1.1, 0.0, 0.0]], -1.0).is_err());
     }
 }

@@ -78,9 +78,55 @@ fn torque_rows(
         .collect()
 }
 
+/// The grid's `s` values on a stretch `[a, b]` of a path of `length`:
+/// `count` over the whole path spread uniformly, or (`None`) on each piece
+/// of the path (line, blend, spline segment) uniformly, as many as the
+/// piece's share of [`AUTO_GRID`] plus one per [`TURN_PER_POINT`] of its
+/// turning; with the points where the path's own feed changes, sorted and
+/// without near-duplicates.
+fn grid_s(path: &Path, (a, b): (f64, f64), length: f64, count: Option<usize>) -> Vec<f64> {
+    let mut s_values = Vec::new();
+    let mut uniform = |from: f64, to: f64, n: usize| {
+        let n = n.max(1);
+        for j in 0..n {
+            s_values.push(from + (to - from) * j as f64 / n as f64);
+        }
+    };
+    match count {
+        Some(total) => {
+            let n = ((total as f64) * (b - a) / length).round() as usize;
+            uniform(a, b, n.max(2));
+        }
+        None => {
+            let breaks: Vec<f64> = path.breaks().collect();
+            for piece in breaks.windows(2) {
+                let (from, to) = (piece[0].max(a), piece[1].min(b));
+                if to <= from {
+                    continue;
+                }
+                let share = AUTO_GRID as f64 * (to - from) / length;
+                let turn = turning(path, from, to) / TURN_PER_POINT;
+                uniform(from, to, (share + turn).ceil() as usize);
+            }
+        }
+    }
+    s_values.push(b);
+    if path.has_feeds() {
+        s_values.extend(path.waypoint_s().iter().copied().filter(|s| *s > a && *s < b));
+    }
+    s_values.sort_by(f64::total_cmp);
+    let close = 1e-9 * (b - a).max(1e-9);
+    s_values.dedup_by(|later, kept| *later - *kept < close);
+    // the stretch's end itself, never a point just before it
+    if let Some(last) = s_values.last_mut() {
+        *last = b;
+    }
+    s_values
+}
+
 /// How much the TCP path turns over `[from, to]` (∫ |p''| ds, sampled).
 fn turning(path: &Path, from: f64, to: f64) -> f64 {
-    let n = 256;
+    let n = 64;
     let h = (to - from) / n as f64;
     (0..n)
         .map(|j| {
@@ -246,27 +292,13 @@ pub fn plan(
     }
     bounds.push((from, length));
     let max_points = super::limits::GRID_RANGE.1;
-    let total = options.grid.unwrap_or(AUTO_GRID);
     let mut stretches = Vec::with_capacity(bounds.len());
     for &(a, b) in &bounds {
-        let share = ((total as f64) * (b - a) / length).round() as usize;
-        let intervals = if options.grid.is_some() {
-            share.max(2)
-        } else {
-            let turn = turning(path, a, b);
-            (share + (turn / TURN_PER_POINT).ceil() as usize).clamp(8, max_points / bounds.len())
-        };
-        let feed_changes: &[f64] = if path.has_feeds() {
-            path.waypoint_s()
-        } else {
-            &[]
-        };
+        let s_values = grid_s(path, (a, b), length, options.grid);
         let points = grid(
             m,
             path,
-            (a, b),
-            intervals,
-            feed_changes,
+            s_values,
             options.grid.is_none(),
             options.max_condition,
             max_points / bounds.len(),
