@@ -251,7 +251,9 @@ fn feed_report(
                 }
             }
         }
-        let programmed = mv.feed.filter(|_| !matches!(mv.kind, crate::gcode::MoveKind::Rapid));
+        let programmed = mv
+            .feed
+            .filter(|_| !matches!(mv.kind, crate::gcode::MoveKind::Rapid));
         if let (Some(f), true) = (programmed, allowed.is_finite()) {
             if allowed < f {
                 slowed.push(format!(

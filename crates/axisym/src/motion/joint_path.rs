@@ -65,7 +65,11 @@ pub(crate) fn point(
     let c = Configuration::new(at.p, sol);
     let d = path_derivatives(m, &c, at.dp, at.ddp)
         .map_err(|reason| MotionError::NoDerivative { s, reason })?;
-    let condition = d.condition_bound();
+    let condition = if max_condition.is_finite() {
+        d.condition_bound()
+    } else {
+        0.0
+    };
     if !(condition <= max_condition) {
         return Err(MotionError::Singular {
             s,

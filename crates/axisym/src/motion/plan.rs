@@ -33,7 +33,7 @@ pub trait InverseDynamics {
 
 /// Gridpoints over the whole path when none is asked for, before the
 /// refinement where the path or the joint path turns.
-const AUTO_GRID: usize = 1000;
+const AUTO_GRID: usize = 500;
 /// One more gridpoint per this much turning of the TCP path (rad).
 const TURN_PER_POINT: f64 = 1.0_f64.to_radians();
 
@@ -112,7 +112,12 @@ fn grid_s(path: &Path, (a, b): (f64, f64), length: f64, count: Option<usize>) ->
     }
     s_values.push(b);
     if path.has_feeds() {
-        s_values.extend(path.waypoint_s().iter().copied().filter(|s| *s > a && *s < b));
+        s_values.extend(
+            path.waypoint_s()
+                .iter()
+                .copied()
+                .filter(|s| *s > a && *s < b),
+        );
     }
     s_values.sort_by(f64::total_cmp);
     let close = 1e-9 * (b - a).max(1e-9);

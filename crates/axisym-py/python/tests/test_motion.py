@@ -1,0 +1,91 @@
+"""axisym.trajectory: limits held on the samples, rest at both ends, every
+sample a closed pose, bad input named, and the time-optimal duration against
+toppra's on the same path and limits."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import axisym
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from motion_reference import joint_samples, toppra_part, tcp_path  # noqa: E402
+
+VELOCITY = (2.5, 3.0, 3.5)
+ACCELERATION = (25.0, 30.0, 35.0)
+
+
+def waypoints(n: int = 14) -> np.ndarray:
+    u = np.linspace(0.0, 1.0, n)
+    return np.column_stack([0.6 + 1.3 * u, 0.2 * np.sin(3 * u), 0.05 * np.cos(2 * u)])
+
+
+@pytest.mark.parametrize("name", ["tau-triangular", "symmetric-parallel"])
+def test_the_samples_hold_the_limits_and_close(name: str) -> None:
+    m = axisym.Manipulator.preset(name)
+    r = axisym.trajectory(m, waypoints(), velocity=VELOCITY, acceleration=ACCELERATION)
+    t, q, qd, qdd = r["t"], r["q"], r["qd"], r["qdd"]
+    period = 1e-3
+    assert t[0] == 0.0 and np.allclose(np.diff(t), period, rtol=0, atol=1e-9)
+    assert np.all(qd[0] == 0) and np.all(qd[-1] == 0) and np.all(qdd[0] == 0)
+    assert np.allclose(r["tcp"][0], waypoints()[0]) and np.allclose(r["tcp"][-1], waypoints()[-1])
+    # on the spline through the waypoints (an independent one, scipy's)
+    spline = tcp_path(waypoints())
+    assert np.abs(spline(r["s"]) - r["tcp"]).max() < 1e-9
+    # every pose closes
+    assert m.max_closure_error(q, r["tcp"], r["phi"]).max() < 1e-10
+    v, a = np.array(VELOCITY), np.array(ACCELERATION)
+    assert (np.abs(qd) / v).max() <= 1.001
+    assert (np.abs(qdd) / a).max() <= 1.001
+    fd_v = (q[2:] - q[:-2]) / (2 * period)
+    fd_a = (q[2:] - 2 * q[1:-1] + q[:-2]) / period**2
+    assert (np.abs(fd_v) / v).max() <= 1.001
+    assert (np.abs(fd_a) / a).max() <= 1.001
+    assert r["summary"]["duration"] == pytest.approx(t[-1])
+
+
+def test_jerk_limits_hold_on_the_samples() -> None:
+    m = axisym.Manipulator.preset("tau-quadrilateral")
+    j = np.array([400.0, 500.0, 600.0])
+    r = axisym.trajectory(m, waypoints(), velocity=VELOCITY, acceleration=ACCELERATION, jerk=j)
+    jerk = np.diff(r["qdd"], axis=0) / 1e-3
+    assert (np.abs(jerk) / j).max() <= 1.02
+    assert r["summary"]["duration"] > r["summary"]["optimal_duration"]
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"velocity": (1.0, -1.0, 1.0)}, "velocity of arm 2"),
+        ({"velocity": (1.0, float("nan"), 1.0)}, "velocity of arm 2"),
+        ({"period": 0.0}, "period"),
+        ({"acceleration": None}, "acceleration limit"),
+    ],
+)
+def test_bad_input_is_named(kwargs, message) -> None:
+    m = axisym.Manipulator.preset("tau-triangular")
+    args = {"velocity": VELOCITY, "acceleration": ACCELERATION, **kwargs}
+    with pytest.raises(ValueError, match=message):
+        axisym.trajectory(m, waypoints(), **args)
+    with pytest.raises(ValueError, match="waypoint 2 repeats"):
+        axisym.trajectory(m, [[1.0, 0, 0], [1.0, 0, 0]], velocity=VELOCITY, acceleration=ACCELERATION)
+    with pytest.raises(ValueError, match="leaves the workspace|singularity"):
+        axisym.trajectory(m, [[1.0, 0, 0], [5.0, 0, 0]], velocity=VELOCITY, acceleration=ACCELERATION)
+
+
+@pytest.mark.parametrize("name", ["tau-triangular", "symmetric-parallel", "triangular-411-a"])
+def test_time_optimal_against_toppra(name: str) -> None:
+    pytest.importorskip("toppra")
+    m = axisym.Manipulator.preset(name)
+    w = waypoints()
+    ours = axisym.trajectory(m, w, velocity=VELOCITY, acceleration=ACCELERATION)["summary"]["duration"]
+    ss, qs = joint_samples(m, w)
+    theirs = toppra_part(ss, qs, VELOCITY, ACCELERATION)[0]
+    # at most 0.5 % longer than TOPP-RA's (the must-hold); and not shorter
+    # than it by more than its own grid error
+    assert ours <= 1.005 * theirs, (ours, theirs)
+    assert ours >= 0.99 * theirs, (ours, theirs)

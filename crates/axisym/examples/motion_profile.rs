@@ -1,0 +1,40 @@
+//! Profiles the motion planner on one task: `cargo run --release -p axisym
+//! --example motion_profile [N]` plans the curved sweep N times (for
+//! `valgrind --tool=callgrind`, or timing).
+
+use axisym::motion::{plan, MotionLimits, Path, PlanOptions};
+
+fn main() {
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(100);
+    let m = axisym::presets::get("tau-triangular").expect("preset");
+    let waypoints: Vec<[f64; 3]> = (0..14)
+        .map(|i| {
+            let u = i as f64 / 13.0;
+            [0.6 + 1.3 * u, 0.2 * (3.0 * u).sin(), 0.05 * (2.0 * u).cos()]
+        })
+        .collect();
+    let path = Path::spline(&waypoints).expect("path");
+    let limits = MotionLimits {
+        velocity: Some([2.5, 3.0, 3.5]),
+        acceleration: Some([25.0, 30.0, 35.0]),
+        ..Default::default()
+    };
+    let started = std::time::Instant::now();
+    let mut samples = 0;
+    for _ in 0..n {
+        let t = plan(&m, &path, &limits, &PlanOptions::default(), None).expect("plan");
+        samples += t.samples.len();
+    }
+    let each = started.elapsed().as_secs_f64() / n as f64;
+    let t = plan(&m, &path, &limits, &PlanOptions::default(), None).expect("plan");
+    println!(
+        "{:.3} ms per plan, {} samples, {} gridpoints, {:.6} s",
+        each * 1e3,
+        samples / n,
+        t.summary.grid_points,
+        t.summary.optimal_duration
+    );
+}
