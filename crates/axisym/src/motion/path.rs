@@ -245,7 +245,7 @@ impl Path {
         for i in 1..n - 1 {
             let (e1, e2) = (dirs[i - 1], dirs[i]);
             let cos = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
-            if tolerance == 0.0 || cos > 1.0 - 1e-12 || cos < -1.0 + 1e-9 {
+            if tolerance == 0.0 || !(-1.0 + 1e-9..=1.0 - 1e-12).contains(&cos) {
                 // no blend asked for, no corner, or the path turns back on
                 // itself: the robot stops there and reverses
                 continue;
