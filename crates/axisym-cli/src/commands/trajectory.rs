@@ -242,8 +242,8 @@ fn feed_report(
                     continue;
                 };
                 let speed = (p.dp[0] * p.dp[0] + p.dp[1] * p.dp[1] + p.dp[2] * p.dp[2]).sqrt();
-                for k in 0..3 {
-                    let bound = v[k] / d.dq[k].abs() * speed;
+                for (k, (limit, dq)) in v.iter().zip(d.dq).enumerate() {
+                    let bound = limit / dq.abs() * speed;
                     if bound < allowed {
                         allowed = bound;
                         arm = Some(k + 1);
