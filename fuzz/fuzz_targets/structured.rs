@@ -55,6 +55,7 @@ fn spec(input: &Input) -> ManipulatorSpec {
         home: Home {
             tcp: [input.home[0], input.home[1], input.home[2]],
             yaw: input.home[3],
+            q: None,
         },
         arms: input
             .arms

@@ -101,6 +101,7 @@ fn start(ratio: f64) -> Option<ManipulatorSpec> {
         home: Home {
             tcp: HOME,
             yaw: 0.0,
+            q: None,
         },
         arms: vec![a1, a2, a3],
         limits: Default::default(),

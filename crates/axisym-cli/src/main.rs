@@ -101,6 +101,9 @@ enum Command {
     /// Calibration: identify the geometry and encoder offsets from measured
     /// TCP positions (q1,q2,q3,x,y,z), or plan the poses to measure (--plan N).
     Calibrate(commands::calibrate::Args),
+    /// Solves an edited robot file's home again (keeping the TCP, or the
+    /// arms' readings) and writes the file closed.
+    Rehome(commands::rehome::Args),
     /// Chooses the joint layout for least parasitic yaw over a task region; writes the robot file.
     Design(Box<commands::design::Args>),
     /// Reproduces the paper's §VI: the radial sweep of three presets by the
@@ -170,6 +173,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             }
         }
         Command::Design(args) => commands::design::run(&args),
+        Command::Rehome(args) => commands::rehome::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Analyze { common } => {

@@ -60,6 +60,7 @@ fn layout(name: &str, q_deg: [f64; 3], arms: [(WorkingMode, &[J]); 3]) -> Manipu
         home: Home {
             tcp: HOME,
             yaw: 0.0,
+            q: None,
         },
         arms,
         limits: Default::default(),

@@ -61,6 +61,7 @@ pub mod calibration;
 pub mod design;
 
 pub use construction::presets;
+pub use construction::rehome;
 #[cfg(feature = "std")]
 pub use construction::robot_file;
 pub use formulas::arm;

@@ -637,7 +637,11 @@ fn degenerate_robot_files_give_the_specific_error() {
     let spec = ManipulatorSpec {
         name: "parallel-planes".into(),
         description: String::new(),
-        home: Home { tcp, yaw: 0.0 },
+        home: Home {
+            tcp,
+            yaw: 0.0,
+            q: None,
+        },
         arms,
         limits: Default::default(),
         drives: Default::default(),

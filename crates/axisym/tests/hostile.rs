@@ -62,7 +62,7 @@ fn spec() -> impl Strategy<Value = ManipulatorSpec> {
         .prop_map(|(arms, tcp, yaw)| ManipulatorSpec {
             name: "fuzz".into(),
             description: String::new(),
-            home: Home { tcp, yaw },
+            home: Home { tcp, yaw, q: None },
             arms: arms
                 .into_iter()
                 .map(|(mode, links)| Arm {

@@ -9,5 +9,6 @@ pub mod fk_all;
 pub mod ik;
 pub mod ik_all;
 pub mod presets;
+pub mod rehome;
 pub mod verify;
 pub mod workspace;

@@ -3,7 +3,7 @@
 //! the IK methods, and the seed table. Everything that depends only on the
 //! geometry is computed here, once.
 
-use super::home;
+use super::{home, rehome};
 use crate::formulas::applicability::Applicability;
 use crate::formulas::coupled::branch_sign;
 use crate::formulas::length_equation::LinkConstants;
@@ -13,7 +13,7 @@ use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
 use crate::model::drives::Drives;
-use crate::model::error::{LinkField, ModelError};
+use crate::model::error::{LinkField, ModelError, MAX_LENGTH};
 use crate::model::mass::MassModel;
 use crate::model::singularity::DIRECT_SINGULAR;
 use crate::model::spec::{Limits, ManipulatorSpec, STRUCTURE_TOLERANCE};
@@ -34,16 +34,17 @@ impl Manipulator {
     /// A [`ModelError`] naming the arm, link and rule that fails.
     pub fn new(spec: ManipulatorSpec) -> Result<Self, ModelError> {
         check_values(&spec)?;
-        let file = spec;
         // The geometry the solvers see: each arm's encoder offset folded into
         // its links' θ, so that every solver speaks in readings.
+        let mut file = spec;
+        if let Some(q) = file.home.q {
+            // home by the readings: the assembly nearest the pose given
+            let chosen = rehome::from_readings(&file, q, Some(file.home.tcp), Some(file.home.yaw))?;
+            file.home.tcp = chosen.tcp;
+            file.home.yaw = chosen.yaw;
+        }
         let spec = folded(&file);
-        let scale = spec
-            .arms
-            .iter()
-            .flat_map(|arm| arm.links.iter())
-            .map(|link| link.l.max(link.a))
-            .fold(0.0_f64, f64::max);
+        let scale = scale_of(&spec);
         let structure = structure::detect(&spec.arms, STRUCTURE_TOLERANCE * scale)?;
         let constraints = structure.constraints(&spec.arms);
         let home = home::solve(&spec, &constraints, scale)?;
@@ -92,9 +93,18 @@ impl Manipulator {
     }
 }
 
+/// The manipulator's scale: its longest `l` or `a` (m).
+pub(super) fn scale_of(spec: &ManipulatorSpec) -> f64 {
+    spec.arms
+        .iter()
+        .flat_map(|arm| arm.links.iter())
+        .map(|link| link.l.max(link.a))
+        .fold(0.0_f64, f64::max)
+}
+
 /// The description with each arm's encoder offset folded into its links' θ
 /// (bit-identical when every offset is 0).
-fn folded(spec: &ManipulatorSpec) -> ManipulatorSpec {
+pub(super) fn folded(spec: &ManipulatorSpec) -> ManipulatorSpec {
     let mut out = spec.clone();
     for arm in &mut out.arms {
         if arm.offset != 0.0 {
@@ -107,7 +117,7 @@ fn folded(spec: &ManipulatorSpec) -> ManipulatorSpec {
     out
 }
 
-fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
+pub(super) fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
     if spec.arms.len() != 3 {
         return Err(ModelError::ArmCount {
             found: spec.arms.len(),
@@ -130,12 +140,23 @@ fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
                 (LinkField::P, link.p[2]),
                 (LinkField::Theta, link.theta),
             ];
-            for (field, value) in fields {
+            for (field, value) in &fields {
+                let (field, value) = (*field, *value);
                 if !value.is_finite() {
                     return Err(ModelError::NonFinite {
                         arm: i + 1,
                         link: j + 1,
                         field,
+                    });
+                }
+            }
+            for (field, value) in &fields[..6] {
+                if value.abs() > MAX_LENGTH {
+                    return Err(ModelError::OutOfRange {
+                        arm: i + 1,
+                        link: j + 1,
+                        field: *field,
+                        value: *value,
                     });
                 }
             }
@@ -156,6 +177,9 @@ fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
     }
     if !spec.home.yaw.is_finite() {
         return Err(ModelError::NonFiniteHome { field: "yaw" });
+    }
+    if !spec.home.q.is_none_or(|q| q.iter().all(|v| v.is_finite())) {
+        return Err(ModelError::NonFiniteHome { field: "q" });
     }
     check_limits(&spec.limits)?;
     check_drives(&spec.drives)?;

@@ -34,12 +34,29 @@ pub(crate) fn solve(
     })
 }
 
-fn arm_angles(
+/// The arm angles in the declared working modes at the pose `(tcp, phi)`,
+/// each from its arm's constraint link, then checked: every link closes to
+/// [`HOME_TOLERANCE`] times the scale and is in its arm's mode.
+pub(super) fn arm_angles(
     spec: &ManipulatorSpec,
     constraints: &[LinkConstants; 4],
     tcp: [f64; 3],
     phi: f64,
     scale: f64,
+) -> Result<[f64; 3], ModelError> {
+    let q = readings(spec, constraints, tcp, phi)?;
+    check(spec, q, tcp, phi, scale)?;
+    Ok(q)
+}
+
+/// The arm angles in the declared working modes at the pose `(tcp, phi)`,
+/// each from its arm's constraint link alone (the coupled arm's first), not
+/// checked against the other links.
+pub(super) fn readings(
+    spec: &ManipulatorSpec,
+    constraints: &[LinkConstants; 4],
+    tcp: [f64; 3],
+    phi: f64,
 ) -> Result<[f64; 3], ModelError> {
     let (s, c) = phi.sin_cos();
     let mut q = [0.0; 3];
@@ -72,6 +89,18 @@ fn arm_angles(
             }
         }
     }
+    Ok(q)
+}
+
+/// Every link closes at `(q, tcp, phi)` and is in its arm's working mode.
+fn check(
+    spec: &ManipulatorSpec,
+    q: [f64; 3],
+    tcp: [f64; 3],
+    phi: f64,
+    scale: f64,
+) -> Result<(), ModelError> {
+    let (s, c) = phi.sin_cos();
     for (i, arm) in spec.arms.iter().enumerate() {
         for (j, link) in arm.links.iter().enumerate() {
             let by = link_error(link, q[i], tcp, c, s);
@@ -110,5 +139,5 @@ fn arm_angles(
             }
         }
     }
-    Ok(q)
+    Ok(())
 }

@@ -7,6 +7,7 @@
 pub(crate) mod build;
 pub(crate) mod home;
 pub mod presets;
+pub mod rehome;
 #[cfg(feature = "std")]
 pub mod robot_file;
 pub(crate) mod seeding;

@@ -302,7 +302,7 @@ fn build(
     ManipulatorSpec {
         name: name.to_string(),
         description: description.to_string(),
-        home: Home { tcp, yaw },
+        home: Home { tcp, yaw, q: None },
         arms,
         limits: Default::default(),
         drives: Default::default(),

@@ -108,8 +108,12 @@ struct LimitsDoc {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct HomeDoc {
-    tcp: Spanned<[f64; 3]>,
-    yaw: Spanned<f64>,
+    #[serde(default)]
+    tcp: Option<Spanned<[f64; 3]>>,
+    #[serde(default)]
+    yaw: Option<Spanned<f64>>,
+    #[serde(default)]
+    q: Option<Spanned<[f64; 3]>>,
 }
 
 #[derive(Deserialize)]
@@ -161,7 +165,43 @@ fn error_at(text: &str, span: Range<usize>, field: String, message: String) -> R
 /// A [`RobotFileError`] for TOML syntax, a missing or unknown field, or a
 /// value of the wrong type.
 pub fn parse_spec(text: &str) -> Result<ManipulatorSpec, RobotFileError> {
-    parse_doc(text).map(|doc| to_spec(&doc))
+    let doc = parse_doc(text)?;
+    resolved(text, &doc)
+}
+
+/// The description, with home found from the readings `q` where the file
+/// gives them without a full pose (`tcp` or `yaw` missing).
+fn resolved(text: &str, doc: &FileDoc) -> Result<ManipulatorSpec, RobotFileError> {
+    let mut spec = to_spec(doc);
+    let home = doc.home.get_ref();
+    let missing = |field: &str| {
+        error_at(
+            text,
+            doc.home.span(),
+            "home".into(),
+            format!("missing field `{field}` (give `tcp` and `yaw`, or the readings `q`)"),
+        )
+    };
+    match home.q {
+        None if home.tcp.is_none() => return Err(missing("tcp")),
+        None if home.yaw.is_none() => return Err(missing("yaw")),
+        Some(_) if home.tcp.is_none() || home.yaw.is_none() => {
+            let q = spec.home.q.unwrap_or_default();
+            let tcp = home.tcp.as_ref().map(|t| *t.get_ref());
+            let yaw = home.yaw.as_ref().map(|y| *y.get_ref());
+            spec.home = crate::rehome::from_readings(&spec, q, tcp, yaw)
+                .map_err(|model| model_error(text, doc, model))?;
+        }
+        _ => {}
+    }
+    Ok(spec)
+}
+
+fn model_error(text: &str, doc: &FileDoc, model: ModelError) -> RobotFileError {
+    let (span, field) = locate(doc, &model);
+    let mut err = error_at(text, span, field, model.to_string());
+    err.model = Some(model);
+    err
 }
 
 fn parse_doc(text: &str) -> Result<FileDoc, RobotFileError> {
@@ -172,12 +212,14 @@ fn parse_doc(text: &str) -> Result<FileDoc, RobotFileError> {
 }
 
 fn to_spec(doc: &FileDoc) -> ManipulatorSpec {
+    let home = doc.home.get_ref();
     ManipulatorSpec {
         name: doc.name.get_ref().clone(),
         description: doc.description.clone().unwrap_or_default(),
         home: Home {
-            tcp: *doc.home.get_ref().tcp.get_ref(),
-            yaw: *doc.home.get_ref().yaw.get_ref(),
+            tcp: home.tcp.as_ref().map_or([0.0; 3], |t| *t.get_ref()),
+            yaw: home.yaw.as_ref().map_or(0.0, |y| *y.get_ref()),
+            q: home.q.as_ref().map(|q| *q.get_ref()),
         },
         arms: doc
             .arm
@@ -260,13 +302,8 @@ fn to_spec(doc: &FileDoc) -> ManipulatorSpec {
 /// [`ModelError`] when the file is well-formed but the manipulator invalid.
 pub fn parse(text: &str) -> Result<Manipulator, RobotFileError> {
     let doc = parse_doc(text)?;
-    let spec = to_spec(&doc);
-    Manipulator::new(spec).map_err(|model| {
-        let (span, field) = locate(&doc, &model);
-        let mut err = error_at(text, span, field, model.to_string());
-        err.model = Some(model);
-        err
-    })
+    let spec = resolved(text, &doc)?;
+    Manipulator::new(spec).map_err(|model| model_error(text, &doc, model))
 }
 
 /// Where in the file a model error points, and the field's path.
@@ -297,6 +334,12 @@ fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String) {
         None => (0..0, String::new()),
     };
     let home = doc.home.get_ref();
+    let home_q = || {
+        (
+            home.q.as_ref().map_or(doc.home.span(), Spanned::span),
+            "home.q".to_string(),
+        )
+    };
     match error {
         ModelError::NonFinite { arm, link, field }
         | ModelError::NonPositive {
@@ -315,10 +358,19 @@ fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String) {
             None => (0..0, String::new()),
         },
         ModelError::ParallelParallelograms { second_arm, .. } => arm_span(*second_arm),
-        ModelError::NonFiniteHome { field } if *field == "yaw" => {
-            (home.yaw.span(), "home.yaw".into())
-        }
-        ModelError::NonFiniteHome { .. } => (home.tcp.span(), "home.tcp".into()),
+        ModelError::NonFiniteHome { field } if *field == "yaw" => (
+            home.yaw.as_ref().map_or(doc.home.span(), Spanned::span),
+            "home.yaw".into(),
+        ),
+        ModelError::NonFiniteHome { field } if *field == "q" => home_q(),
+        ModelError::NonFiniteHome { .. } => (
+            home.tcp.as_ref().map_or(doc.home.span(), Spanned::span),
+            "home.tcp".into(),
+        ),
+        ModelError::HomeReadingsDoNotAssemble { .. } | ModelError::HomeAmbiguous { .. } => home_q(),
+        ModelError::OutOfRange {
+            arm, link, field, ..
+        } => link_span(*arm, *link, Some(*field)),
         ModelError::HomeSingular { .. } => (doc.home.span(), "home".into()),
         ModelError::InvalidLimit { field, .. } => {
             let table = doc.limits.as_ref();
@@ -417,6 +469,9 @@ pub fn to_toml(spec: &ManipulatorSpec) -> String {
         v3(spec.home.tcp),
         f(spec.home.yaw)
     );
+    if let Some(q) = spec.home.q {
+        let _ = writeln!(out, "q = {}", v3(q));
+    }
     if !spec.limits.is_unlimited() {
         let _ = writeln!(out, "\n[limits]");
         if let Some(r) = spec.limits.column_radius {
@@ -626,16 +681,14 @@ mod tests {
         let one = text.replace("link_mass = [0.4]", "link_mass = 0.4");
         assert_eq!(parse_spec(&one).unwrap().mass, spec.mass);
         let six = text.replace("link_mass = [0.4]", "link_mass = [1, 2, 3, 4, 5, 6]");
-        assert_eq!(
-            parse(&six)
-                .unwrap()
-                .spec()
-                .mass
-                .as_ref()
-                .unwrap()
-                .link_mass_of(5, 6),
-            6.0
-        );
+        let sixth = parse(&six)
+            .unwrap()
+            .spec()
+            .mass
+            .as_ref()
+            .unwrap()
+            .link_mass_of(5, 6);
+        assert!((sixth - 6.0).abs() < 1e-15, "{sixth}");
         let unknown = text.replace("payload = 0.5", "payload_mass = 0.5");
         assert!(parse(&unknown)
             .unwrap_err()

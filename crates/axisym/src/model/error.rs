@@ -7,6 +7,22 @@
 use alloc::string::String;
 use thiserror::Error;
 
+/// The largest length (m) a robot file may give (`a`, `h`, `l`, `p`, home's
+/// TCP): beyond it squares overflow and the relative tolerances, taken from
+/// the largest length, swamp the other links.
+pub const MAX_LENGTH: f64 = 1e6;
+
+/// `[x, y, z]` TCPs for messages, millimetre precision.
+fn list_tcps(tcps: &[[f64; 3]]) -> String {
+    use core::fmt::Write;
+    let mut out = String::new();
+    for (i, t) in tcps.iter().enumerate() {
+        let sep = if i == 0 { "" } else { ", " };
+        let _ = write!(out, "{sep}[{:.4}, {:.4}, {:.4}]", t[0], t[1], t[2]);
+    }
+    out
+}
+
 /// A field of a link, named as in the robot file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
@@ -94,7 +110,7 @@ pub enum ModelError {
     /// The home configuration has a non-finite number.
     #[error("home: `{field}` is not a finite number")]
     NonFiniteHome {
-        /// `tcp` or `yaw`.
+        /// `tcp`, `yaw` or `q`.
         field: &'static str,
     },
     /// Two links of one arm coincide (same joints on the arm and on the platform).
@@ -161,6 +177,44 @@ pub enum ModelError {
         link: usize,
         /// The length error (m).
         by: f64,
+    },
+    /// Home is given by the arm readings `q`, but no assembly of them has
+    /// every arm in its declared working mode.
+    #[error(
+        "home: the readings q = [{}, {}, {}] rad have no assembly with every arm in its \
+         declared working mode ({others} in other modes)",
+        q[0], q[1], q[2]
+    )]
+    HomeReadingsDoNotAssemble {
+        /// The readings (rad).
+        q: [f64; 3],
+        /// How many assemblies the readings have in other working modes.
+        others: usize,
+    },
+    /// Home is given by the arm readings `q` without a `tcp` to choose
+    /// among several assemblies in the declared working modes.
+    #[error(
+        "home: the readings have {} assemblies with every arm in its declared working mode, \
+         at TCP {}: add `tcp` (and `yaw`) to [home] to choose one",
+        tcps.len(),
+        list_tcps(tcps)
+    )]
+    HomeAmbiguous {
+        /// The TCPs of the assemblies (m).
+        tcps: alloc::vec::Vec<[f64; 3]>,
+    },
+    /// A value is finite but too large for the computations (its square,
+    /// or the manipulator's scale, would overflow or swamp the others).
+    #[error("arm {arm}, link {link}: `{field}` = {value:e}: out of range (|{field}| ≤ {MAX_LENGTH:e} m)")]
+    OutOfRange {
+        /// The arm (from 1).
+        arm: usize,
+        /// The link (from 1).
+        link: usize,
+        /// The field.
+        field: LinkField,
+        /// The value given.
+        value: f64,
     },
     /// A link is not in its arm's working mode at home.
     #[error("arm {arm}, link {link} is in the {found} working mode at home, but the arm is declared {declared}")]

@@ -30,12 +30,21 @@ fn is_zero(x: &f64) -> bool {
 }
 
 /// One assembled configuration, in the intended assembly mode.
+///
+/// Given as a pose (`tcp`, `yaw`), or by the arms' readings `q` at home:
+/// then [`crate::Manipulator::new`] finds the assembly by the forward
+/// kinematics (every assembly of `q` with each arm in its declared working
+/// mode, [`crate::rehome::assemblies`]) and takes the one nearest to `tcp`
+/// and `yaw`, which only choose among them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Home {
-    /// TCP position in F (m).
+    /// TCP position in F (m); with `q`, the hint that chooses the assembly.
     pub tcp: [f64; 3],
-    /// Platform yaw φ there (rad).
+    /// Platform yaw φ there (rad); with `q`, a hint too.
     pub yaw: f64,
+    /// The arm readings at home (rad), when home is given by them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub q: Option<[f64; 3]>,
 }
 
 /// Optional physical limits of the workspace, the robot file's `[limits]`

@@ -37,7 +37,7 @@
 //! iterations at worst; a path step takes one step of 3–5 iterations.
 
 pub mod all;
-mod elimination;
+pub(crate) mod elimination;
 
 pub use all::{solve_all, FkSolutions};
 

@@ -194,7 +194,11 @@ pub fn random_manipulator(seed: u64, clustering: Clustering, scale: f64) -> Opti
     let spec = ManipulatorSpec {
         name: format!("random-{seed:x}"),
         description: String::new(),
-        home: Home { tcp, yaw: phi },
+        home: Home {
+            tcp,
+            yaw: phi,
+            q: None,
+        },
         arms,
         limits: Default::default(),
         drives: Default::default(),

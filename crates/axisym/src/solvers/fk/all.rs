@@ -305,10 +305,10 @@ fn eliminate(
                         }
                         Some((tcp, wrap(phi), (c, s), rows))
                     } else {
-                        polish(m, &spheres, tcp, phi, (c, s))
+                        polish(m.scale, &spheres, tcp, phi, (c, s))
                     }
                 }
-                Heights::Tcps(tcps) => polish(m, &spheres, tcps.tcp[index], phi, (c, s)),
+                Heights::Tcps(tcps) => polish(m.scale, &spheres, tcps.tcp[index], phi, (c, s)),
             };
             let Some((tcp, phi, (c, s), rows)) = polished else {
                 continue;
@@ -404,8 +404,8 @@ impl Context<'_> {
 /// `(cos φ, sin φ)` and the scaled forward Jacobian there, or `None` for a
 /// non-finite iterate.
 #[allow(clippy::type_complexity)]
-fn polish(
-    m: &Manipulator,
+pub(crate) fn polish(
+    scale: f64,
     spheres: &Spheres,
     tcp: [f64; 3],
     phi: f64,
@@ -432,12 +432,12 @@ fn polish(
             let [px, py] = spheres.p[k];
             let (rx, ry) = (c * px - s * py, s * px + c * py);
             yaw[k] = (d[1] * rx - d[0] * ry) * inv_l;
-            rows[k] = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l, yaw[k] / m.scale];
+            rows[k] = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l, yaw[k] / scale];
         }
         if !residual.is_finite() {
             return None;
         }
-        if residual <= 1e-14 * m.scale && iteration == 0 {
+        if residual <= 1e-14 * scale && iteration == 0 {
             // closed at rounding level already (the usual case): no step
             return Some(([v[0], v[1], v[2]], wrap(v[3]), (c, s), rows));
         }
@@ -446,8 +446,8 @@ fn polish(
         let Some(delta) = jac.lu().solve(&(-r)) else {
             break;
         };
-        let done = residual <= 1e-14 * m.scale;
-        let step = delta.fixed_rows::<3>(0).norm() / (0.1 * m.scale) + delta[3].abs() / 0.3;
+        let done = residual <= 1e-14 * scale;
+        let step = delta.fixed_rows::<3>(0).norm() / (0.1 * scale) + delta[3].abs() / 0.3;
         let delta = if step > 1.0 { delta / step } else { delta };
         for (vi, di) in v.iter_mut().zip(delta.iter()) {
             *vi += di;

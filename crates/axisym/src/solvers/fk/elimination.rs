@@ -68,6 +68,7 @@
 //! `T_p = (b_i (r_j × n) + b_j (n × r_i)) / |r_i × r_j|`, and sphere 0 is a
 //! quadratic in λ (F7) — (F6) is its level case with `n = ±e_z`.
 
+use crate::formulas::length_equation::LinkConstants;
 use crate::formulas::trig_roots::{TrigPoly, NINTHS};
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
@@ -164,6 +165,12 @@ pub(crate) struct Tcps {
 impl Spheres {
     /// The spheres of the arm angles `q`, given as their `(sin q, cos q)`.
     pub(crate) fn new(m: &Manipulator, arm: &[(f64, f64); 3]) -> Self {
+        Self::of(&m.constraints, m.scale, arm)
+    }
+
+    /// [`Self::new`] from the four constraints and the scale alone (home
+    /// from readings, before the manipulator exists).
+    pub(crate) fn of(constraints: &[LinkConstants; 4], scale: f64, arm: &[(f64, f64); 3]) -> Self {
         let mut spheres = Spheres {
             u: [[0.0; 2]; 4],
             p: [[0.0; 2]; 4],
@@ -171,7 +178,7 @@ impl Spheres {
             l: [0.0; 4],
             level: false,
         };
-        for (k, c) in m.constraints.iter().enumerate() {
+        for (k, c) in constraints.iter().enumerate() {
             let (sq, cq) = arm[c.arm];
             let (cp, sp) = (
                 cq * c.cos_theta - sq * c.sin_theta,
@@ -186,7 +193,7 @@ impl Spheres {
             .iter()
             .map(|z| (z - spheres.z[0]).abs())
             .fold(0.0, f64::max);
-        spheres.level = spread <= LEVEL_CENTRES * m.scale;
+        spheres.level = spread <= LEVEL_CENTRES * scale;
         spheres
     }
 
