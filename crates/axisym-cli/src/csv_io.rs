@@ -7,9 +7,12 @@
 
 use anyhow::{anyhow, bail, Result};
 use csv::ByteRecord;
+use std::cell::RefCell;
+use std::collections::VecDeque;
 use std::fs::File;
 use std::io::{self, BufWriter, Cursor, Read, Write};
 use std::path::Path;
+use std::rc::Rc;
 
 const BOM: &[u8] = b"\xEF\xBB\xBF";
 
@@ -42,9 +45,112 @@ pub fn output_name(path: Option<&Path>) -> String {
     }
 }
 
+/// The file's line numbers of records, from their byte offsets: the
+/// newlines read so far that the records have not passed yet (at most a
+/// read buffer's worth), and how many they passed. The CSV reader's own
+/// line count skips blank lines.
+#[derive(Clone, Default)]
+pub struct Lines(Rc<RefCell<LineState>>);
+
+#[derive(Default)]
+struct LineState {
+    read: u64,
+    /// Line terminators not passed yet: where each starts (its `\r` for
+    /// `\r\n`) and where the next line starts.
+    ahead: VecDeque<(u64, u64)>,
+    passed: u64,
+    /// Offset of a `\r` just read, which may start a `\r\n`.
+    cr: Option<u64>,
+}
+
+impl Lines {
+    /// The line (from 1) of a record starting at offset `byte` (blank lines
+    /// at its start, which the CSV reader skips as part of it, passed);
+    /// offsets must not decrease from one call to the next.
+    pub fn line_of(&self, byte: u64) -> u64 {
+        let mut state = self.0.borrow_mut();
+        let mut byte = byte;
+        while let Some(&(start, end)) = state.ahead.front() {
+            if start < byte {
+                state.ahead.pop_front();
+                state.passed += 1;
+                // the `\n` of a `\r\n` the reader ended the last record on
+                byte = byte.max(end);
+            } else if start == byte {
+                // a blank line before the record
+                state.ahead.pop_front();
+                state.passed += 1;
+                byte = end;
+            } else {
+                break;
+            }
+        }
+        state.passed + 1
+    }
+
+    /// The line of a record.
+    pub fn of(&self, record: &ByteRecord) -> u64 {
+        record.position().map_or(0, |p| self.line_of(p.byte()))
+    }
+}
+
+/// A reader that notes where the newlines are, for [`Lines`].
+struct Counting {
+    inner: Box<dyn Read>,
+    lines: Lines,
+}
+
+impl Read for Counting {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        let mut state = self.lines.0.borrow_mut();
+        let base = state.read;
+        for (i, &b) in buf[..n].iter().enumerate() {
+            let at = base + i as u64;
+            match b {
+                b'\n' => {
+                    let start = match state.cr {
+                        Some(cr) if cr + 1 == at => cr,
+                        _ => at,
+                    };
+                    state.ahead.push_back((start, at + 1));
+                    state.cr = None;
+                }
+                b'\r' => state.cr = Some(at),
+                _ => state.cr = None,
+            }
+        }
+        state.read += n as u64;
+        Ok(n)
+    }
+}
+
+/// [`reader`], with the file's line numbers of its records.
+pub fn reader_with_lines(path: Option<&Path>) -> Result<(csv::Reader<Box<dyn Read>>, Lines)> {
+    let lines = Lines::default();
+    let raw = open_raw(path)?;
+    let counting: Box<dyn Read> = Box::new(Counting {
+        inner: raw,
+        lines: lines.clone(),
+    });
+    Ok((csv_reader(counting), lines))
+}
+
 /// Opens the input (a file, or standard input) as a CSV reader with a header
 /// row; a UTF-8 byte-order mark at the start is dropped.
 pub fn reader(path: Option<&Path>) -> Result<csv::Reader<Box<dyn Read>>> {
+    Ok(csv_reader(open_raw(path)?))
+}
+
+fn csv_reader(raw: Box<dyn Read>) -> csv::Reader<Box<dyn Read>> {
+    csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .from_reader(raw)
+}
+
+/// The input's bytes, without a UTF-8 byte-order mark at the start.
+fn open_raw(path: Option<&Path>) -> Result<Box<dyn Read>> {
     let mut raw: Box<dyn Read> = if is_std(path) {
         Box::new(io::stdin().lock())
     } else {
@@ -66,10 +172,7 @@ pub fn reader(path: Option<&Path>) -> Result<csv::Reader<Box<dyn Read>>> {
     }
     let start = if head[..n] == *BOM { n } else { 0 };
     let prefix = Cursor::new(head[start..n].to_vec());
-    Ok(csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(false)
-        .from_reader(Box::new(prefix.chain(raw))))
+    Ok(Box::new(prefix.chain(raw)))
 }
 
 /// Opens the output (a file, or standard output), buffered.
@@ -88,6 +191,7 @@ pub fn writer(path: Option<&Path>) -> Result<RowWriter> {
         out: BufWriter::with_capacity(64 * 1024, raw),
         ryu: ryu::Buffer::new(),
         at_start: true,
+        suffix: Vec::new(),
     })
 }
 
@@ -114,7 +218,8 @@ pub fn read_error(name: &str, e: csv::Error) -> anyhow::Error {
 }
 
 /// Finds the required columns in the header by name (surrounding whitespace
-/// ignored, case-sensitive). Other columns are ignored.
+/// ignored, ASCII case ignored: `X` is `x`). Other columns are ignored here
+/// ([`other_columns`] lists them, for `--keep-columns`).
 pub fn find_columns<const N: usize>(
     name: &str,
     header: &ByteRecord,
@@ -133,7 +238,7 @@ pub fn find_columns<const N: usize>(
     for (i, field) in header.iter().enumerate() {
         let field = field.trim_ascii();
         for (slot, w) in found.iter_mut().zip(wanted) {
-            if field == w.as_bytes() {
+            if field.eq_ignore_ascii_case(w.as_bytes()) {
                 if slot.is_some() {
                     bail!("{name}, line 1: column `{w}` appears more than once in the header");
                 }
@@ -166,6 +271,91 @@ pub fn find_columns<const N: usize>(
     Ok(out)
 }
 
+/// The columns of a header that are none of `found`, in order.
+pub fn other_columns(header: &ByteRecord, found: &[usize]) -> Vec<usize> {
+    (0..header.len()).filter(|i| !found.contains(i)).collect()
+}
+
+/// Appends `,field` to `buf`, quoted as CSV where it needs it.
+pub fn push_field(buf: &mut Vec<u8>, field: &[u8]) {
+    buf.push(b',');
+    if field
+        .iter()
+        .any(|b| matches!(b, b',' | b'"' | b'\n' | b'\r'))
+    {
+        buf.push(b'"');
+        for &b in field {
+            if b == b'"' {
+                buf.push(b'"');
+            }
+            buf.push(b);
+        }
+        buf.push(b'"');
+    } else {
+        buf.extend_from_slice(field);
+    }
+}
+
+/// Names the numeric cells of a row that are not numbers on standard error
+/// (file, line, column and its name), the first [`Self::LIMIT`] of them,
+/// then how many more at the end: the row itself still goes out, `invalid`.
+pub struct BadCells<'a> {
+    name: &'a str,
+    columns: [(&'static str, usize); 3],
+    count: u64,
+}
+
+impl<'a> BadCells<'a> {
+    /// Cells named one by one; the rest are counted.
+    pub const LIMIT: u64 = 10;
+
+    /// For the input `name` and its three numeric columns (names, indexes).
+    pub fn new(name: &'a str, columns: [(&'static str, usize); 3]) -> Self {
+        BadCells {
+            name,
+            columns,
+            count: 0,
+        }
+    }
+
+    /// Checks a row (at `line`) whose parsed cells are `fields`.
+    pub fn check(&mut self, line: u64, record: &ByteRecord, fields: &[Option<f64>; 3]) {
+        for ((column, index), value) in self.columns.iter().zip(fields) {
+            if value.is_some() {
+                continue;
+            }
+            self.count += 1;
+            if self.count > Self::LIMIT {
+                continue;
+            }
+            let cell = record.get(*index).unwrap_or_default();
+            let what = if cell.trim_ascii().is_empty() {
+                "is empty".to_string()
+            } else {
+                format!("`{}` is not a number", String::from_utf8_lossy(cell))
+            };
+            let _ = writeln!(
+                io::stderr(),
+                "error: {}, line {line}, column {} (`{column}`): {what}; the row goes out `invalid`",
+                self.name,
+                index + 1
+            );
+        }
+    }
+
+    /// Reports the cells not named one by one.
+    pub fn finish(&self) {
+        if self.count > Self::LIMIT {
+            let _ = writeln!(
+                io::stderr(),
+                "error: {}: {} more cells are not numbers (not listed)",
+                self.name,
+                self.count - Self::LIMIT
+            );
+        }
+    }
+}
+
 /// Parses a numeric field (surrounding ASCII whitespace allowed). `None` for
 /// anything that is not a number; NaN and infinities parse (and are then
 /// rejected by the solvers as `invalid`).
@@ -179,6 +369,9 @@ pub struct RowWriter {
     out: BufWriter<Box<dyn Write + Send>>,
     ryu: ryu::Buffer,
     at_start: bool,
+    /// Written at the end of every row (`--keep-columns`: the input row's
+    /// other fields, each with its leading comma).
+    suffix: Vec<u8>,
 }
 
 impl RowWriter {
@@ -214,9 +407,17 @@ impl RowWriter {
         }
     }
 
+    /// Sets what every row ends with until it is set again (CSV fields, each
+    /// with its leading comma, as [`push_field`] writes them).
+    pub fn set_suffix(&mut self, suffix: &[u8]) {
+        self.suffix.clear();
+        self.suffix.extend_from_slice(suffix);
+    }
+
     /// Ends the row.
     pub fn end_row(&mut self) -> io::Result<()> {
         self.at_start = true;
+        self.out.write_all(&self.suffix)?;
         self.out.write_all(b"\n")
     }
 

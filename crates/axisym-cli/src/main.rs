@@ -4,6 +4,7 @@
 //! Exit status: 0 when every row is ok, 1 when some rows are not ok, 2 for bad
 //! usage, an unreadable or invalid robot file, or malformed CSV.
 
+mod bounds;
 mod commands;
 mod csv_io;
 mod robot;
@@ -74,7 +75,7 @@ enum Command {
         #[arg(short, long, value_name = "R")]
         robot: String,
         /// Cells per side of the grid.
-        #[arg(long, value_name = "N", default_value_t = 200)]
+        #[arg(long, value_name = "N", default_value_t = 200, value_parser = bounds::resolution)]
         resolution: usize,
         /// Directory for the files (created if needed).
         #[arg(long, value_name = "DIR", default_value = ".")]
@@ -134,6 +135,10 @@ struct Common {
     /// Angles in degrees, on input and output alike (default radians).
     #[arg(long)]
     degrees: bool,
+    /// Pass the input's other columns (an `id`, a time) through to the
+    /// output, after `status`, in their order.
+    #[arg(long)]
+    keep_columns: bool,
 }
 
 impl Common {
@@ -142,6 +147,7 @@ impl Common {
             input: self.input.as_deref(),
             output: self.output.as_deref(),
             degrees: self.degrees,
+            keep_columns: self.keep_columns,
         }
     }
 }

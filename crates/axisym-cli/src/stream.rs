@@ -17,6 +17,8 @@ pub struct Io<'a> {
     pub output: Option<&'a Path>,
     /// Angles in degrees on input and output.
     pub degrees: bool,
+    /// Pass the input's other columns through, after `status`.
+    pub keep_columns: bool,
 }
 
 /// What one command reads and writes.
@@ -66,7 +68,7 @@ impl Stats {
             .join(", ");
         let _ = writeln!(
             io::stderr(),
-            "axisym: {failed} of {} rows not ok ({} ok, {counts}); first failing row: {input}, line {line}",
+            "error: {failed} of {} rows not ok ({} ok, {counts}); first failing row: {input}, line {line}",
             self.rows,
             self.rows - failed,
         );
@@ -107,30 +109,50 @@ pub fn run_blocks<F>(io: &Io<'_>, columns: &Columns, mut solve: F) -> Result<Exi
 where
     F: FnMut(&[[f64; 3]], &mut [RowResult]),
 {
-    type Row = ([Option<f64>; 3], RowResult);
+    /// The row's fields, its result, and where its kept columns end in the
+    /// block's `extra` bytes.
+    type Row = ([Option<f64>; 3], RowResult, usize);
+    /// A block of rows, with the kept columns of all its rows.
+    #[derive(Default)]
+    struct Block {
+        rows: Vec<Row>,
+        extra: Vec<u8>,
+    }
     const BLOCK: usize = 4096;
     let in_name = csv_io::input_name(io.input);
     let out_name = csv_io::output_name(io.output);
-    let (mut reader, index) = open_input(io, &in_name, &out_name, columns.input)?;
+    let input = open_input(io, &in_name, &out_name, columns.input)?;
+    let (mut reader, index, line_numbers) = (input.reader, input.index, input.lines);
     let mut out = csv_io::writer(io.output)?;
     let mut stats = Stats::default();
-    let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Vec<Row>>(2);
-    let (empty_tx, empty_rx) = std::sync::mpsc::channel::<Vec<Row>>();
+    let mut bad = csv_io::BadCells::new(&in_name, named(columns.input, index));
+    let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Block>(2);
+    let (empty_tx, empty_rx) = std::sync::mpsc::channel::<Block>();
     for _ in 0..3 {
-        let _ = empty_tx.send(Vec::with_capacity(BLOCK));
+        let _ = empty_tx.send(Block {
+            rows: Vec::with_capacity(BLOCK),
+            extra: Vec::new(),
+        });
     }
+    let kept_header = input.kept_header;
+    let kept = input.kept;
     let (read_result, write_result) = std::thread::scope(|scope| {
         let writer = scope.spawn(move || -> io::Result<()> {
             for name in columns.input.iter().chain(&columns.output) {
                 out.text(name)?;
             }
             out.text("status")?;
+            out.set_suffix(&kept_header);
             out.end_row()?;
             for mut block in full_rx {
-                for &(fields, result) in &block {
+                let mut start = 0;
+                for &(fields, result, end) in &block.rows {
+                    out.set_suffix(&block.extra[start..end]);
+                    start = end;
                     write_row(&mut out, fields, result)?;
                 }
-                block.clear();
+                block.rows.clear();
+                block.extra.clear();
                 // the reader may have stopped already
                 let _ = empty_tx.send(block);
             }
@@ -143,14 +165,15 @@ where
             let mut inputs: Vec<[f64; 3]> = Vec::with_capacity(BLOCK);
             let mut results: Vec<RowResult> = Vec::with_capacity(BLOCK);
             let mut lines: Vec<u64> = Vec::with_capacity(BLOCK);
-            let mut flush = |block: &mut Vec<Row>,
+            let mut flush = |block: &mut Block,
                              inputs: &mut Vec<[f64; 3]>,
                              results: &mut Vec<RowResult>,
                              lines: &mut Vec<u64>| {
                 results.clear();
                 results.resize(inputs.len(), Err("not-solved"));
                 solve(inputs, results);
-                for ((row, result), &line) in block.iter_mut().zip(results.iter()).zip(lines.iter())
+                for ((row, result), &line) in
+                    block.rows.iter_mut().zip(results.iter()).zip(lines.iter())
                 {
                     row.1 = *result;
                     stats.rows += 1;
@@ -175,18 +198,24 @@ where
                     }
                 };
                 if more {
-                    let line = record.position().map_or(0, csv::Position::line);
+                    let line = line_numbers.of(&record);
                     if std::str::from_utf8(record.as_slice()).is_err() {
                         flush(&mut block, &mut inputs, &mut results, &mut lines);
                         let _ = full_tx.send(block);
                         bail!("{in_name}, line {line}: the row is not valid UTF-8");
                     }
                     let fields = index.map(|i| record.get(i).and_then(csv_io::parse_number));
+                    bad.check(line, &record, &fields);
                     inputs.push(fields.map(|v| v.unwrap_or(f64::NAN)));
                     lines.push(line);
-                    block.push((fields, Err("not-solved")));
+                    for &i in &kept {
+                        csv_io::push_field(&mut block.extra, record.get(i).unwrap_or_default());
+                    }
+                    block
+                        .rows
+                        .push((fields, Err("not-solved"), block.extra.len()));
                 }
-                if block.len() == BLOCK || (!more && !block.is_empty()) {
+                if block.rows.len() == BLOCK || (!more && !block.rows.is_empty()) {
                     flush(&mut block, &mut inputs, &mut results, &mut lines);
                     if full_tx.send(block).is_err() {
                         // the writer stopped on an error: it reports it
@@ -209,6 +238,7 @@ where
         .map_err(|e| anyhow::Error::new(e).context(format!("cannot write `{out_name}`")));
     match (read_result, write_result) {
         (Ok(()), Ok(())) => {
+            bad.finish();
             stats.report(&in_name);
             Ok(stats.code())
         }
@@ -220,6 +250,21 @@ where
 /// The CSV reader of the input.
 type InputReader = csv::Reader<Box<dyn std::io::Read>>;
 
+/// An opened input: its reader, the numeric columns, and the columns kept
+/// (`--keep-columns`) with their header, CSV-encoded.
+struct Input {
+    reader: InputReader,
+    lines: csv_io::Lines,
+    index: [usize; 3],
+    kept: Vec<usize>,
+    kept_header: Vec<u8>,
+}
+
+/// The numeric columns' names with their indexes.
+fn named(names: [&'static str; 3], index: [usize; 3]) -> [(&'static str, usize); 3] {
+    [0, 1, 2].map(|k| (names[k], index[k]))
+}
+
 /// Opens the input, reads its header and finds the columns; refuses an
 /// output that is the input file.
 fn open_input(
@@ -227,8 +272,8 @@ fn open_input(
     in_name: &str,
     out_name: &str,
     input: [&'static str; 3],
-) -> Result<(InputReader, [usize; 3])> {
-    let mut reader = csv_io::reader(io.input)?;
+) -> Result<Input> {
+    let (mut reader, lines) = csv_io::reader_with_lines(io.input)?;
     let header_record = reader
         .byte_headers()
         .map_err(|e| csv_io::read_error(in_name, e))?
@@ -243,7 +288,22 @@ fn open_input(
             }
         }
     }
-    Ok((reader, index))
+    let kept = if io.keep_columns {
+        csv_io::other_columns(&header_record, &index)
+    } else {
+        Vec::new()
+    };
+    let mut kept_header = Vec::new();
+    for &i in &kept {
+        csv_io::push_field(&mut kept_header, header_record[i].trim_ascii());
+    }
+    Ok(Input {
+        reader,
+        lines,
+        index,
+        kept,
+        kept_header,
+    })
 }
 
 /// The general row loop: reads the three `input` columns of every row and
@@ -261,9 +321,12 @@ where
 {
     let in_name = csv_io::input_name(io.input);
     let out_name = csv_io::output_name(io.output);
-    let (mut reader, index) = open_input(io, &in_name, &out_name, input)?;
+    let opened = open_input(io, &in_name, &out_name, input)?;
+    let (mut reader, index) = (opened.reader, opened.index);
     let mut out = csv_io::writer(io.output)?;
     let mut stats = Stats::default();
+    let mut bad = csv_io::BadCells::new(&in_name, named(input, index));
+    let mut suffix = Vec::new();
 
     // Keep the io::Error as the source: a closed pipe is recognised by its kind.
     let write_error =
@@ -272,17 +335,26 @@ where
         for name in header {
             out.text(name).map_err(write_error)?;
         }
+        out.set_suffix(&opened.kept_header);
         out.end_row().map_err(write_error)?;
         let mut record = ByteRecord::new();
         while reader
             .read_byte_record(&mut record)
             .map_err(|e| csv_io::read_error(&in_name, e))?
         {
-            let line = record.position().map_or(0, csv::Position::line);
+            let line = opened.lines.of(&record);
             if std::str::from_utf8(record.as_slice()).is_err() {
                 bail!("{in_name}, line {line}: the row is not valid UTF-8");
             }
             let fields = index.map(|i| record.get(i).and_then(csv_io::parse_number));
+            bad.check(line, &record, &fields);
+            if !opened.kept.is_empty() {
+                suffix.clear();
+                for &i in &opened.kept {
+                    csv_io::push_field(&mut suffix, record.get(i).unwrap_or_default());
+                }
+                out.set_suffix(&suffix);
+            }
             let values = fields.map(|v| v.unwrap_or(f64::NAN));
             stats.rows += 1;
             if let Err(status) = rows(fields, values, &mut out).map_err(write_error)? {
@@ -293,6 +365,7 @@ where
     })();
     match result {
         Ok(()) => {
+            bad.finish();
             stats.report(&in_name);
             Ok(stats.code())
         }

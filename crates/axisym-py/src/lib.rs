@@ -686,7 +686,14 @@ impl PyManipulator {
         column_radius: Option<f64>,
         joint_cone: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        use axisym::analysis::workspace::{CellStatus, Workspace, WorkspaceOptions};
+        use axisym::analysis::workspace::{
+            CellStatus, Workspace, WorkspaceOptions, MAX_RESOLUTION,
+        };
+        if !(2..=MAX_RESOLUTION).contains(&resolution) {
+            return Err(PyValueError::new_err(format!(
+                "resolution must be 2 to {MAX_RESOLUTION} cells per side, it is {resolution}"
+            )));
+        }
         let own = self.inner.spec().limits;
         let limits = axisym::Limits {
             column_radius: column_radius.or(own.column_radius),

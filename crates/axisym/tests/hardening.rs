@@ -35,7 +35,14 @@ fn a_1e300_is_named_out_of_range_on_its_arm() {
         }
         let err = axisym::Manipulator::new(spec).unwrap_err();
         assert!(
-            matches!(err, ModelError::OutOfRange { arm: 3, link: 1, .. }),
+            matches!(
+                err,
+                ModelError::OutOfRange {
+                    arm: 3,
+                    link: 1,
+                    ..
+                }
+            ),
             "{field}: {err}"
         );
     }

@@ -49,14 +49,14 @@ pub struct Args {
     #[arg(long)]
     pub strict: bool,
     /// Plan N measurement poses instead of calibrating.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::bounds::plan)]
     pub plan: Option<usize>,
     /// With --plan: the region, `r=MIN:MAX,z=MIN:MAX,azimuth=MIN:MAX`
     /// (m, m, degrees); any part may be left out.
     #[arg(long, value_name = "REGION", allow_hyphen_values = true)]
     pub region: Option<String>,
     /// With --plan: candidate configurations to choose from.
-    #[arg(long, value_name = "N", default_value_t = 10_000)]
+    #[arg(long, value_name = "N", default_value_t = 10_000, value_parser = crate::bounds::plan)]
     pub candidates: usize,
 }
 

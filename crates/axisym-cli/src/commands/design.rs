@@ -67,19 +67,19 @@ pub struct Args {
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     keep: Vec<String>,
     /// Number of candidate evaluations.
-    #[arg(long, value_name = "N", default_value_t = 2000)]
+    #[arg(long, value_name = "N", default_value_t = 2000, value_parser = crate::bounds::evaluations)]
     evaluations: usize,
     /// Seed of the start points.
     #[arg(long, value_name = "S", default_value_t = 1)]
     seed: u64,
     /// Number of starts (default: one per 200 evaluations, 1 to 8).
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", value_parser = crate::bounds::starts)]
     starts: Option<usize>,
     /// Poses along r (the sweep, or each row of a box).
-    #[arg(long, value_name = "N", default_value_t = axisym::design::region::SWEEP_SAMPLES)]
+    #[arg(long, value_name = "N", default_value_t = axisym::design::region::SWEEP_SAMPLES, value_parser = crate::bounds::samples)]
     samples: usize,
     /// Rows of a box region.
-    #[arg(long, value_name = "N", default_value_t = 5)]
+    #[arg(long, value_name = "N", default_value_t = 5, value_parser = crate::bounds::rows)]
     rows: usize,
     /// Folder for the pictures: the yaw before/after, the layouts from above (PNG, SVG).
     #[arg(long, value_name = "DIR")]
@@ -109,6 +109,10 @@ fn region(s: &str, samples: usize, rows: usize) -> Result<Region> {
             let r = range(s, "radii")?;
             Ok(Region::Sweep { r, z: 0.0, samples })
         }
+        Some(_) if samples.saturating_mul(rows) > crate::bounds::MAX_REGION_POSES => bail!(
+            "--samples {samples} × --rows {rows}: at most {} poses in a box region",
+            crate::bounds::MAX_REGION_POSES
+        ),
         Some((r, z)) => Ok(Region::Grid {
             r: range(r, "radii")?,
             z: range(z, "heights")?,

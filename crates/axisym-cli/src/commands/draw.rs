@@ -399,7 +399,7 @@ pub fn run(m: &Manipulator, tcp: Option<[f64; 3]>, output: &Path) -> Result<Exit
             Ok(sol) => (tcp, sol),
             Err(e) => {
                 eprintln!(
-                    "axisym: cannot draw {} at TCP ({}, {}, {}): {} ({e})",
+                    "error: cannot draw {} at TCP ({}, {}, {}): {} ({e})",
                     m.name(),
                     tcp[0],
                     tcp[1],

@@ -79,8 +79,9 @@ struct Worst {
 
 /// Runs the verification; writes the plots into `out`.
 pub fn run(out: &Path, step: f64) -> Result<ExitCode> {
-    if !(step.is_finite() && step > 0.0 && step <= X_RANGE.1 - X_RANGE.0) {
-        bail!("--step must be a length in (0, 1.5] m, it is {step}");
+    let smallest = (X_RANGE.1 - X_RANGE.0) / crate::bounds::MAX_SWEEP_SAMPLES as f64;
+    if !(step.is_finite() && step >= smallest && step <= X_RANGE.1 - X_RANGE.0) {
+        bail!("--step must be a length in [{smallest:e}, 1.5] m, it is {step}");
     }
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder `{}`", out.display()))?;

@@ -190,6 +190,10 @@ impl Bounds {
     }
 }
 
+/// The most cells per side of a scan: 2000² cells are about 0.4 GB
+/// ([`Cell`] is 96 bytes).
+pub const MAX_RESOLUTION: usize = 2000;
+
 /// How to scan.
 ///
 /// ```
@@ -199,7 +203,9 @@ impl Bounds {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorkspaceOptions {
-    /// Cells along r and along z (at least 2; smaller values are raised to 2).
+    /// Cells along r and along z, 2 to [`MAX_RESOLUTION`] (values outside
+    /// are brought to the nearer end; the command line and Python refuse
+    /// them instead).
     pub resolution: usize,
     /// The rectangle; `None`: [`Bounds::of`] the manipulator.
     pub bounds: Option<Bounds>,
@@ -367,7 +373,7 @@ impl Workspace {
     where
         P: Fn(usize) + Sync,
     {
-        let n = options.resolution.max(2);
+        let n = options.resolution.clamp(2, MAX_RESOLUTION);
         let bounds = options.bounds.unwrap_or_else(|| Bounds::of(m));
         let limits = options.limits.unwrap_or(m.spec().limits);
         let mut w = Workspace {

@@ -1,0 +1,314 @@
+//! Issue 22 ("Hardening"), the command line's cases, one test each by name:
+//! every input bounded, one error style, cells named by line and column,
+//! columns passed through, headers in any case.
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+
+use assert_cmd::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_axisym");
+
+fn run(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let out = Command::new(BIN)
+        .args(args)
+        .write_stdin(stdin)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn workspace_resolution_100000_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let (code, stdout, err) = run(
+        &[
+            "workspace",
+            "--robot",
+            "tau-triangular",
+            "--resolution",
+            "100000",
+            "--out",
+            out,
+        ],
+        "",
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(stdout.is_empty());
+    assert!(
+        err.starts_with("error: invalid value '100000' for '--resolution <N>'"),
+        "{err}"
+    );
+    assert!(err.contains("at most 2000 cells per side"), "{err}");
+    assert!(err.contains("960 GB"), "{err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("backtrace"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn resolution_0_is_refused() {
+    for n in ["0", "1", "-3", "many"] {
+        let (code, _, err) = run(
+            &[
+                "workspace",
+                "--robot",
+                "tau-triangular",
+                &format!("--resolution={n}"),
+                "--out",
+                "/nonexistent",
+            ],
+            "",
+        );
+        assert_eq!(code, 2, "{n}: {err}");
+        assert!(err.starts_with("error: invalid value"), "{n}: {err}");
+    }
+    let (_, _, err) = run(
+        &[
+            "workspace",
+            "--robot",
+            "tau-triangular",
+            "--resolution",
+            "0",
+        ],
+        "",
+    );
+    assert!(err.contains("at least 2 cells per side"), "{err}");
+}
+
+#[test]
+fn other_sizes_and_counts_are_bounded() {
+    let design = |extra: &[&str]| {
+        let mut args = vec![
+            "design",
+            "--robot",
+            "tau-triangular",
+            "--region",
+            "0.6:1.9",
+            "-o",
+            "/nonexistent/x.toml",
+        ];
+        args.extend_from_slice(extra);
+        run(&args, "")
+    };
+    for extra in [
+        &["--evaluations", "0"][..],
+        &["--evaluations", "100000000000"],
+        &["--samples", "1"],
+        &["--samples", "100000000"],
+        &["--rows", "0"],
+        &["--starts", "0"],
+    ] {
+        let (code, _, err) = design(extra);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(err.starts_with("error: invalid value"), "{extra:?}: {err}");
+    }
+    let (code, _, err) = run(
+        &[
+            "design",
+            "--robot",
+            "tau-triangular",
+            "--region",
+            "0.6:1.9,-0.2:0.2",
+            "--samples",
+            "100000",
+            "--rows",
+            "10000",
+            "-o",
+            "/nonexistent/x.toml",
+        ],
+        "",
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("at most 1000000 poses in a box region"),
+        "{err}"
+    );
+    let (code, _, err) = run(&["verify", "--step", "1e-12", "--out", "/nonexistent"], "");
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("error: --step must be a length in [1e-6, 1.5] m"),
+        "{err}"
+    );
+    let (code, _, err) = run(
+        &["calibrate", "--robot", "tau-triangular", "--plan", "0"],
+        "",
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("error: invalid value '0' for '--plan <N>'"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_non_numeric_cell_is_named_with_line_and_column() {
+    let input = "x,y,z\n1.2,0,0\n1.2,abc,0\n\n1.3,0,\n";
+    let (code, stdout, err) = run(&["ik", "--robot", "tau-triangular"], input);
+    assert_eq!(code, 1);
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(lines.len(), 4);
+    assert!(lines[2].starts_with("1.2,,0.0,") && lines[2].ends_with(",invalid"));
+    assert!(lines[3].ends_with(",invalid"));
+    let messages: Vec<&str> = err.lines().collect();
+    assert_eq!(
+        messages[0],
+        "error: <stdin>, line 3, column 2 (`y`): `abc` is not a number; the row goes out `invalid`"
+    );
+    // the blank line is skipped by the CSV reader; the file's line numbers stay
+    assert_eq!(
+        messages[1],
+        "error: <stdin>, line 5, column 3 (`z`): is empty; the row goes out `invalid`"
+    );
+    assert_eq!(
+        messages[2],
+        "error: 2 of 3 rows not ok (1 ok, 2 invalid); first failing row: <stdin>, line 3"
+    );
+    // the same in every command that reads rows
+    for args in [
+        &["fk", "--robot", "tau-triangular"][..],
+        &["fk", "--all", "--robot", "tau-triangular"],
+        &["ik", "--all", "--robot", "tau-triangular"],
+        &["ik", "--independent", "--robot", "tau-triangular"],
+        &["analyze", "--robot", "tau-triangular"],
+    ] {
+        let header = if args[0] == "fk" { "q1,q2,q3" } else { "x,y,z" };
+        let (code, _, err) = run(args, &format!("{header}\n0.1,zz,0.2\n"));
+        assert_eq!(code, 1, "{args:?}");
+        assert!(
+            err.starts_with("error: <stdin>, line 2, column 2 ("),
+            "{args:?}: {err}"
+        );
+        assert!(err.contains("`zz` is not a number"), "{args:?}: {err}");
+    }
+    // CRLF line ends and blank lines: still the file's line numbers
+    let (_, _, err) = run(
+        &["ik", "--robot", "tau-triangular"],
+        "x,y,z\r\n1.2,0,0\r\n\r\n\r\n1,a,0\r\n",
+    );
+    assert!(
+        err.starts_with("error: <stdin>, line 5, column 2 (`y`)"),
+        "{err}"
+    );
+    // many bad cells: the first ten named, the rest counted
+    let many = format!("x,y,z\n{}", "a,b,c\n".repeat(5));
+    let (_, _, err) = run(&["ik", "--robot", "tau-triangular"], &many);
+    assert_eq!(err.matches("is not a number").count(), 10);
+    assert!(
+        err.contains("error: <stdin>: 5 more cells are not numbers (not listed)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn extra_columns_pass_through_with_keep_columns() {
+    let input = "id,x,y,z,note\n7,1.2,0,0,first\n8,1.3,0,0,\"a, b\"\n";
+    // by default the contract is unchanged: other columns are ignored
+    let (code, plain, _) = run(&["ik", "--robot", "tau-triangular"], input);
+    assert_eq!(code, 0);
+    assert!(plain.starts_with("x,y,z,q1,q2,q3,phi,status\n"));
+    let (code, kept, _) = run(
+        &["ik", "--robot", "tau-triangular", "--keep-columns"],
+        input,
+    );
+    assert_eq!(code, 0);
+    let lines: Vec<&str> = kept.lines().collect();
+    assert_eq!(lines[0], "x,y,z,q1,q2,q3,phi,status,id,note");
+    let plain: Vec<&str> = plain.lines().collect();
+    assert_eq!(lines[1], format!("{},7,first", plain[1]));
+    assert_eq!(lines[2], format!("{},8,\"a, b\"", plain[2]));
+    // one row per solution: each carries its input row's columns
+    let (_, all, _) = run(
+        &["ik", "--all", "--robot", "tau-triangular", "--keep-columns"],
+        input,
+    );
+    assert!(all.starts_with("x,y,z,solution,q1,q2,q3,phi,modes,status,id,note\n"));
+    assert!(all
+        .lines()
+        .skip(1)
+        .all(|l| l.ends_with(",7,first") || l.ends_with(",8,\"a, b\"")));
+    let (_, fk, _) = run(
+        &["fk", "--robot", "tau-triangular", "--keep-columns"],
+        "t,q1,q2,q3\n0.5,-1.1658799403322122,1.4172073526193958,1.0855947947404734\n",
+    );
+    assert!(fk.starts_with("q1,q2,q3,x,y,z,phi,status,t\n"), "{fk}");
+    assert!(fk.lines().nth(1).unwrap().ends_with(",ok,0.5"), "{fk}");
+}
+
+#[test]
+fn headers_are_case_insensitive() {
+    let (code, upper, _) = run(&["ik", "--robot", "tau-triangular"], "X, Y ,Z\n1.2,0,0\n");
+    let (_, lower, _) = run(&["ik", "--robot", "tau-triangular"], "x,y,z\n1.2,0,0\n");
+    assert_eq!(code, 0);
+    assert_eq!(upper, lower);
+    // a column twice, in two cases, is still a duplicate
+    let (code, _, err) = run(&["ik", "--robot", "tau-triangular"], "x,X,y,z\n1,1,0,0\n");
+    assert_eq!(code, 2);
+    assert!(err.contains("column `x` appears more than once"), "{err}");
+}
+
+#[test]
+fn every_command_errors_in_one_style() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("x.png");
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["ik", "--robot", "no-such-robot"],
+        vec!["fk", "--robot", "tau-triangular", "/no/such.csv"],
+        vec!["analyze", "--robot", "tau-triangular", "/no/such.csv"],
+        vec!["presets", "nope"],
+        vec!["workspace", "--robot", "nope"],
+        vec![
+            "draw",
+            "--robot",
+            "tau-triangular",
+            "--tcp",
+            "9,9,9",
+            "-o",
+            png.to_str().unwrap(),
+        ],
+        vec![
+            "design",
+            "--robot",
+            "tau-triangular",
+            "--region",
+            "x",
+            "-o",
+            "/no/x.toml",
+        ],
+        vec!["calibrate", "--robot", "tau-triangular", "/no/such.csv"],
+        vec!["rehome", "/no/such.toml"],
+        vec!["verify", "--step", "0"],
+    ];
+    for args in cases {
+        let (code, _, err) = run(&args, "");
+        assert_ne!(code, 0, "{args:?}");
+        assert!(err.starts_with("error: "), "{args:?}: {err}");
+        assert!(!err.contains("axisym: "), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn a_1e300_on_arm_3_is_named_by_the_command() {
+    let (_, text, _) = run(&["presets", "tau-triangular"], "");
+    let arm3 = text.match_indices("[[arm]]").nth(2).unwrap().0;
+    let at = arm3 + text[arm3..].find("a = ").unwrap();
+    let end = at + text[at..].find('\n').unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("huge.toml");
+    std::fs::write(&path, format!("{}a = 1e300{}", &text[..at], &text[end..])).unwrap();
+    let (code, _, err) = run(&["ik", "--robot", path.to_str().unwrap()], "x,y,z\n");
+    assert_eq!(code, 2);
+    let line = text[..at].matches('\n').count() + 1;
+    assert!(
+        err.contains(&format!(
+            "huge.toml`, line {line}, column 5: arm[3].link[1].a: arm 3, link 1: `a` = 1e300: out of range"
+        )),
+        "{err}"
+    );
+}
