@@ -52,7 +52,9 @@ fn evaluation<'py>(py: Python<'py>, e: &Evaluation) -> PyResult<Bound<'py, PyDic
 /// ``values`` (NumPy arrays of their values), ``before`` and ``after``
 /// (dicts of the figures in radians: ``yaw_span``, ``yaw_rms``,
 /// ``worst_condition``, ``gci``, ``reachable``, …, and ``violations``),
-/// ``evaluations``. Raises ``ValueError`` for a problem that cannot be run
+/// ``evaluations``, ``outcome`` (``"improved"``; ``"no-improvement"`` or
+/// ``"insensitive"``: the start layout kept, unchanged, because no candidate
+/// improved the objective or it depends on no free parameter). Raises ``ValueError`` for a problem that cannot be run
 /// (a region out of reach, r0 ≥ r1, an unknown parameter, …).
 #[pyfunction]
 #[pyo3(signature = (robot, region, *, objective = "yaw-span", max_condition = 100.0, keep = Vec::new(), free = None, evaluations = 2000, seed = 1, starts = None, samples = 151, rows = 5))]
@@ -142,5 +144,11 @@ pub fn design<'py>(
     d.set_item("before", evaluation(py, &result.before)?)?;
     d.set_item("after", evaluation(py, &result.after)?)?;
     d.set_item("evaluations", result.evaluations)?;
+    let outcome = match result.outcome {
+        axisym::design::Outcome::Improved => "improved",
+        axisym::design::Outcome::NoImprovement => "no-improvement",
+        _ => "insensitive",
+    };
+    d.set_item("outcome", outcome)?;
     Ok(d)
 }

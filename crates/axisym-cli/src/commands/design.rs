@@ -12,7 +12,7 @@ use super::draw::{plot_error, render, Picture};
 use anyhow::{anyhow, bail, Context, Result};
 use axisym::design::{
     parameters, DesignProblem, DesignResult, Evaluation, Figure, Keep, Objective, Optimiser,
-    Parameter, ParameterId, Region,
+    Outcome, Parameter, ParameterId, Region,
 };
 use axisym::{ik::PathIk, robot_file, Limits, Manipulator, ManipulatorSpec};
 use clap::Args as ClapArgs;
@@ -253,6 +253,29 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         args.seed,
         started.elapsed().as_secs_f64()
     )?;
+    match result.outcome {
+        Outcome::Improved => {}
+        Outcome::NoImprovement => writeln!(
+            out,
+            "note: no candidate improved {} on the start layout: the start is kept, unchanged",
+            problem.objective
+        )?,
+        Outcome::Insensitive => {
+            let keep = problem.keep.iter().map(|k| k.name()).collect::<Vec<_>>();
+            let with = if keep.is_empty() {
+                String::new()
+            } else {
+                format!(" with --keep {}", keep.join(","))
+            };
+            writeln!(
+                out,
+                "note: {} does not depend on any free parameter{with}: nothing to optimise, \
+                 the start layout is kept, unchanged (no search run)",
+                problem.objective
+            )?;
+        }
+        _ => {}
+    }
     if let Some(dir) = &args.plot {
         let files = plot(dir, &problem, &m, &result.manipulator)?;
         writeln!(out, "plots: {}", files.join(", "))?;
@@ -531,14 +554,21 @@ impl Picture for LayoutPlot {
             let mut platform = Vec::new();
             for (i, arm) in spec.arms.iter().enumerate() {
                 let colour = colours[i % 3];
-                for link in &arm.links {
+                for (j, link) in arm.links.iter().enumerate() {
                     let (u, p) = joints(link, q[i], *tcp, *phi);
-                    chart
+                    let series = chart
                         .draw_series(std::iter::once(PathElement::new(
                             vec![(0.0, 0.0), (u[0], u[1])],
                             colour.stroke_width(4),
                         )))
                         .map_err(plot_error)?;
+                    if j == 0 {
+                        series
+                            .label(format!("arm {} ({}), its links", i + 1, arm.mode))
+                            .legend(move |(x, y)| {
+                                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(4))
+                            });
+                    }
                     chart
                         .draw_series(std::iter::once(PathElement::new(
                             vec![(u[0], u[1]), (p[0], p[1])],
@@ -567,13 +597,27 @@ impl Picture for LayoutPlot {
                     platform,
                     BLACK.stroke_width(1),
                 )))
-                .map_err(plot_error)?;
+                .map_err(plot_error)?
+                .label("platform joints")
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1))
+                });
             chart
                 .draw_series(std::iter::once(Cross::new(
                     (tcp[0], tcp[1]),
                     6,
                     BLACK.stroke_width(2),
                 )))
+                .map_err(plot_error)?
+                .label("TCP at home")
+                .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(2)));
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .label_font(("sans-serif", 12))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
                 .map_err(plot_error)?;
         }
         Ok(())

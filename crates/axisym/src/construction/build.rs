@@ -3,7 +3,8 @@
 //! the IK methods, and the seed table. Everything that depends only on the
 //! geometry is computed here, once.
 
-use super::{home, rehome};
+use super::home;
+use super::readings::Readings;
 use crate::formulas::applicability::Applicability;
 use crate::formulas::coupled::branch_sign;
 use crate::formulas::length_equation::LinkConstants;
@@ -37,16 +38,23 @@ impl Manipulator {
         // The geometry the solvers see: each arm's encoder offset folded into
         // its links' θ, so that every solver speaks in readings.
         let mut file = spec;
-        if let Some(q) = file.home.q {
-            // home by the readings: the assembly nearest the pose given
-            let chosen = rehome::from_readings(&file, q, Some(file.home.tcp), Some(file.home.yaw))?;
-            file.home.tcp = chosen.tcp;
-            file.home.yaw = chosen.yaw;
-        }
-        let spec = folded(&file);
+        let mut spec = folded(&file);
         let scale = scale_of(&spec);
         let structure = structure::detect(&spec.arms, STRUCTURE_TOLERANCE * scale)?;
         let constraints = structure.constraints(&spec.arms);
+        if let Some(q) = file.home.q {
+            // home by the readings: the assembly nearest the pose given
+            let readings = Readings {
+                spec: &spec,
+                constraints: &constraints,
+                scale,
+            };
+            let chosen = readings.choose(q, Some(file.home.tcp), Some(file.home.yaw))?;
+            for home in [&mut file.home, &mut spec.home] {
+                home.tcp = chosen.tcp;
+                home.yaw = chosen.yaw;
+            }
+        }
         let home = home::solve(&spec, &constraints, scale)?;
         structure::check_parallelogram_planes(&structure, &spec.arms, &home)?;
         let branch = branch_sign(&constraints, home.tcp, home.phi, home.q)?;

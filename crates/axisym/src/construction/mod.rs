@@ -7,6 +7,7 @@
 pub(crate) mod build;
 pub(crate) mod home;
 pub mod presets;
+mod readings;
 pub mod rehome;
 #[cfg(feature = "std")]
 pub mod robot_file;

@@ -25,8 +25,8 @@
 
 use super::build::{check_values, folded, scale_of};
 use super::home::{arm_angles, readings};
+use super::readings::Readings;
 use crate::formulas::arm::wrap;
-use crate::formulas::closure::link_error;
 use crate::formulas::coupled::Coupled;
 use crate::formulas::length_equation::LinkConstants;
 use crate::formulas::structure;
@@ -35,13 +35,8 @@ use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
 use crate::model::error::ModelError;
-use crate::model::spec::{Home, ManipulatorSpec, HOME_TOLERANCE, STRUCTURE_TOLERANCE};
-use crate::solvers::fk::all::polish;
-use crate::solvers::fk::elimination::Spheres;
+use crate::model::spec::{Home, ManipulatorSpec, STRUCTURE_TOLERANCE};
 use alloc::vec::Vec;
-
-/// Readings this close (rad) to the given ones are the same.
-const SAME_READING: f64 = 1e-6;
 
 /// What [`rehome`] keeps of the description's home.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,54 +70,12 @@ impl Geometry {
         })
     }
 
-    /// The assemblies of the readings `q` with every arm in its declared
-    /// working mode, and how many assemblies are in other modes.
-    fn assemblies(&self, q: [f64; 3]) -> (Vec<Home>, usize) {
-        let mut found: Vec<Home> = Vec::new();
-        let mut others = 0;
-        let arms = q.map(f64::sin_cos);
-        let spheres = Spheres::of(&self.constraints, self.scale, &arms);
-        let equation = spheres.equation();
-        if equation.is_zero() {
-            return (found, others);
+    fn readings(&self) -> Readings<'_> {
+        Readings {
+            spec: &self.spec,
+            constraints: &self.constraints,
+            scale: self.scale,
         }
-        let mut seen: Vec<([f64; 3], f64)> = Vec::new();
-        for (phi, c, s) in equation.roots().with_cos_sin() {
-            let tcps = spheres.tcps_at(c, s);
-            for start in &tcps.tcp[..tcps.len] {
-                let Some((tcp, phi, (c, s), _)) = polish(self.scale, &spheres, *start, phi, (c, s))
-                else {
-                    continue;
-                };
-                if seen.iter().any(|(t, p)| {
-                    wrap(p - phi).abs() <= 1e-9
-                        && (0..3).all(|k| (t[k] - tcp[k]).abs() <= 1e-7 * self.scale)
-                }) {
-                    continue;
-                }
-                seen.push((tcp, phi));
-                let closes = self.spec.arms.iter().enumerate().all(|(i, arm)| {
-                    arm.links.iter().all(|link| {
-                        link_error(link, q[i], tcp, c, s).abs() <= HOME_TOLERANCE * self.scale
-                    })
-                });
-                if !closes {
-                    continue;
-                }
-                let declared = arm_angles(&self.spec, &self.constraints, tcp, phi, self.scale)
-                    .is_ok_and(|at| (0..3).all(|i| wrap(at[i] - q[i]).abs() <= SAME_READING));
-                if declared {
-                    found.push(Home {
-                        tcp,
-                        yaw: phi,
-                        q: Some(q),
-                    });
-                } else {
-                    others += 1;
-                }
-            }
-        }
-        (found, others)
     }
 }
 
@@ -145,7 +98,7 @@ pub fn assemblies(spec: &ManipulatorSpec, q: [f64; 3]) -> Result<Vec<Home>, Mode
     if !q.iter().all(|v| v.is_finite()) {
         return Err(ModelError::NonFiniteHome { field: "q" });
     }
-    Ok(Geometry::new(spec)?.assemblies(q).0)
+    Ok(Geometry::new(spec)?.readings().assemblies(q).0)
 }
 
 /// Home from the arm readings `q` (rad): the assembly of [`assemblies`]
@@ -166,30 +119,7 @@ pub fn from_readings(
     if !q.iter().all(|v| v.is_finite()) {
         return Err(ModelError::NonFiniteHome { field: "q" });
     }
-    let geometry = Geometry::new(spec)?;
-    let (found, others) = geometry.assemblies(q);
-    if found.is_empty() {
-        return Err(ModelError::HomeReadingsDoNotAssemble { q, others });
-    }
-    if found.len() > 1 && tcp.is_none() && yaw.is_none() {
-        return Err(ModelError::HomeAmbiguous {
-            tcps: found.iter().map(|h| h.tcp).collect(),
-        });
-    }
-    let distance = |h: &Home| {
-        let d_tcp = tcp.map_or(0.0, |t| {
-            let d = [h.tcp[0] - t[0], h.tcp[1] - t[1], h.tcp[2] - t[2]];
-            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() / geometry.scale
-        });
-        let d_yaw = yaw.map_or(0.0, |y| wrap(h.yaw - y).abs());
-        d_tcp + d_yaw
-    };
-    let best = found
-        .iter()
-        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
-        .copied();
-    // `found` is not empty
-    best.ok_or(ModelError::HomeReadingsDoNotAssemble { q, others })
+    Geometry::new(spec)?.readings().choose(q, tcp, yaw)
 }
 
 /// Home's yaw at the description's TCP: the root of the coupled arm's

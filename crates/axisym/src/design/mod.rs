@@ -65,6 +65,31 @@ pub struct DesignProblem {
     pub constraints: Constraints,
 }
 
+/// An improvement of the objective smaller than this times its value (or
+/// than this, near 0) is none: the start is kept.
+pub const IMPROVEMENT: f64 = 1e-6;
+
+/// A change of the objective at most this times its value (or this, near
+/// 0) when a free parameter moves by a hundredth of its range is no
+/// dependence on it.
+pub const INSENSITIVE: f64 = 1e-9;
+
+/// What a design run did with the start layout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Outcome {
+    /// The best candidate improves the objective (by more than
+    /// [`IMPROVEMENT`]): it is the result.
+    Improved,
+    /// No candidate improves the objective on the start: the start layout
+    /// is the result, unchanged.
+    NoImprovement,
+    /// The objective does not depend on any free parameter (with the kept
+    /// properties): moving them could only change other figures, so the
+    /// start layout is the result and no search is run.
+    Insensitive,
+}
+
 /// The outcome of a design run.
 #[derive(Debug, Clone)]
 pub struct DesignResult {
@@ -85,6 +110,8 @@ pub struct DesignResult {
     pub values: Vec<f64>,
     /// Evaluations used.
     pub evaluations: usize,
+    /// Whether the result improves on the start, and if not, why.
+    pub outcome: Outcome,
 }
 
 impl DesignResult {
@@ -207,14 +234,47 @@ impl DesignProblem {
         };
         let lower: Vec<f64> = param.parameters().iter().map(|p| p.lower).collect();
         let upper: Vec<f64> = param.parameters().iter().map(|p| p.upper).collect();
-        let (best, used) =
-            optimise::search(param.start(), &lower, &upper, optimiser, &eval, progress);
-        let mut spec = param
-            .candidate(&best.x)
-            .map(with_limits)
-            .unwrap_or_else(|| with_limits(self.base.spec().clone()));
+        let start_cost = before.cost(&self.objective);
+        let insensitive = self.insensitive(&before, param.start(), &lower, &upper, &eval);
+        let (best, used, outcome) = if insensitive {
+            let best = optimise::Best {
+                x: param.start().to_vec(),
+                cost: start_cost,
+                evaluation: before.clone(),
+            };
+            (best, 0, Outcome::Insensitive)
+        } else {
+            let (best, used) =
+                optimise::search(param.start(), &lower, &upper, optimiser, &eval, progress);
+            let margin = IMPROVEMENT * start_cost.abs().max(1.0);
+            if best.cost < start_cost - margin {
+                (best, used, Outcome::Improved)
+            } else {
+                let best = optimise::Best {
+                    x: param.start().to_vec(),
+                    cost: start_cost,
+                    evaluation: before.clone(),
+                };
+                (best, used, Outcome::NoImprovement)
+            }
+        };
+        let mut spec = match outcome {
+            Outcome::Improved => param.candidate(&best.x).map(with_limits),
+            _ => None,
+        }
+        .unwrap_or_else(|| with_limits(self.base.spec().clone()));
         spec.name = format!("{}-designed", self.base.name());
         spec.description = self.describe(&param, optimiser, used, &before, &best.evaluation);
+        match outcome {
+            Outcome::Improved => {}
+            Outcome::NoImprovement => spec.description.push_str(
+                " No candidate improved the objective: this is the start layout, unchanged.",
+            ),
+            Outcome::Insensitive => spec.description.push_str(
+                " The objective does not depend on any free parameter: this is the start \
+                 layout, unchanged, and no search was run.",
+            ),
+        }
         let manipulator = Manipulator::new(spec.clone()).map_err(DesignError::InvalidStart)?;
         Ok(DesignResult {
             spec,
@@ -225,7 +285,54 @@ impl DesignProblem {
             start: param.start().to_vec(),
             values: best.x,
             evaluations: used,
+            outcome,
         })
+    }
+
+    /// Whether the objective is independent of every free parameter: each
+    /// moved by a hundredth of its range either way (inside its bounds)
+    /// changes the objective by at most [`INSENSITIVE`] times its value, at
+    /// every probe that evaluates (2 evaluations per parameter, not counted
+    /// in the budget).
+    fn insensitive<F>(
+        &self,
+        before: &Evaluation,
+        start: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        eval: &F,
+    ) -> bool
+    where
+        F: Fn(&[f64]) -> (Vec<f64>, f64, Evaluation) + Sync,
+    {
+        let Some(f0) = before.figures else {
+            return false;
+        };
+        let v0 = self.objective.cost(&f0);
+        let tol = INSENSITIVE * v0.abs().max(1.0);
+        let mut probed = 0;
+        for i in 0..start.len() {
+            let h = 0.01 * (upper[i] - lower[i]);
+            if !(h > 0.0) {
+                continue;
+            }
+            for x_i in [start[i] - h, start[i] + h] {
+                if !(x_i >= lower[i] && x_i <= upper[i]) {
+                    continue;
+                }
+                let mut x = start.to_vec();
+                x[i] = x_i;
+                let (_, _, e) = eval(&x);
+                let Some(f) = e.figures else {
+                    continue;
+                };
+                probed += 1;
+                if !((self.objective.cost(&f) - v0).abs() <= tol) {
+                    return false;
+                }
+            }
+        }
+        probed > 0
     }
 
     /// A pose the start manipulator cannot reach at all is a region error.
