@@ -1,6 +1,8 @@
 //! Arbitrary bytes as a robot file: the parser and validator never panic,
 //! an error names a line and column inside the text, and an accepted
-//! manipulator solves its own home pose.
+//! manipulator solves its own home pose. A file that parses but does not
+//! build is re-homed both ways (`axisym rehome`): no panic, and what comes
+//! back builds.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -9,6 +11,13 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
+    if let Ok(spec) = axisym::robot_file::parse_spec(text) {
+        for keep in [axisym::rehome::Keep::Tcp, axisym::rehome::Keep::Readings] {
+            if let Ok(fixed) = axisym::rehome::rehome(&spec, keep) {
+                assert!(axisym::Manipulator::new(fixed).is_ok());
+            }
+        }
+    }
     match axisym::robot_file::parse(text) {
         Err(e) => {
             assert!(e.line >= 1 && e.column >= 1, "{e}");

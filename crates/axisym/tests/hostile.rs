@@ -292,13 +292,36 @@ proptest! {
             "mode = \"up\"\n", "[[arm.link]]\n", "a = 0.9\n", "a = 0\n", "a = -1\n", "h = 0.0\n",
             "l = 1.0\n", "l = 1e300\n", "p = [0.1, 0.0, -0.6]\n", "p = [0.1, 0.0]\n",
             "theta = 0.1\n", "[limits]\n", "column_radius = -1\n", "joint_cone = 4\n",
-            "x = 1\n", "a = \"one\"\n", "\u{feff}", "\r\n", "#", "=", "[", "]", "\"",
+            "x = 1\n", "a = \"one\"\n", "q = [-1.17, 1.42, 1.09]\n", "q = [nan, 0, 0]\n",
+            "q = [0, 0, 0]\n", "\u{feff}", "\r\n", "#", "=", "[", "]", "\"",
         ]), 0..40),
     ) {
         let text: String = parts.concat();
         if let Err(e) = axisym::robot_file::parse(&text) {
             prop_assert!(e.line >= 1 && e.column >= 1, "{e}");
             prop_assert!(e.line <= text.matches('\n').count() + 1, "{e}");
+        }
+    }
+
+    /// Presets with one hostile number and hostile home readings: home from
+    /// the readings and both ways of re-homing return, never panic; what
+    /// they return builds.
+    #[test]
+    fn home_readings_and_rehome_never_panic(
+        spec in perturbed_preset(),
+        q in [hostile(), hostile(), hostile()],
+        by_readings in any::<bool>(),
+    ) {
+        let mut spec = spec;
+        if by_readings {
+            spec.home.q = Some(q);
+        }
+        let _ = Manipulator::new(spec.clone());
+        let _ = axisym::rehome::assemblies(&spec, q);
+        for keep in [axisym::rehome::Keep::Tcp, axisym::rehome::Keep::Readings] {
+            if let Ok(fixed) = axisym::rehome::rehome(&spec, keep) {
+                prop_assert!(Manipulator::new(fixed).is_ok());
+            }
         }
     }
 
