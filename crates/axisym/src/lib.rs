@@ -52,6 +52,26 @@ mod construction;
 #[cfg(test)]
 mod test_support;
 
+/// The guide's chapters (`docs/guide/`), run as doc tests like the README
+/// above: their Rust examples stay compiled and checked.
+#[cfg(doctest)]
+mod guide {
+    #[doc = include_str!("../../../docs/guide/robot-files.md")]
+    mod robot_files {}
+    #[doc = include_str!("../../../docs/guide/kinematics.md")]
+    mod kinematics {}
+    #[doc = include_str!("../../../docs/guide/analysis.md")]
+    mod analysis {}
+    #[doc = include_str!("../../../docs/guide/design.md")]
+    mod design {}
+    #[doc = include_str!("../../../docs/guide/c-and-linuxcnc.md")]
+    mod c_and_linuxcnc {}
+    #[doc = include_str!("../../../docs/guide/python.md")]
+    mod python {}
+    #[doc = include_str!("../../../docs/guide/performance.md")]
+    mod performance {}
+}
+
 pub mod analysis;
 #[cfg(feature = "std")]
 pub mod batch;
