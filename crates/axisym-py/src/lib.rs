@@ -332,7 +332,7 @@ impl PyManipulator {
     ///     else 'semi-numerical'), 'semi-numerical' (paper §V-B, the command
     ///     line's and the Rust batch API's method), 'polynomial' (every real
     ///     root of the degree-8 yaw polynomial, the valid one nearest the
-    ///     seed) or 'numerical' (Newton on all four unknowns, the baseline).
+    ///     seed) or 'numerical' (Levenberg–Marquardt on all four unknowns, the baseline).
     ///     Unknown names raise ``ValueError``; a method that does not apply
     ///     gives rows of status 'invalid'.
     /// path : bool, default False, keyword only

@@ -44,7 +44,7 @@ pub enum Method {
     /// Every root of the eliminated degree-8 yaw polynomial, the valid one
     /// nearest the seed (beyond the paper). Always applies.
     Polynomial,
-    /// Newton on all four unknowns and the four independent length
+    /// Levenberg–Marquardt on all four unknowns and the four independent length
     /// equations at once (the baseline the paper's §VII asks for). Always
     /// applies.
     Numerical,
@@ -104,7 +104,7 @@ impl Method {
             Method::Parallel => "the coupled arm's links are parallel (§V-D, Fig. 4a)",
             Method::Triangular => "the coupled arm's upper-arm joints coincide (§V-D, Fig. 4b)",
             Method::Polynomial => "every root of the degree-8 yaw polynomial, no initial guess",
-            Method::Numerical => "Newton on all four unknowns at once (baseline)",
+            Method::Numerical => "Levenberg–Marquardt on all four unknowns at once (baseline)",
         }
     }
 
