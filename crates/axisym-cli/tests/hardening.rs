@@ -312,3 +312,46 @@ fn a_1e300_on_arm_3_is_named_by_the_command() {
         "{err}"
     );
 }
+
+mod hostile {
+    use super::run;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+        /// Any size past its bound: exit 2 with the bound, at once, for
+        /// every sized option.
+        #[test]
+        fn sizes_past_their_bound_are_refused(n in 2001u64..u64::MAX, which in 0usize..4) {
+            let n = n.to_string();
+            let args: Vec<&str> = match which {
+                0 => vec!["workspace", "--robot", "tau-triangular", "--out", "/nonexistent", "--resolution", &n],
+                1 => vec!["design", "--robot", "tau-triangular", "--region", "0.6:1.9", "-o", "/no/x.toml", "--samples", &n],
+                2 => vec!["design", "--robot", "tau-triangular", "--region", "0.6:1.9", "-o", "/no/x.toml", "--starts", &n],
+                _ => vec!["calibrate", "--robot", "tau-triangular", "-o", "/no/x.toml", "--plan", &n],
+            };
+            let (code, _, err) = run(&args, "");
+            prop_assert!(code == 2 && err.starts_with("error: invalid value"), "{args:?}: {code} {err}");
+        }
+
+        /// Robot files from fragments, re-homed by the command: exit 0 or 2,
+        /// never a panic or an abort.
+        #[test]
+        fn rehome_never_panics(
+            parts in prop::collection::vec(prop::sample::select(vec![
+                "name = \"x\"\n", "[home]\n", "tcp = [1.2, 0.0, 0.0]\n", "yaw = 0.5\n",
+                "q = [-1.17, 1.42, 1.09]\n", "q = [nan, 0, 0]\n", "[[arm]]\n",
+                "mode = \"right\"\n", "mode = \"left\"\n", "[[arm.link]]\n", "a = 0.9\n",
+                "a = 1e300\n", "h = 0.0\n", "l = 1.0\n", "p = [0.1, 0.0, -0.6]\n", "=", "[",
+            ]), 0..30),
+            keep in prop::sample::select(vec!["tcp", "readings"]),
+        ) {
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("r.toml");
+            std::fs::write(&path, parts.concat()).unwrap();
+            let (code, _, err) = run(&["rehome", path.to_str().unwrap(), "--keep", keep], "");
+            prop_assert!(code == 0 || (code == 2 && err.starts_with("error: ")), "{code}: {err}");
+        }
+    }
+}
