@@ -147,7 +147,7 @@ fn triple<'py>(py: Python<'py>, v: [f64; 3]) -> PyResult<Bound<'py, PyTuple>> {
 /// forward kinematics.
 ///
 /// Build one with ``Manipulator.preset(name)`` (see ``Manipulator.presets()``)
-/// or ``Manipulator.from_toml(path_or_text)`` (a robot file, see the README).
+/// or ``Manipulator.from_toml(path_or_text)`` (a robot file, see docs/guide/robot-files.md).
 /// It is validated once, when it is built, and never changes; it can be
 /// pickled (as its robot file), so it travels to Dask or Ray workers.
 ///
@@ -197,7 +197,7 @@ impl PyManipulator {
         presets::names().collect()
     }
 
-    /// A manipulator from a robot file (TOML; format in the README).
+    /// A manipulator from a robot file (TOML; format in docs/guide/robot-files.md).
     ///
     /// ``source`` is a path (``str`` or ``os.PathLike``) or the file's text:
     /// a ``str`` that names an existing file is read; a ``str`` with a newline

@@ -71,7 +71,7 @@ fn every_method(m: &Manipulator, tcp: [f64; 3], allowed: &[&str]) -> Result<IkSo
 
 #[test]
 fn accuracy_on_metre_scale_presets_is_1e_10() {
-    // The README's accuracy promise, on a grid around every preset's home.
+    // The accuracy promise (README, docs/guide/performance.md), on a grid around every preset's home.
     for m in presets() {
         let h = m.home().tcp;
         let mut solved = 0;

@@ -1,5 +1,5 @@
 //! The stable-Rust fuzz harness (cargo-fuzz needs a nightly toolchain; see
-//! the README's "Guarantees"): arbitrary robot-file text, arbitrary
+//! docs/guide/performance.md, "Guarantees"): arbitrary robot-file text, arbitrary
 //! manipulator descriptions and arbitrary poses, including zero, negative,
 //! huge, tiny, NaN and infinite numbers. Nothing may panic; every `Ok` is
 //! finite and closes all six links. The SIMD batch path (`ik::lanes`,

@@ -62,8 +62,8 @@ impl core::fmt::Display for LinkField {
     }
 }
 
-/// Why a manipulator description was rejected (see DESIGN §1 and the README's
-/// "Structure of a valid manipulator"). Arms and links count from 1.
+/// Why a manipulator description was rejected (see DESIGN §1 and docs/guide/robot-files.md,
+/// "Validation"). Arms and links count from 1.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ModelError {
