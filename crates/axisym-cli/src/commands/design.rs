@@ -244,15 +244,24 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         .with_context(|| format!("cannot write `{}`", args.output.display()))?;
     let mut out = std::io::stdout().lock();
     table(&mut out, &problem, &result)?;
-    writeln!(
-        out,
-        "wrote {} ({} evaluations, {} starts, seed {}, {:.2} s)",
-        args.output.display(),
-        result.evaluations,
-        optimiser.start_count(),
-        args.seed,
-        started.elapsed().as_secs_f64()
-    )?;
+    if result.outcome == Outcome::Insensitive {
+        writeln!(
+            out,
+            "wrote {} (no search, {:.2} s)",
+            args.output.display(),
+            started.elapsed().as_secs_f64()
+        )?;
+    } else {
+        writeln!(
+            out,
+            "wrote {} ({} evaluations, {} starts, seed {}, {:.2} s)",
+            args.output.display(),
+            result.evaluations,
+            optimiser.start_count(),
+            args.seed,
+            started.elapsed().as_secs_f64()
+        )?;
+    }
     match result.outcome {
         Outcome::Improved => {}
         Outcome::NoImprovement => writeln!(
