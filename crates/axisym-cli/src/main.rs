@@ -4,6 +4,7 @@
 //! Exit status: 0 when every row is ok, 1 when some rows are not ok, 2 for bad
 //! usage, an unreadable or invalid robot file, or malformed CSV.
 
+mod bounds;
 mod commands;
 mod csv_io;
 mod gcode;
@@ -75,7 +76,7 @@ enum Command {
         #[arg(short, long, value_name = "R")]
         robot: String,
         /// Cells per side of the grid.
-        #[arg(long, value_name = "N", default_value_t = 200)]
+        #[arg(long, value_name = "N", default_value_t = 200, value_parser = bounds::resolution)]
         resolution: usize,
         /// Directory for the files (created if needed).
         #[arg(long, value_name = "DIR", default_value = ".")]
@@ -106,6 +107,9 @@ enum Command {
     /// jerk-limited with --jerk) and writes its samples at the servo period:
     /// t,x,y,z,phi,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3.
     Trajectory(Box<commands::trajectory::Args>),
+    /// Solves an edited robot file's home again (keeping the TCP, or the
+    /// arms' readings) and writes the file closed.
+    Rehome(commands::rehome::Args),
     /// Chooses the joint layout for least parasitic yaw over a task region; writes the robot file.
     Design(Box<commands::design::Args>),
     /// Reproduces the paper's §VI: the radial sweep of three presets by the
@@ -136,6 +140,10 @@ struct Common {
     /// Angles in degrees, on input and output alike (default radians).
     #[arg(long)]
     degrees: bool,
+    /// Pass the input's other columns (an `id`, a time) through to the
+    /// output, after `status`, in their order.
+    #[arg(long)]
+    keep_columns: bool,
 }
 
 impl Common {
@@ -144,6 +152,7 @@ impl Common {
             input: self.input.as_deref(),
             output: self.output.as_deref(),
             degrees: self.degrees,
+            keep_columns: self.keep_columns,
         }
     }
 }
@@ -176,6 +185,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }
         Command::Design(args) => commands::design::run(&args),
         Command::Trajectory(args) => commands::trajectory::run(&args),
+        Command::Rehome(args) => commands::rehome::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Analyze { common } => {

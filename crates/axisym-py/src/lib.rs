@@ -151,7 +151,7 @@ fn triple<'py>(py: Python<'py>, v: [f64; 3]) -> PyResult<Bound<'py, PyTuple>> {
 /// forward kinematics.
 ///
 /// Build one with ``Manipulator.preset(name)`` (see ``Manipulator.presets()``)
-/// or ``Manipulator.from_toml(path_or_text)`` (a robot file, see the README).
+/// or ``Manipulator.from_toml(path_or_text)`` (a robot file, see docs/guide/robot-files.md).
 /// It is validated once, when it is built, and never changes; it can be
 /// pickled (as its robot file), so it travels to Dask or Ray workers.
 ///
@@ -201,7 +201,7 @@ impl PyManipulator {
         presets::names().collect()
     }
 
-    /// A manipulator from a robot file (TOML; format in the README).
+    /// A manipulator from a robot file (TOML; format in docs/guide/robot-files.md).
     ///
     /// ``source`` is a path (``str`` or ``os.PathLike``) or the file's text:
     /// a ``str`` that names an existing file is read; a ``str`` with a newline
@@ -336,7 +336,7 @@ impl PyManipulator {
     ///     else 'semi-numerical'), 'semi-numerical' (paper §V-B, the command
     ///     line's and the Rust batch API's method), 'polynomial' (every real
     ///     root of the degree-8 yaw polynomial, the valid one nearest the
-    ///     seed) or 'numerical' (Newton on all four unknowns, the baseline).
+    ///     seed) or 'numerical' (Levenberg–Marquardt on all four unknowns, the baseline).
     ///     Unknown names raise ``ValueError``; a method that does not apply
     ///     gives rows of status 'invalid'.
     /// path : bool, default False, keyword only
@@ -690,7 +690,14 @@ impl PyManipulator {
         column_radius: Option<f64>,
         joint_cone: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        use axisym::analysis::workspace::{CellStatus, Workspace, WorkspaceOptions};
+        use axisym::analysis::workspace::{
+            CellStatus, Workspace, WorkspaceOptions, MAX_RESOLUTION,
+        };
+        if !(2..=MAX_RESOLUTION).contains(&resolution) {
+            return Err(PyValueError::new_err(format!(
+                "resolution must be 2 to {MAX_RESOLUTION} cells per side, it is {resolution}"
+            )));
+        }
         let own = self.inner.spec().limits;
         let limits = axisym::Limits {
             column_radius: column_radius.or(own.column_radius),

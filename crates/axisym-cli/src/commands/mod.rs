@@ -10,5 +10,6 @@ pub mod ik;
 pub mod ik_all;
 pub mod presets;
 pub mod trajectory;
+pub mod rehome;
 pub mod verify;
 pub mod workspace;

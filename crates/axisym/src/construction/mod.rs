@@ -7,6 +7,8 @@
 pub(crate) mod build;
 pub(crate) mod home;
 pub mod presets;
+mod readings;
+pub mod rehome;
 #[cfg(feature = "std")]
 pub mod robot_file;
 pub(crate) mod seeding;
