@@ -15,7 +15,7 @@
 //! | 3 | `manipulator/` | the validated, immutable [`Manipulator`] type and its seed table | 0–2 |
 //! | 4 | `solvers/` | every [IK method](ik) and the [forward kinematics](fk), with the helpers they share below them | 0–3 |
 //! | 5 | `construction/` | [`Manipulator::new`] (validation, home, branch, applicability, seed table), [`presets`], [`robot_file`] | 0–4 |
-//! | 6 | `analysis/`, `batch.rs`, `calibration/`, `design/` | [`analysis`] (Jacobians, singularities, figures of merit, workspace), [`batch`], [`calibration`], [`design`] | 0–5 |
+//! | 6 | `analysis/`, `batch.rs`, `calibration/`, `design/`, `dynamics/` | [`analysis`] (Jacobians, singularities, figures of merit, workspace), [`batch`], [`calibration`], [`design`], [`dynamics`] | 0–5 |
 //!
 //! # Features
 //!
@@ -59,6 +59,7 @@ pub mod batch;
 pub mod calibration;
 #[cfg(feature = "std")]
 pub mod design;
+pub mod dynamics;
 
 pub use construction::presets;
 #[cfg(feature = "std")]

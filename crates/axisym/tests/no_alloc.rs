@@ -116,6 +116,46 @@ fn single_pose_calls_do_not_allocate() {
     }
 }
 
+/// The inverse dynamics (torques, terms, energy, the platform's motion) and
+/// its errors allocate nothing per call.
+#[test]
+fn dynamics_calls_do_not_allocate() {
+    use axisym::analysis::Configuration;
+    use axisym::dynamics::{platform_motion, Dynamics};
+    for name in presets::names() {
+        let m = presets::get(name).unwrap();
+        let mass = axisym::MassModel {
+            arm_inertia: [0.1; 3],
+            link_mass: vec![0.3],
+            platform_mass: 1.0,
+            platform_com: [0.01, 0.02, 0.03],
+            platform_inertia_z: 0.01,
+            payload: 0.5,
+            ..Default::default()
+        };
+        let d = Dynamics::with_mass(&m, &mass).unwrap();
+        let c = Configuration::from(m.home());
+        let mut singular = c;
+        singular.tcp[2] += 0.6;
+        let mut nan = c;
+        nan.phi = f64::NAN;
+        let n = allocations_in(|| {
+            for c in [c, singular, nan] {
+                for k in 0..50 {
+                    let v = k as f64 * 0.1;
+                    let qd = [v, -v, 0.5 * v];
+                    let _ = std::hint::black_box(d.inverse(&m, &c, qd, [1.0, v, -v]));
+                    let _ = std::hint::black_box(d.terms(&m, &c, qd));
+                    let _ = std::hint::black_box(d.energy(&m, &c, qd));
+                    let _ = std::hint::black_box(platform_motion(&m, &c, qd));
+                }
+                let _ = std::hint::black_box(d.inverse(&m, &c, [f64::NAN; 3], [0.0; 3]));
+            }
+        });
+        assert_eq!(n, 0, "{name}: {n} heap allocations in the dynamics");
+    }
+}
+
 /// The counter works: a call that does allocate is seen.
 #[test]
 fn the_counter_sees_allocations() {

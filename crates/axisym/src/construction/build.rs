@@ -186,7 +186,7 @@ fn check_drives(drives: &Drives) -> Result<(), ModelError> {
 
 /// Every mass-model value is finite and not negative; `link_mass` has one
 /// value or one per link.
-fn check_mass(mass: &MassModel, links: usize) -> Result<(), ModelError> {
+pub(crate) fn check_mass(mass: &MassModel, links: usize) -> Result<(), ModelError> {
     let scalars = [
         ("gravity", mass.gravity),
         ("platform_mass", mass.platform_mass),

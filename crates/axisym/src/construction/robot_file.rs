@@ -626,16 +626,10 @@ mod tests {
         let one = text.replace("link_mass = [0.4]", "link_mass = 0.4");
         assert_eq!(parse_spec(&one).unwrap().mass, spec.mass);
         let six = text.replace("link_mass = [0.4]", "link_mass = [1, 2, 3, 4, 5, 6]");
-        assert_eq!(
-            parse(&six)
-                .unwrap()
-                .spec()
-                .mass
-                .as_ref()
-                .unwrap()
-                .link_mass_of(5, 6),
-            6.0
-        );
+        let six = parse(&six).unwrap();
+        let six = six.spec().mass.as_ref().unwrap();
+        // exactly the sixth value, to the bit
+        assert_eq!(six.link_mass_of(5, 6).to_bits(), 6.0_f64.to_bits());
         let unknown = text.replace("payload = 0.5", "payload_mass = 0.5");
         assert!(parse(&unknown)
             .unwrap_err()
