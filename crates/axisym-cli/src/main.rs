@@ -103,6 +103,11 @@ enum Command {
     Calibrate(commands::calibrate::Args),
     /// Chooses the joint layout for least parasitic yaw over a task region; writes the robot file.
     Design(Box<commands::design::Args>),
+    /// Motor sizing: each drive's peak and RMS torque, peak speed and power
+    /// along a timed trajectory (t,q1,q2,q3[,qd1..qd3,qdd1..qdd3]) with the
+    /// robot's [mass] model, the torque–speed plot (--plot DIR); or the
+    /// holding torques over the workspace (--static).
+    Dynamics(Box<commands::dynamics::Args>),
     /// Reproduces the paper's §VI: the radial sweep of three presets by the
     /// semi-numerical and the analytical method (and numerical, polynomial);
     /// prints the largest differences, writes Fig. 5 (PNG, SVG).
@@ -170,6 +175,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             }
         }
         Command::Design(args) => commands::design::run(&args),
+        Command::Dynamics(args) => commands::dynamics::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Analyze { common } => {

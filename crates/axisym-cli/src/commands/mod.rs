@@ -4,6 +4,7 @@ pub mod analyze;
 pub mod calibrate;
 pub mod design;
 pub mod draw;
+pub mod dynamics;
 pub mod fk;
 pub mod fk_all;
 pub mod ik;
