@@ -108,6 +108,9 @@ enum Command {
     /// robot's [mass] model, the torque–speed plot (--plot DIR); or the
     /// holding torques over the workspace (--static).
     Dynamics(Box<commands::dynamics::Args>),
+    /// The robot for simulators: a MuJoCo model (--mjcf FILE) with its mass
+    /// model, assembled at home, the closed chains as equality constraints.
+    Export(commands::export::Args),
     /// Reproduces the paper's §VI: the radial sweep of three presets by the
     /// semi-numerical and the analytical method (and numerical, polynomial);
     /// prints the largest differences, writes Fig. 5 (PNG, SVG).
@@ -176,6 +179,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }
         Command::Design(args) => commands::design::run(&args),
         Command::Dynamics(args) => commands::dynamics::run(&args),
+        Command::Export(args) => commands::export::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Analyze { common } => {

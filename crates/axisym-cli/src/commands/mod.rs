@@ -5,6 +5,7 @@ pub mod calibrate;
 pub mod design;
 pub mod draw;
 pub mod dynamics;
+pub mod export;
 pub mod fk;
 pub mod fk_all;
 pub mod ik;

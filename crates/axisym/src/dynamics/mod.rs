@@ -79,9 +79,11 @@ mod energy;
 mod error;
 mod inverse;
 mod kinematics;
+mod mjcf;
 mod model;
 
 pub use error::DynamicsError;
 pub use inverse::Terms;
 pub use kinematics::{platform_motion, PlatformMotion};
+pub use mjcf::MJCF_EPSILON;
 pub use model::Dynamics;
