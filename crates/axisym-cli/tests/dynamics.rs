@@ -317,3 +317,30 @@ fn bad_input_exits_2_naming_file_line_and_field() {
         );
     }
 }
+
+#[test]
+fn export_writes_the_mujoco_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = robot(dir.path(), "triangular-411-b", MASS);
+    let xml = dir.path().join("robot.xml");
+    let (code, _, err) = run(
+        &["export", "--robot", &r, "--mjcf", xml.to_str().unwrap()],
+        b"",
+    );
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&xml).unwrap();
+    assert!(text.starts_with("<mujoco model=\"triangular-411-b\">"));
+    assert!(text.trim_end().ends_with("</mujoco>"));
+    assert_eq!(text.matches("<connect ").count(), 6);
+    assert_eq!(text.matches("type=\"ball\"").count(), 6);
+    assert_eq!(text.matches("<freejoint").count(), 1);
+    assert!(text.contains("ctrlrange=\"-500.0 500.0\""), "{text}");
+    assert!(text.contains("gravity=\"0 0 -9.81\""));
+    // to standard output, and for a robot without [mass]
+    let (code, out, _) = run(&["export", "--robot", "tau-parallel", "--mjcf", "-"], b"");
+    assert_eq!(code, 0);
+    assert_eq!(out.matches("<connect ").count(), 6);
+    let (code, _, err) = run(&["export", "--robot", "tau-parallel"], b"");
+    assert_eq!(code, 2);
+    assert!(err.contains("--mjcf"), "{err}");
+}

@@ -13,6 +13,7 @@
 pub mod batch;
 mod calibration;
 mod design;
+mod dynamics;
 pub mod fk_all;
 
 use axisym::ik::Method;
@@ -774,6 +775,7 @@ fn _axisym(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("METHODS", PyTuple::new(m.py(), batch::method_names())?)?;
     m.add("CHUNK", batch::CHUNK)?;
     calibration::register(m)?;
+    dynamics::register(m)?;
     // Keep the codes and the names in step.
     debug_assert_eq!(STATUS_NAMES[Status::Invalid as usize], "invalid");
     Ok(())

@@ -18,11 +18,21 @@ each row has a status (``r.status``, codes into ``axisym.STATUS``, and the
 See ``help(axisym.Manipulator.ik)``.
 """
 
-from ._axisym import CHUNK, METHODS, Manipulator, calibrate, design, plan_measurements
+from ._axisym import (
+    CHUNK,
+    METHODS,
+    Manipulator,
+    calibrate,
+    design,
+    export_mjcf,
+    inverse_dynamics,
+    plan_measurements,
+)
 from ._types import (
     STATUS,
     STATUS_CODES,
     Arm,
+    DynamicsResult,
     FkAllResult,
     FkAllSolution,
     FkPose,
@@ -44,6 +54,7 @@ __all__ = [
     "STATUS",
     "STATUS_CODES",
     "Arm",
+    "DynamicsResult",
     "FkAllResult",
     "FkAllSolution",
     "FkPose",
@@ -58,5 +69,7 @@ __all__ = [
     "Manipulator",
     "RobotFileError",
     "calibrate",
+    "export_mjcf",
+    "inverse_dynamics",
     "plan_measurements",
 ]

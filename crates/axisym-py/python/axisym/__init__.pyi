@@ -6,9 +6,12 @@ from ._axisym import Manipulator as Manipulator
 from ._axisym import calibrate as calibrate
 from ._axisym import plan_measurements as plan_measurements
 from ._axisym import design as design
+from ._axisym import export_mjcf as export_mjcf
+from ._axisym import inverse_dynamics as inverse_dynamics
 from ._types import STATUS as STATUS
 from ._types import STATUS_CODES as STATUS_CODES
 from ._types import Arm as Arm
+from ._types import DynamicsResult as DynamicsResult
 from ._types import FkPose as FkPose
 from ._types import FkAllResult as FkAllResult
 from ._types import FkAllSolution as FkAllSolution
@@ -29,6 +32,7 @@ __all__ = [
     "STATUS",
     "STATUS_CODES",
     "Arm",
+    "DynamicsResult",
     "FkPose",
     "FkAllResult",
     "FkAllSolution",
@@ -43,5 +47,7 @@ __all__ = [
     "Manipulator",
     "RobotFileError",
     "calibrate",
+    "export_mjcf",
+    "inverse_dynamics",
     "plan_measurements",
 ]

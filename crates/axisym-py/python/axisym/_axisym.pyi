@@ -8,7 +8,7 @@ from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union, o
 import numpy as np
 import numpy.typing as npt
 
-from ._types import Arm, FkAllResult, FkPose, FkResult, Home, IkAllResult, IkPose, IkResult, JacobianResult
+from ._types import Arm, DynamicsResult, FkAllResult, FkPose, FkResult, Home, IkAllResult, IkPose, IkResult, JacobianResult
 
 #: Status names indexed by code.
 STATUS: Tuple[str, ...]
@@ -128,3 +128,14 @@ def design(
     (r0, r1, z0, z1), metres). Returns a dict: robot, toml, feasible, parameters, start and values
     (NumPy arrays), before and after (figures, violations), evaluations. ValueError for a problem
     that cannot be run."""
+
+def inverse_dynamics(
+    robot: Manipulator,
+    q: npt.ArrayLike,
+    qd: npt.ArrayLike,
+    qdd: npt.ArrayLike,
+) -> DynamicsResult:
+    """Drive torques (N·m) along a timed trajectory: (N, 3) q, qd, qdd with the robot's [mass] model."""
+
+def export_mjcf(robot: Manipulator) -> str:
+    """The MuJoCo model (MJCF XML) of the robot with its [mass] model, assembled at home."""

@@ -419,3 +419,43 @@ def _manipulator_from_toml(text: str):
     from ._axisym import Manipulator
 
     return Manipulator.from_toml(text)
+
+
+class DynamicsResult:
+    """The drive torques along a trajectory (``axisym.inverse_dynamics``).
+
+    Attributes
+    ----------
+    tau : (N, 3) float64 array
+        Drive torques (N·m, on each arm about +z, readings' sense); NaN in
+        failed rows.
+    xyz : (N, 3) float64 array
+        The TCP of each row (m, from the forward kinematics); NaN in failed rows.
+    phi : (N,) float64 array
+        Platform yaw (rad); NaN in failed rows.
+    status : (N,) uint8 array
+        Status codes, as for ``IkResult``.
+    ok : (N,) bool array
+        ``status == 0``.
+    """
+
+    def __init__(self, tau: np.ndarray, xyz: np.ndarray, phi: np.ndarray, status: np.ndarray) -> None:
+        self.tau: np.ndarray = tau
+        self.xyz: np.ndarray = xyz
+        self.phi: np.ndarray = phi
+        self.status: np.ndarray = status
+        self.ok: np.ndarray = status == 0
+
+    def __len__(self) -> int:
+        return int(self.status.shape[0])
+
+    def __reduce__(self):
+        return (type(self), (self.tau, self.xyz, self.phi, self.status))
+
+    def counts(self) -> Dict[str, int]:
+        """How many rows have each status (statuses that do not occur are left out)."""
+        found = np.bincount(self.status, minlength=len(STATUS))
+        return {STATUS[code]: int(n) for code, n in enumerate(found) if n}
+
+    def __repr__(self) -> str:
+        return f"DynamicsResult({len(self)} rows, {self.counts()})"

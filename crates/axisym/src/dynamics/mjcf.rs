@@ -43,8 +43,22 @@ fn v3(v: [f64; 3]) -> String {
 
 impl Dynamics {
     /// The MJCF (MuJoCo XML) of the manipulator with this mass model,
-    /// assembled at home (see the [module docs](self) for the bodies,
-    /// joints and constraints, and the guide for how to load it).
+    /// assembled at home:
+    ///
+    /// * bodies `arm1`…`arm3` on hinges `q1`…`q3` about z (`ref` is home's
+    ///   reading, so MuJoCo's `qpos` of a hinge is the reading), with the
+    ///   arm's inertia; motors `drive1`…`drive3` (`ctrlrange` the `[drives]`
+    ///   torque when given);
+    /// * bodies `link{arm}_{link}`, children of their arm, on ball joints at
+    ///   `U`: the rods as rigid bodies (mass at the middle, `m l²/12` across);
+    /// * body `platform` on a free joint, its frame at the TCP turned by
+    ///   home's yaw, the payload a rigidly attached child body at the TCP;
+    /// * `<equality><connect>` between each link's far end and the platform
+    ///   at `P`: the closed chains.
+    ///
+    /// Every mass or moment of inertia of a moving body below
+    /// [`MJCF_EPSILON`] is raised to it (MuJoCo refuses less), including a
+    /// rod's moment about its own axis.
     ///
     /// ```
     /// let m = axisym::presets::get("tau-triangular").unwrap();
