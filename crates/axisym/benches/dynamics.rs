@@ -1,7 +1,7 @@
 //! Criterion benchmarks of the inverse dynamics (`axisym::dynamics`): one
 //! call of `Dynamics::inverse` (τ from q, q̇, q̈ at a solved pose), of
 //! `Dynamics::terms` (M, Coriolis, gravity) and of the FK + inverse of one
-//! trajectory sample, warm along a path. See BENCHMARKS.md for the figures.
+//! trajectory sample, warm along a path; 64 poses along a short TCP path. See BENCHMARKS.md for the figures.
 //!
 //! `cargo bench -p axisym --bench dynamics`
 
@@ -9,7 +9,7 @@
 
 use axisym::analysis::Configuration;
 use axisym::dynamics::Dynamics;
-use axisym::{fk, presets, MassModel};
+use axisym::{fk, ik, presets, MassModel};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
@@ -30,19 +30,18 @@ fn dynamics(c: &mut Criterion) {
         let m = presets::get(name).unwrap();
         let d = Dynamics::with_mass(&m, &mass()).unwrap();
         let h = m.home();
-        // 64 poses along a short joint path, solved once outside the loop
+        // 64 poses along a short TCP path, solved once outside the loop
         let poses: Vec<Configuration> = {
-            let mut path = fk::PathFk::new(&m);
+            let mut path = ik::PathIk::new(&m);
             (0..64)
                 .map(|i| {
                     let t = i as f64 / 64.0;
-                    let q = [h.q[0] + 0.05 * t, h.q[1] - 0.04 * t, h.q[2] + 0.03 * t];
-                    let sol = path.solve(q).unwrap();
-                    Configuration {
-                        tcp: sol.tcp,
-                        phi: sol.phi,
-                        q,
-                    }
+                    let tcp = [
+                        h.tcp[0] + 0.05 * t,
+                        h.tcp[1] + 0.04 * t,
+                        h.tcp[2] - 0.03 * t,
+                    ];
+                    Configuration::new(tcp, path.solve(tcp).unwrap())
                 })
                 .collect()
         };
