@@ -534,3 +534,75 @@ proptest! {
         prop_assert!(error < 1e-6, "relative error {:e}", error);
     }
 }
+
+/// The link forces: massless links carry tension only, along their axis;
+/// at rest the links together hold the platform and payload; a link's
+/// forces at its two ends differ by its own weight at rest.
+#[test]
+fn link_forces_balance_the_platform() {
+    for name in presets::names() {
+        let m = presets::get(name).unwrap();
+        let h = m.home();
+        let c = Configuration::from(h);
+        let massless = MassModel {
+            platform_mass: 1.5,
+            payload: 0.5,
+            ..Default::default()
+        };
+        let d = Dynamics::with_mass(&m, &massless).unwrap();
+        let f = d.link_forces(&m, &c, [0.0; 3], [0.0; 3]).unwrap();
+        let lift: f64 = f.on_platform.iter().map(|v| v[2]).sum();
+        assert!((lift - 2.0 * 9.81).abs() < 1e-9, "{name}: {lift}");
+        let (s, co) = h.phi.sin_cos();
+        let mut k = 0;
+        for arm in m.arms() {
+            for link in &arm.links {
+                // P − U at home
+                let (sp, cp) = (h.q[arm_index(&m, k)] + link.theta).sin_cos();
+                let [mx, my, mz] = link.p;
+                let d = [
+                    h.tcp[0] + co * mx - s * my - link.a * cp,
+                    h.tcp[1] + s * mx + co * my - link.a * sp,
+                    h.tcp[2] + mz - link.h,
+                ];
+                let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                let on_p = f.on_platform[k];
+                // along the link, pulling P towards U by the tension
+                for j in 0..3 {
+                    assert!(
+                        (on_p[j] + f.tension[k] * d[j] / l).abs() < 1e-9,
+                        "{name} link {k}"
+                    );
+                    assert!((on_p[j] + f.on_arm[k][j]).abs() < 1e-9, "{name} link {k}");
+                }
+                k += 1;
+            }
+        }
+        // with the links' own weight: each link's end forces differ by it
+        let heavy = Dynamics::with_mass(&m, &full_mass()).unwrap();
+        let f = heavy.link_forces(&m, &c, [0.0; 3], [0.0; 3]).unwrap();
+        for (k, mass) in full_mass().link_mass.iter().enumerate() {
+            // on the link: −on_platform − on_arm; gravity −m g
+            let net_z = -f.on_platform[k][2] - f.on_arm[k][2] - mass * 9.81;
+            assert!(net_z.abs() < 1e-9, "{name} link {k}: {net_z}");
+        }
+        let weight = 9.81 * (1.7 + 0.8 + full_mass().link_mass.iter().sum::<f64>());
+        let held: f64 = f.on_arm.iter().map(|v| -v[2]).sum();
+        assert!(
+            (held - weight).abs() < 1e-9 * weight,
+            "{name}: {held} vs {weight}"
+        );
+    }
+}
+
+/// The arm (from 0) of link `k` in the manipulator's link order.
+fn arm_index(m: &Manipulator, k: usize) -> usize {
+    let mut seen = 0;
+    for (i, arm) in m.arms().iter().enumerate() {
+        seen += arm.links.len();
+        if k < seen {
+            return i;
+        }
+    }
+    unreachable!()
+}

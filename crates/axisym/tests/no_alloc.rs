@@ -148,6 +148,7 @@ fn dynamics_calls_do_not_allocate() {
                     let _ = std::hint::black_box(d.terms(&m, &c, qd));
                     let _ = std::hint::black_box(d.energy(&m, &c, qd));
                     let _ = std::hint::black_box(platform_motion(&m, &c, qd));
+                    let _ = std::hint::black_box(d.link_forces(&m, &c, qd, [1.0, v, -v]));
                 }
                 let _ = std::hint::black_box(d.inverse(&m, &c, [f64::NAN; 3], [0.0; 3]));
             }

@@ -30,6 +30,14 @@ pub enum DynamicsError {
     /// [`Singularity::Direct`](crate::Singularity::Direct)).
     #[error(transparent)]
     Configuration(AnalysisError),
+    /// The link forces of a manipulator with more links than
+    /// [`RESOLVED_LINKS`](super::RESOLVED_LINKS): the tensions are not
+    /// determined by the platform's six equations.
+    #[error("the link forces of {links} links are not determined (six are)")]
+    LinkCount {
+        /// The manipulator's links.
+        links: usize,
+    },
     /// The [`Dynamics`](super::Dynamics) was built for a manipulator with a
     /// different number of links than the one passed.
     #[error("the dynamics were built for {built} links, the manipulator has {given}")]

@@ -55,6 +55,10 @@
 //! generalised force in `x` and mapped by `Gᵀ`; nothing is differentiated
 //! numerically and nothing is allocated.
 //!
+//! The forces in the links ([`Dynamics::link_forces`]) follow from the same
+//! point accelerations by Newton–Euler: each rod's moment about `U`, then the
+//! platform's six equations for the six tensions.
+//!
 //! The energy `T + V` ([`Dynamics::energy`]) is summed body by body from the
 //! definitions above; along any motion `Σ τ_k q̇_k = d/dt (T + V)`, the
 //! independent check of the tests.
@@ -77,12 +81,14 @@
 
 mod energy;
 mod error;
+mod forces;
 mod inverse;
 mod kinematics;
 mod mjcf;
 mod model;
 
 pub use error::DynamicsError;
+pub use forces::{LinkForces, RESOLVED_LINKS};
 pub use inverse::Terms;
 pub use kinematics::{platform_motion, PlatformMotion};
 pub use mjcf::MJCF_EPSILON;
