@@ -18,11 +18,22 @@ each row has a status (``r.status``, codes into ``axisym.STATUS``, and the
 See ``help(axisym.Manipulator.ik)``.
 """
 
-from ._axisym import CHUNK, METHODS, Manipulator, calibrate, design, plan_measurements, trajectory
+from ._axisym import (
+    CHUNK,
+    METHODS,
+    Manipulator,
+    calibrate,
+    design,
+    export_mjcf,
+    inverse_dynamics,
+    plan_measurements,
+    trajectory,
+)
 from ._types import (
     STATUS,
     STATUS_CODES,
     Arm,
+    DynamicsResult,
     FkAllResult,
     FkAllSolution,
     FkPose,
@@ -44,6 +55,7 @@ __all__ = [
     "STATUS",
     "STATUS_CODES",
     "Arm",
+    "DynamicsResult",
     "FkAllResult",
     "FkAllSolution",
     "FkPose",
@@ -59,5 +71,7 @@ __all__ = [
     "RobotFileError",
     "calibrate",
     "trajectory",
+    "export_mjcf",
+    "inverse_dynamics",
     "plan_measurements",
 ]
