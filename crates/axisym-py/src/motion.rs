@@ -28,7 +28,8 @@ fn rows<'py>(py: Python<'py>, v: Vec<[f64; 3]>) -> PyResult<Bound<'py, PyArray2<
 /// each corner). The limits are per arm, in rad/s, rad/s², rad/s³ and N·m
 /// (``velocity``, ``acceleration``, ``jerk``, ``torque``), and of the TCP
 /// (``feed`` in m/s, ``tcp_acceleration`` in m/s²); any not given comes
-/// from the robot file's ``[drives]``. ``grid`` is the number of
+/// from the robot file's ``[drives]``. With the robot file's ``[mass]``, the
+/// samples carry the drive torques (``tau``) and ``torque`` limits them. ``grid`` is the number of
 /// gridpoints (default: chosen from the path), ``max_condition`` the bound
 /// on the IK Jacobian's condition number along the path.
 ///
@@ -87,7 +88,16 @@ pub fn trajectory<'py>(
                 None => Path::spline(&points),
                 Some(tolerance) => Path::blended(&points, tolerance),
             }?;
-            plan(m, &path, &limits, &options, None)
+            // the robot's [mass] was validated with the robot file
+            let dynamics = m
+                .spec()
+                .mass
+                .as_ref()
+                .and_then(|_| axisym::dynamics::Dynamics::new(m).ok());
+            let inverse = dynamics
+                .as_ref()
+                .map(|d| d as &dyn axisym::motion::InverseDynamics);
+            plan(m, &path, &limits, &options, inverse)
         })
         .map_err(value_error)?;
     let s = &traj.samples;

@@ -317,7 +317,13 @@ pub fn time_and_write(
     );
     spinner.enable_steady_tick(Duration::from_millis(120));
     let started = Instant::now();
-    let result = motion::plan(m, path, &limits, &options, None);
+    // with a mass model: torque columns, and torque limits if given
+    let dynamics = match m.spec().mass {
+        Some(_) => Some(axisym::dynamics::Dynamics::new(m).map_err(|e| anyhow!("{e}"))?),
+        None => None,
+    };
+    let inverse = dynamics.as_ref().map(|d| d as &dyn motion::InverseDynamics);
+    let result = motion::plan(m, path, &limits, &options, inverse);
     spinner.finish_and_clear();
     let traj = match result {
         Ok(t) => t,

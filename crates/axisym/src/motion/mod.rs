@@ -13,6 +13,7 @@
 //! | [`plan()`] (`plan`) | the whole: timing, jerk passes, sampling, checks |
 //! | [`MotionLimits`], [`PlanOptions`] (`limits`) | what must hold, and how |
 //! | [`Trajectory`] (`trajectory`) | the samples and the summary |
+//! | `torque` | the mass model's inverse dynamics ([`crate::dynamics::Dynamics`]) as the timing's [`InverseDynamics`] |
 //!
 //! ```
 //! use axisym::motion::{plan, MotionLimits, Path, PlanOptions};
@@ -42,6 +43,7 @@ mod path;
 mod plan;
 mod time_law;
 mod topp;
+mod torque;
 mod trajectory;
 
 pub use binding::Binding;

@@ -312,6 +312,16 @@ pub fn plan(
             Some(d) if limits.torque.is_some() => Some(torque_rows(m, &points, d)?),
             _ => None,
         };
+        if let (Some(limit), Some(rows)) = (limits.torque, torque.as_deref()) {
+            // at rest at both ends of the stretch the drives hold the pose
+            for (p, t) in [(points.first(), rows.first()), (points.last(), rows.last())] {
+                if let (Some(p), Some(t)) = (p, t) {
+                    if (0..3).any(|k| !(t.g[k].abs() <= limit[k] * super::topp::MARGIN)) {
+                        return Err(MotionError::Infeasible { s: p.s });
+                    }
+                }
+            }
+        }
         let mut scales = alloc::vec![Scale::default(); points.len()];
         let profile = time_optimal(&points, limits, torque.as_deref(), &scales)?;
         let speed_curve = profile
@@ -360,6 +370,7 @@ fn sample_and_check(
     let jerk_window = stretches.first().map_or(0.0, |s| s.law.window());
     let mut lambda = 1.0;
     let mut samples = Vec::new();
+    let mut statics = Vec::new();
     let mut peaks = Peaks::default();
     for attempt in 0..6 {
         // whole periods: stretch every part alike
@@ -381,8 +392,16 @@ fn sample_and_check(
                 ..s
             })
             .collect();
-        samples = sample(m, path, &stretches, count as usize, period, dynamics)?;
-        let (p, need) = check(&samples, limits, path, period);
+        samples = sample(
+            m,
+            path,
+            &stretches,
+            count as usize,
+            period,
+            dynamics,
+            &mut statics,
+        )?;
+        let (p, need) = check(&samples, &statics, limits, path, period);
         peaks = p;
         if need <= 1.0 || attempt == 5 {
             break;
@@ -441,8 +460,10 @@ fn sample(
     count: usize,
     period: f64,
     dynamics: Option<&dyn InverseDynamics>,
+    statics: &mut Vec<[f64; 3]>,
 ) -> Result<Vec<Sample>, MotionError> {
     let mut out = Vec::with_capacity(count + 1);
+    statics.clear();
     let mut ik = PathIk::new(m);
     let mut starts = Vec::with_capacity(stretches.len());
     let mut t0 = 0.0;
@@ -470,6 +491,11 @@ fn sample(
             qdd[i] = p.dq[i] * state.sdd + p.ddq[i] * state.sd * state.sd;
         }
         let tau = dynamics.and_then(|d| d.torque(m, &p.configuration(), qd, qdd));
+        if let Some(d) = dynamics {
+            // the torque at rest there: what a uniform stretch leaves
+            let at_rest = d.torque(m, &p.configuration(), [0.0; 3], [0.0; 3]);
+            statics.push(at_rest.unwrap_or([0.0; 3]));
+        }
         let mut tcp_velocity = [0.0; 3];
         let mut tcp_acceleration = [0.0; 3];
         for i in 0..3 {
@@ -491,9 +517,13 @@ fn sample(
             tau,
         });
     }
-    // the ends at rest exactly
+    // the ends at rest exactly, holding the pose
     for end in [0, out.len().saturating_sub(1)] {
         if let Some(sample) = out.get_mut(end) {
+            if let (Some(d), Some(g)) = (dynamics, statics.get(end)) {
+                let _ = d;
+                sample.tau = Some(*g);
+            }
             sample.sd = 0.0;
             sample.sdd = 0.0;
             sample.qd = [0.0; 3];
@@ -507,7 +537,13 @@ fn sample(
 
 /// The peaks of every limit on the samples, and the uniform stretch `λ ≥ 1`
 /// that brings them all within their limits (1 when they already are).
-fn check(samples: &[Sample], limits: &MotionLimits, path: &Path, period: f64) -> (Peaks, f64) {
+fn check(
+    samples: &[Sample],
+    statics: &[[f64; 3]],
+    limits: &MotionLimits,
+    path: &Path,
+    period: f64,
+) -> (Peaks, f64) {
     let mut peaks = Peaks::default();
     let n = samples.len();
     let mut need = 1.0_f64;
@@ -552,9 +588,22 @@ fn check(samples: &[Sample], limits: &MotionLimits, path: &Path, period: f64) ->
             if let (Some(limit), Some(tau)) = (limits.torque, s.tau) {
                 let r = tau[k].abs() / limit[k];
                 peaks.torque[k] = peaks.torque[k].max(r);
-                // the dynamic part scales as 1/λ², gravity does not: fold
-                // conservatively as an acceleration
-                fold(r, HOLD, 2.0);
+                // a stretch by λ leaves the torque at rest g and divides the
+                // rest δ = τ − g by λ²: |g + δ/λ²| ≤ T needs
+                // 1/λ² ≤ (T − g)/δ for δ > 0, (T + g)/(−δ) for δ < 0
+                if r > 1.0 + HOLD {
+                    let g = statics.get(idx).map_or(0.0, |g| g[k]);
+                    let delta = tau[k] - g;
+                    let room = if delta > 0.0 {
+                        limit[k] - g
+                    } else {
+                        limit[k] + g
+                    };
+                    if room > 0.0 && delta != 0.0 {
+                        let mu = room / delta.abs();
+                        fold(1.0 / mu, 0.0, 2.0);
+                    }
+                }
             }
         }
         let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
