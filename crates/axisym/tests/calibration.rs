@@ -197,6 +197,20 @@ fn check_calibration(nominal: &Manipulator, seed: u64, options: &Options) {
             // direction is reported by its largest components only
             continue;
         }
+        if g.name.contains(".offset") {
+            // the offset carries the common angle: the first θ of the arm
+            // stays at its nominal value, the offset is free
+            let held: Vec<&calibration::Estimate> = g
+                .components
+                .iter()
+                .map(|(p, _)| &cal.estimates[index(p)])
+                .filter(|e| !e.free)
+                .collect();
+            assert_eq!(held.len(), 1, "{name}: {}", g.name);
+            assert!(held[0].name.ends_with(".theta"), "{name}: {}", g.name);
+            assert_eq!(held[0].value, held[0].nominal, "{name}: {}", g.name);
+            continue;
+        }
         // components of the change along the direction, in units of each
         // parameter's change scale: a linear gauge keeps its nominal value
         let along: f64 = g

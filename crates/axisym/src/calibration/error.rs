@@ -2,6 +2,45 @@
 
 use crate::{FkError, ModelError};
 
+/// A row that was not used, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkippedRow {
+    /// The row (from 1).
+    pub row: usize,
+    /// Why.
+    pub error: CalibrationError,
+}
+
+/// The message of [`CalibrationError::TooManySkipped`]: how many rows were
+/// skipped for each reason, and the first of each.
+fn too_many_skipped(usable: usize, total: usize, needed: usize, skipped: &[SkippedRow]) -> String {
+    let mut kinds: Vec<(&'static str, usize, &SkippedRow)> = Vec::new();
+    for s in skipped {
+        let kind = match s.error {
+            CalibrationError::NonFinite { .. } => "with a missing or non-numeric value",
+            CalibrationError::NotAssembled { .. } => {
+                "whose readings the nominal model cannot assemble"
+            }
+            CalibrationError::Unreachable { .. } => {
+                "whose TCP is far from where the model puts the readings"
+            }
+            _ => "unusable",
+        };
+        match kinds.iter_mut().find(|k| k.0 == kind) {
+            Some(k) => k.1 += 1,
+            None => kinds.push((kind, 1, s)),
+        }
+    }
+    let reasons: Vec<String> = kinds
+        .iter()
+        .map(|(kind, n, first)| format!("{n} {kind} (first: row {}: {})", first.row, first.error))
+        .collect();
+    format!(
+        "{usable} of {total} rows usable, at least {needed} needed; skipped: {}",
+        reasons.join("; ")
+    )
+}
+
 /// Why [`identify`](fn@super::identify) or [`plan`](fn@super::plan) failed.
 /// Rows count from 1, in the order the measurements were given.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -87,6 +126,19 @@ pub enum CalibrationError {
         expected: usize,
         /// Values given.
         found: usize,
+    },
+    /// Too many rows were skipped as unusable (see
+    /// [`super::Options::skip_bad_rows`]) for the rest to identify the model.
+    #[error("{}", too_many_skipped(*usable, *total, *needed, skipped))]
+    TooManySkipped {
+        /// Rows usable.
+        usable: usize,
+        /// Rows given.
+        total: usize,
+        /// The smallest number of rows that suffices.
+        needed: usize,
+        /// Every skipped row and why.
+        skipped: Vec<SkippedRow>,
     },
     /// An option is out of range.
     #[error("option `{option}`: {rule}")]

@@ -17,12 +17,16 @@
 //! computed from the SVD of the Jacobian with the unidentifiable directions
 //! projected out, so the parameters never move along them.
 
+use super::accuracy::{self, Accuracy};
 use super::closure::Geometry;
-use super::error::CalibrationError;
+use super::diagnosis::{Failure, ACCURACY_FACTOR, CONDITION_LIMIT, NOISE_FACTOR};
+use super::error::{CalibrationError, SkippedRow};
 use super::identifiability::{self, Gauge, Observability};
 use super::jacobian::tcp_jacobian;
 use super::measurement::Measurement;
 use super::parameters::ErrorModel;
+use super::prior::Prior;
+use super::region::Region;
 use crate::fk::{self, FkSeed};
 use crate::{Manipulator, ManipulatorSpec};
 use nalgebra::{DMatrix, DVector};
@@ -32,6 +36,7 @@ use nalgebra::{DMatrix, DVector};
 /// ```
 /// let o = axisym::calibration::Options::default();
 /// assert!(o.fix.is_empty() && o.outliers.is_none());
+/// assert!(o.prior.is_some() && o.noise == 50e-6);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
@@ -40,9 +45,10 @@ pub struct Options {
     pub fix: Vec<String>,
     /// Largest number of Levenberg–Marquardt iterations (per fit).
     pub max_iterations: usize,
-    /// Drop the measurements whose residual after the fit exceeds this
-    /// many times the median residual, and fit again (until none is
-    /// dropped, at most 5 rounds). `None`: keep every measurement.
+    /// Drop the measurement with the largest residual while it exceeds
+    /// this many times the median residual, fitting again after each (so
+    /// one outlier costs one row; at most a quarter of the rows).
+    /// `None`: keep every measurement.
     pub outliers: Option<f64>,
     /// Skip the rows that cannot be used (non-finite values, readings that
     /// do not assemble, a TCP far from the model) instead of failing, and
@@ -51,6 +57,17 @@ pub struct Options {
     /// A measured TCP farther than this times the manipulator's scale from
     /// where the nominal model puts its readings is rejected as unreachable.
     pub gross: f64,
+    /// The expected measurement noise, standard deviation per axis (m):
+    /// the first weight of the prior, and the level a residual must stay
+    /// near ([`Failure::ResidualAboveNoise`]). Default 50 µm.
+    pub noise: f64,
+    /// The drawing's build tolerance as a prior (a MAP fit, see
+    /// [`Prior`]); `None`: plain least squares. Default
+    /// [`Prior::default`].
+    pub prior: Option<Prior>,
+    /// Where the accuracy is predicted ([`Calibration::predicted`]);
+    /// `None`: [`Region::of`] the nominal manipulator.
+    pub region: Option<Region>,
 }
 
 impl Default for Options {
@@ -61,17 +78,11 @@ impl Default for Options {
             outliers: None,
             skip_bad_rows: false,
             gross: 0.1,
+            noise: 50e-6,
+            prior: Some(Prior::default()),
+            region: None,
         }
     }
-}
-
-/// A row that was not used, and why.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SkippedRow {
-    /// The row (from 1).
-    pub row: usize,
-    /// Why.
-    pub error: CalibrationError,
 }
 
 /// The TCP errors of the used measurements under one model.
@@ -122,12 +133,13 @@ pub struct Estimate {
     pub nominal: f64,
     /// The calibrated value.
     pub value: f64,
-    /// Its standard deviation from the covariance `s² (JᵀJ)⁺` (m or rad);
-    /// `None` for a fixed parameter or when there are no redundant
-    /// measurements.
+    /// Its standard deviation (m or rad) from the covariance: `s² (JᵀJ)⁺`
+    /// over the identifiable directions for least squares, the posterior
+    /// `(σ⁻² JᵀJ + T⁻²)⁻¹` with a prior; `None` for a fixed parameter or
+    /// when there are no redundant measurements.
     pub std_dev: Option<f64>,
-    /// Whether the fit could move it (not fixed by the user, seen by the
-    /// data).
+    /// Whether the fit could move it (not fixed by the user or by the
+    /// offset/θ gauge, seen by the data).
     pub free: bool,
     /// The norm of its column of the identification Jacobian at the nominal
     /// parameters (m/m or m/rad), by which the fit scales it; 0 when not
@@ -155,18 +167,38 @@ pub struct Calibration {
     pub before: Residuals,
     /// Errors of the calibrated model.
     pub after: Residuals,
-    /// Rows dropped as outliers (from 1).
+    /// Rows dropped as outliers (from 1), in the order they were dropped.
     pub dropped: Vec<usize>,
     /// Rows skipped as unusable.
     pub skipped: Vec<SkippedRow>,
     /// Levenberg–Marquardt iterations, over every round.
     pub iterations: usize,
-    /// Residual standard deviation per axis (m): `sqrt(SSR / (3n − r))`.
+    /// Residual standard deviation per axis (m): `sqrt(SSR / (3n − r))`,
+    /// with `r` the effective number of parameters the data determine.
     pub sigma: Option<f64>,
+    /// The TCP error to expect on poses not measured, over
+    /// [`Options::region`]; `None` without redundant measurements or when
+    /// no configuration of the region is usable.
+    pub predicted: Option<Accuracy>,
+    /// Why the calibration should not be trusted; empty when it succeeded.
+    pub failures: Vec<Failure>,
+}
+
+impl Calibration {
+    /// Whether any [`Failure`] applies.
+    pub fn failed(&self) -> bool {
+        !self.failures.is_empty()
+    }
 }
 
 /// Identifies the parameters of [`ErrorModel::new`]`(nominal)` from
 /// measurements.
+///
+/// The encoder offset of an arm and the `θ` of its links are one direction
+/// for a TCP measurement (only `q + offset + θ` is seen): the offset carries
+/// it, the `θ` of the arm's first distinct link stays nominal (on the
+/// coupled arm the other link's `θ` carries their difference). Fixing an
+/// arm's offset (`fix`) frees that `θ` instead.
 ///
 /// See the [module](super) documentation for an example.
 ///
@@ -175,10 +207,11 @@ pub struct Calibration {
 /// [`CalibrationError::NonFinite`], [`CalibrationError::NotAssembled`] or
 /// [`CalibrationError::Unreachable`] naming the first bad row (unless
 /// [`Options::skip_bad_rows`]), [`CalibrationError::TooFewMeasurements`],
+/// [`CalibrationError::TooManySkipped`] when skipping left too few,
 /// [`CalibrationError::UnknownParameter`] for a name to fix,
 /// [`CalibrationError::LostAssembly`] when the fit leaves the measurements'
 /// assembly, [`CalibrationError::Model`] when the result is not a valid
-/// manipulator.
+/// manipulator, [`CalibrationError::InvalidOption`].
 pub fn identify(
     nominal: &Manipulator,
     measurements: &[Measurement],
@@ -190,14 +223,31 @@ pub fn identify(
             rule: "a positive fraction of the scale",
         });
     }
-    if options.outliers.is_some_and(|k| !(k > 1.0)) {
+    if options
+        .outliers
+        .is_some_and(|k| !(k > 1.0 && k.is_finite()))
+    {
         return Err(CalibrationError::InvalidOption {
             option: "outliers",
-            rule: "a factor above 1 times the median residual",
+            rule: "a finite factor above 1 times the median residual",
         });
     }
+    if !(options.noise > 0.0 && options.noise.is_finite()) {
+        return Err(CalibrationError::InvalidOption {
+            option: "noise",
+            rule: "a positive, finite standard deviation (m)",
+        });
+    }
+    if let Some(p) = &options.prior {
+        p.check()?;
+    }
+    let region = options.region.unwrap_or_else(|| Region::of(nominal));
+    region.check()?;
     let model = ErrorModel::new(nominal);
-    let fixed = model.select(&options.fix)?;
+    let user_fixed = model.select(&options.fix)?;
+    let carried = carried_thetas(&model, &user_fixed);
+    let mut fixed = user_fixed.clone();
+    fixed.extend(carried.iter().copied());
     let nominal_values = model.values(nominal.spec());
     let scale = nominal.scale();
 
@@ -216,6 +266,15 @@ pub fn identify(
             Err(error) => return Err(error),
         }
     }
+    let identifiable = structural_rank(&model, &fixed, &nominal_values);
+    if !skipped.is_empty() && (rows.is_empty() || 3 * rows.len() < identifiable) {
+        return Err(CalibrationError::TooManySkipped {
+            usable: rows.len(),
+            total: measurements.len(),
+            needed: identifiable.div_ceil(3).max(1),
+            skipped,
+        });
+    }
     let geometry = Geometry::new(&model, &nominal_values);
     let before = Residuals::new(
         rows.iter().map(|r| r.number).collect(),
@@ -225,65 +284,87 @@ pub fn identify(
     let mut values = nominal_values.clone();
     let mut dropped = Vec::new();
     let mut iterations = 0;
-    let mut round = 0;
-    let (setup, fit) = loop {
-        // every round starts from the nominal model: a round with outliers
-        // may have pulled the parameters far along weakly seen directions
+    let max_drops = rows.len() / 4;
+    let (setup, fit, sigma_w) = loop {
+        // every round starts from the nominal model: a round with an
+        // outlier may have pulled the parameters along weakly seen
+        // directions
         values.copy_from_slice(&nominal_values);
         for row in rows.iter_mut() {
             row.pose = row.nominal;
         }
-        let setup = Setup::new(&model, &geometry, &rows, &fixed, &nominal_values)?;
-        let fit = fit(
-            &model,
-            &setup,
-            &mut values,
-            &mut rows,
-            options.max_iterations,
-            scale,
-        )?;
-        iterations += fit.iterations;
-        round += 1;
-        let Some(factor) = options.outliers else {
-            break (setup, fit);
-        };
-        let mut norms: Vec<f64> = fit.errors.iter().map(|e| norm3(*e)).collect();
-        norms.sort_by(f64::total_cmp);
-        let median = norms[norms.len() / 2];
-        let limit = factor * median;
-        let keep: Vec<bool> = fit.errors.iter().map(|e| !(norm3(*e) > limit)).collect();
-        if keep.iter().all(|&k| k) || round >= 5 {
-            break (setup, fit);
-        }
-        let mut kept = Vec::new();
-        for (row, k) in rows.into_iter().zip(keep) {
-            if k {
-                kept.push(row);
-            } else {
-                dropped.push(row.number);
+        let setup = Setup::new(&model, &geometry, &rows, &fixed, &carried, &nominal_values)?;
+        let weights = options.prior.map(|p| {
+            setup
+                .free
+                .iter()
+                .map(|&i| 1.0 / p.of(model.parameters()[i].kind))
+                .collect::<Vec<f64>>()
+        });
+        // the prior weighs the data by the noise: estimated from the
+        // residuals, refitted until it agrees with the weight used
+        let mut sigma_w = options.noise;
+        let mut rounds = 0;
+        let fit = loop {
+            let prior = weights.as_ref().map(|w| PriorRows {
+                nominal: &nominal_values,
+                weights: w.iter().map(|w| w * sigma_w).collect(),
+            });
+            let f = fit(
+                &model,
+                &setup,
+                &mut values,
+                &mut rows,
+                options.max_iterations,
+                scale,
+                prior.as_ref(),
+            )?;
+            iterations += f.iterations;
+            rounds += 1;
+            let Some(s) = f.sigma else { break f };
+            if prior.is_none() || rounds >= 8 {
+                break f;
             }
+            let next = s.max(1e-12 * scale);
+            if (next / sigma_w - 1.0).abs() < 0.3 {
+                break f;
+            }
+            sigma_w = next;
+        };
+        let Some(factor) = options.outliers else {
+            break (setup, fit, sigma_w);
+        };
+        let norms: Vec<f64> = fit.errors.iter().map(|e| norm3(*e)).collect();
+        let mut sorted = norms.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted[sorted.len() / 2];
+        let worst = norms
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, 0.0), |acc, (k, n)| if n > acc.1 { (k, n) } else { acc });
+        if !(worst.1 > factor * median) || dropped.len() >= max_drops {
+            break (setup, fit, sigma_w);
         }
-        rows = kept;
+        dropped.push(rows.remove(worst.0).number);
     };
     let used: Vec<usize> = rows.iter().map(|r| r.number).collect();
     let after = Residuals::new(used.clone(), fit.errors.clone());
+    let sigma = fit.sigma;
+    let prior_used = options.prior.is_some();
 
-    // covariance in the identifiable subspace
-    let m_rows = 3 * rows.len();
-    let r = fit.spectrum.directions.len();
-    let ssr: f64 = fit
-        .errors
-        .iter()
-        .map(|e| e.iter().map(|v| v * v).sum::<f64>())
-        .sum();
-    let sigma = (m_rows > r).then(|| (ssr / (m_rows - r) as f64).sqrt());
+    // covariance of the scaled free parameters: σ² Σ v vᵀ / s² over the
+    // directions of the fit (with a prior: the posterior, the prior rows
+    // weighed by the same σ)
     let nf = setup.free.len();
-    let mut var = vec![0.0; nf];
-    for (s, _, v) in &fit.spectrum.directions {
-        for (i, vi) in v.iter().enumerate() {
-            var[i] += vi * vi / (s * s);
+    let sigma_c = if prior_used { Some(sigma_w) } else { sigma };
+    let cov = sigma_c.map(|s| {
+        let mut c = DMatrix::zeros(nf, nf);
+        for (sv, _, v) in &fit.full.directions {
+            c += v * v.transpose() * (s * s / (sv * sv));
         }
-    }
+        c
+    });
     let mut estimates: Vec<Estimate> = model
         .parameters()
         .iter()
@@ -300,7 +381,9 @@ pub fn identify(
     for (k, &i) in setup.free.iter().enumerate() {
         estimates[i].free = true;
         estimates[i].column_norm = setup.scales[k];
-        estimates[i].std_dev = sigma.map(|s| s * var[k].sqrt() / setup.scales[k]);
+        estimates[i].std_dev = cov
+            .as_ref()
+            .map(|c| c[(k, k)].max(0.0).sqrt() / setup.scales[k]);
     }
 
     let mut spec = model.apply(nominal, &values)?;
@@ -321,11 +404,34 @@ pub fn identify(
         }
     );
     let manipulator = Manipulator::new(spec.clone())?;
-    let observability = Observability::from_singular_values(&fit.spectrum.values, m_rows);
+    let m_rows = 3 * rows.len();
+    let observability = Observability::from_singular_values(&fit.data.values, m_rows);
     let mut gauges = setup.gauges.clone();
-    for (n, u) in fit.spectrum.unexcited.iter().enumerate() {
-        gauges.push(setup.unnamed(&model, u, n + 1));
+    for (n, u) in fit.unexcited.iter().enumerate() {
+        let mut g = setup.unnamed(&model, u, n + 1);
+        if prior_used {
+            g.description = "a combination these measurements do not see to first order at \
+                             the nominal parameters (a special geometry, or too little variety \
+                             in the poses): held near the drawing by the prior"
+                .into();
+        }
+        gauges.push(g);
     }
+    let g = Geometry::new(&model, &values);
+    let predicted = cov
+        .as_ref()
+        .and_then(|c| accuracy::predict(&manipulator, &g, &setup.free, &setup.scales, c, &region));
+    let failures = diagnose(&Diagnosis {
+        model: &model,
+        setup: &setup,
+        fit: &fit,
+        after: &after,
+        noise: options.noise,
+        predicted: predicted.as_ref(),
+        estimates: &estimates,
+        cov: cov.as_ref(),
+        prior: prior_used,
+    });
     Ok(Calibration {
         spec,
         manipulator,
@@ -338,7 +444,117 @@ pub fn identify(
         skipped,
         iterations,
         sigma,
+        predicted,
+        failures,
     })
+}
+
+/// The `θ` kept nominal for the offset/θ gauge: that of the first distinct
+/// link of every arm whose offset is free (and which is free itself).
+fn carried_thetas(model: &ErrorModel, fixed: &[usize]) -> Vec<usize> {
+    let offset0 = 7 * model.classes.len();
+    let mut out = Vec::new();
+    for arm in 0..3 {
+        if fixed.contains(&(offset0 + arm)) {
+            continue;
+        }
+        if let Some(c) = model.classes.iter().position(|c| c.arm == arm) {
+            let theta = 7 * c + 1;
+            if !fixed.contains(&theta) {
+                out.push(theta);
+            }
+        }
+    }
+    out
+}
+
+/// What [`diagnose`] looks at.
+struct Diagnosis<'a> {
+    model: &'a ErrorModel,
+    setup: &'a Setup,
+    fit: &'a Fit,
+    after: &'a Residuals,
+    noise: f64,
+    predicted: Option<&'a Accuracy>,
+    estimates: &'a [Estimate],
+    cov: Option<&'a DMatrix<f64>>,
+    prior: bool,
+}
+
+/// Every [`Failure`] that applies.
+fn diagnose(d: &Diagnosis) -> Vec<Failure> {
+    let mut out = Vec::new();
+    if !d.fit.converged {
+        out.push(Failure::NotConverged {
+            iterations: d.fit.iterations,
+        });
+    }
+    let values = &d.fit.data.values;
+    // with a prior the weak directions are held by it: what matters is
+    // the accuracy they leave, checked below
+    if let (Some(&first), Some(&last), false) = (values.first(), values.last(), d.prior) {
+        let condition = first / last;
+        if condition > CONDITION_LIMIT {
+            let v = d
+                .fit
+                .data
+                .directions
+                .last()
+                .map(|x| x.2.clone())
+                .unwrap_or_else(|| DVector::zeros(d.setup.free.len()));
+            let mut comps: Vec<(usize, f64)> = v.iter().copied().enumerate().collect();
+            comps.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+            let parameters = comps
+                .iter()
+                .take(4)
+                .filter(|c| c.1.abs() > 0.1)
+                .map(|c| d.model.parameters()[d.setup.free[c.0]].name.clone())
+                .collect();
+            out.push(Failure::IllConditioned {
+                condition,
+                limit: CONDITION_LIMIT,
+                parameters,
+            });
+        }
+    }
+    let sigma = d.fit.sigma;
+    if let Some(s) = sigma {
+        if s > NOISE_FACTOR * d.noise {
+            let norms = d.after.norms();
+            let mut order: Vec<usize> = (0..norms.len()).collect();
+            order.sort_by(|&a, &b| norms[b].total_cmp(&norms[a]));
+            out.push(Failure::ResidualAboveNoise {
+                sigma: s,
+                noise: d.noise,
+                rows: order.iter().take(5).map(|&k| d.after.rows[k]).collect(),
+            });
+        }
+    }
+    if let (Some(p), Some(cov)) = (d.predicted, d.cov) {
+        let level = 3f64.sqrt() * sigma.unwrap_or(0.0).max(0.2 * d.noise);
+        if p.rms > ACCURACY_FACTOR * level {
+            // the parameters with the largest TCP effect of their
+            // uncertainty: column norm × standard deviation (scaled)
+            let mut contrib: Vec<(usize, f64)> = (0..d.setup.free.len())
+                .map(|k| (k, cov[(k, k)].max(0.0)))
+                .collect();
+            contrib.sort_by(|a, b| b.1.total_cmp(&a.1));
+            let parameters = contrib
+                .iter()
+                .take(4)
+                .filter_map(|&(k, _)| {
+                    let e = &d.estimates[d.setup.free[k]];
+                    e.std_dev.map(|s| (e.name.clone(), s))
+                })
+                .collect();
+            out.push(Failure::Inaccurate {
+                predicted: p.rms,
+                level,
+                parameters,
+            });
+        }
+    }
+    out
 }
 
 struct Row {
@@ -413,6 +629,7 @@ impl Setup {
         g: &Geometry,
         rows: &[Row],
         fixed: &[usize],
+        carried: &[usize],
         nominal: &[f64],
     ) -> Result<Self, CalibrationError> {
         let identifiable = structural_rank(model, fixed, nominal);
@@ -424,13 +641,21 @@ impl Setup {
             });
         }
         let j = stacked(g, rows)?;
-        Ok(Setup::from_jacobian(model, &j, fixed, nominal, rows.len()))
+        Ok(Setup::from_jacobian(
+            model,
+            &j,
+            fixed,
+            carried,
+            nominal,
+            rows.len(),
+        ))
     }
 
     pub(crate) fn from_jacobian(
         model: &ErrorModel,
         j: &DMatrix<f64>,
         fixed: &[usize],
+        carried: &[usize],
         nominal: &[f64],
         measurements: usize,
     ) -> Self {
@@ -463,6 +688,30 @@ impl Setup {
                 .enumerate()
                 .all(|(i, v)| *v == 0.0 || free.contains(&i));
             if !support_free {
+                // the offset/θ gauge whose θ is held: reported, the offset
+                // carries it
+                let held: Vec<usize> = t
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, v)| **v != 0.0 && !free.contains(i))
+                    .map(|(i, _)| i)
+                    .collect();
+                if held.len() == 1 && carried.contains(&held[0]) {
+                    gauges.push(Gauge {
+                        name,
+                        description: format!(
+                            "{description}: {} is kept at its nominal value, the offset \
+                             carries the common angle",
+                            model.parameters()[held[0]].name
+                        ),
+                        components: t
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, v)| **v != 0.0)
+                            .map(|(i, v)| (model.parameters()[i].name.clone(), *v))
+                            .collect(),
+                    });
+                }
                 continue;
             }
             let ts = DVector::from_fn(free.len(), |k, _| t[free[k]] * scales[k]);
@@ -534,10 +783,29 @@ pub(crate) fn structural_rank(model: &ErrorModel, fixed: &[usize], nominal: &[f6
     free.saturating_sub(gauges)
 }
 
-struct Fit {
+/// The prior's rows: `w_k (p_k − p_k⁰)` for every free parameter, with
+/// `w_k = σ / t_k`.
+pub(crate) struct PriorRows<'a> {
+    nominal: &'a [f64],
+    weights: Vec<f64>,
+}
+
+pub(crate) struct Fit {
     errors: Vec<[f64; 3]>,
-    spectrum: identifiability::Spectrum,
+    /// The spectrum the fit used (with the prior's rows, if any).
+    full: identifiability::Spectrum,
+    /// The spectrum of the measurements alone, the unexcited directions
+    /// projected out.
+    data: identifiability::Spectrum,
+    /// Directions the measurements do not excite at the nominal
+    /// parameters (scaled coordinates): fixed in a least-squares fit, left
+    /// to the prior otherwise.
+    unexcited: Vec<DVector<f64>>,
     iterations: usize,
+    converged: bool,
+    /// Residual standard deviation per axis, with the effective number of
+    /// parameters `Σ |J_d v|² / s²` over the fit's directions.
+    sigma: Option<f64>,
 }
 
 /// Levenberg–Marquardt from `values`; updates `values` and the rows' poses.
@@ -548,37 +816,84 @@ fn fit(
     rows: &mut [Row],
     max_iterations: usize,
     scale: f64,
+    prior: Option<&PriorRows>,
 ) -> Result<Fit, CalibrationError> {
-    let residual = |rows: &[Row]| -> DVector<f64> {
-        DVector::from_iterator(
-            3 * rows.len(),
-            rows.iter().flat_map(|r| error_of(&r.meas, r.pose)),
-        )
+    let nd = 3 * rows.len();
+    let np = prior.map_or(0, |_| setup.free.len());
+    let prior_part = |values: &[f64]| -> Vec<f64> {
+        match prior {
+            Some(p) => setup
+                .free
+                .iter()
+                .enumerate()
+                .map(|(k, &i)| p.weights[k] * (values[i] - p.nominal[i]))
+                .collect(),
+            None => Vec::new(),
+        }
     };
-    let mut r = residual(rows);
-    let mut cost = r.norm_squared();
-    let mut lambda: Option<f64> = None;
-    let mut iterations = 0;
-    let mut null_all = setup.null.clone();
+    let residual = |rows: &[Row], poses: Option<&[[f64; 4]]>, values: &[f64]| -> DVector<f64> {
+        let data = rows
+            .iter()
+            .enumerate()
+            .flat_map(|(k, r)| error_of(&r.meas, poses.map_or(r.pose, |p| p[k])));
+        DVector::from_iterator(nd + np, data.chain(prior_part(values)))
+    };
+    // the prior's rows in scaled coordinates, the fixed directions removed
+    let prior_jacobian = |null: &[DVector<f64>]| -> Option<DMatrix<f64>> {
+        prior.map(|p| {
+            let d = DMatrix::from_fn(np, np, |r, c| {
+                if r == c {
+                    p.weights[r] / setup.scales[r]
+                } else {
+                    0.0
+                }
+            });
+            identifiability::project(&d, null)
+        })
+    };
+    let augmented = |jd: &DMatrix<f64>, null: &[DVector<f64>]| -> DMatrix<f64> {
+        match prior_jacobian(null) {
+            Some(jpr) => {
+                let mut j = DMatrix::zeros(nd + np, jd.ncols());
+                j.rows_mut(0, nd).copy_from(jd);
+                j.rows_mut(nd, np).copy_from(&jpr);
+                j
+            }
+            None => jd.clone(),
+        }
+    };
     let lost = CalibrationError::LostAssembly {
         row: rows.first().map_or(0, |r| r.number),
     };
-    loop {
+    let mut r = residual(rows, None, values);
+    let mut cost = r.norm_squared();
+    let mut lambda: Option<f64> = None;
+    let mut iterations = 0;
+    // directions fixed in the fit: the named gauges, and without a prior
+    // the directions the data do not excite at the start
+    let mut null_fit = setup.null.clone();
+    let mut null_data = setup.null.clone();
+    let mut first = true;
+    let converged = loop {
         let g = Geometry::new(model, values);
-        let jp = setup.reduce(&stacked(&g, rows)?, &null_all);
-        let mut spec = identifiability::spectrum(&jp, &null_all).ok_or_else(|| lost.clone())?;
-        if iterations == 0 {
-            // directions these data do not excite stay fixed too
-            null_all.extend(spec.unexcited.iter().cloned());
+        let j = stacked(&g, rows)?;
+        if first {
+            first = false;
+            let jd = setup.reduce(&j, &setup.null);
+            let spec = identifiability::spectrum(&jd, &setup.null).ok_or_else(|| lost.clone())?;
+            null_data.extend(spec.unexcited.iter().cloned());
+            if prior.is_none() {
+                null_fit = null_data.clone();
+            }
         }
-        let done = iterations >= max_iterations || cost == 0.0;
-        if done {
-            spec.unexcited = null_all[setup.null.len()..].to_vec();
-            return Ok(Fit {
-                errors: rows.iter().map(|r| error_of(&r.meas, r.pose)).collect(),
-                spectrum: spec,
-                iterations,
-            });
+        let jd = setup.reduce(&j, &null_fit);
+        let jp = augmented(&jd, &null_fit);
+        let spec = identifiability::spectrum(&jp, &null_fit).ok_or_else(|| lost.clone())?;
+        if iterations >= max_iterations {
+            break false;
+        }
+        if cost == 0.0 {
+            break true;
         }
         let s1 = spec.values.first().copied().unwrap_or(0.0);
         let mut lam = *lambda.get_or_insert(1e-6 * s1 * s1);
@@ -606,12 +921,7 @@ fn fit(
                 nu *= 2.0;
                 continue;
             };
-            let rt = DVector::from_iterator(
-                3 * rows.len(),
-                rows.iter()
-                    .zip(&poses)
-                    .flat_map(|(row, p)| error_of(&row.meas, *p)),
-            );
+            let rt = residual(rows, Some(&poses), &trial);
             let ct = rt.norm_squared();
             // the reduction the linear model predicts
             let predicted = cost - (&r + &jp * &delta).norm_squared();
@@ -639,16 +949,45 @@ fn fit(
         }
         lambda = Some(lam);
         iterations += 1;
-        if !accepted || converged {
-            let g = Geometry::new(model, values);
-            let jp = setup.reduce(&stacked(&g, rows)?, &null_all);
-            let mut spec = identifiability::spectrum(&jp, &null_all).ok_or_else(|| lost.clone())?;
-            spec.unexcited = null_all[setup.null.len()..].to_vec();
-            return Ok(Fit {
-                errors: rows.iter().map(|r| error_of(&r.meas, r.pose)).collect(),
-                spectrum: spec,
-                iterations,
-            });
+        if converged {
+            break true;
         }
-    }
+        if !accepted {
+            // no step lowers the cost: a minimum when the Gauss–Newton
+            // step would gain next to nothing
+            let gain: f64 = spec
+                .directions
+                .iter()
+                .map(|(_, u, _)| u.dot(&r).powi(2))
+                .sum();
+            break gain <= 1e-8 * cost;
+        }
+    };
+    let g = Geometry::new(model, values);
+    let j = stacked(&g, rows)?;
+    let jd = setup.reduce(&j, &null_fit);
+    let full = identifiability::spectrum(&augmented(&jd, &null_fit), &null_fit)
+        .ok_or_else(|| lost.clone())?;
+    let data = identifiability::spectrum(&setup.reduce(&j, &null_data), &null_data)
+        .ok_or_else(|| lost.clone())?;
+    let errors: Vec<[f64; 3]> = rows.iter().map(|r| error_of(&r.meas, r.pose)).collect();
+    let ssr: f64 = errors
+        .iter()
+        .map(|e| e.iter().map(|v| v * v).sum::<f64>())
+        .sum();
+    let dof: f64 = full
+        .directions
+        .iter()
+        .map(|(s, _, v)| (&jd * v).norm_squared() / (s * s))
+        .sum();
+    let sigma = (nd as f64 > dof + 0.5).then(|| (ssr / (nd as f64 - dof)).sqrt());
+    Ok(Fit {
+        errors,
+        full,
+        data,
+        unexcited: null_data[setup.null.len()..].to_vec(),
+        iterations,
+        converged,
+        sigma,
+    })
 }

@@ -35,7 +35,9 @@
 //! assert!(cal.before.rms > 1e-4 && cal.after.rms < 1e-9);
 //! ```
 
+mod accuracy;
 mod closure;
+mod diagnosis;
 mod error;
 pub mod identifiability;
 mod identify;
@@ -43,10 +45,16 @@ pub mod jacobian;
 mod measurement;
 mod parameters;
 mod plan;
+mod prior;
+mod region;
 
-pub use error::CalibrationError;
+pub use accuracy::{Accuracy, PREDICTION_POSES};
+pub use diagnosis::{Failure, ACCURACY_FACTOR, CONDITION_LIMIT, NOISE_FACTOR};
+pub use error::{CalibrationError, SkippedRow};
 pub use identifiability::{Gauge, Observability};
-pub use identify::{identify, Calibration, Estimate, Options, Residuals, SkippedRow};
+pub use identify::{identify, Calibration, Estimate, Options, Residuals};
 pub use measurement::Measurement;
 pub use parameters::{ErrorModel, Kind, Parameter};
-pub use plan::{plan, Plan, PlanOptions, Region};
+pub use plan::{plan, Plan, PlanOptions};
+pub use prior::Prior;
+pub use region::{Region, SingularMargin, SINGULAR_MARGIN};

@@ -18,54 +18,10 @@ use super::identifiability::{self, Observability};
 use super::identify::Setup;
 use super::jacobian::tcp_jacobian;
 use super::parameters::ErrorModel;
-use crate::analysis::{singularities, workspace, Configuration};
+use super::region::{halton, Region, SingularMargin, SINGULAR_MARGIN};
+use crate::analysis::Configuration;
 use crate::Manipulator;
 use nalgebra::{DMatrix, Matrix3};
-
-/// The part of the workspace to measure in: TCP radius from the axis, height
-/// and azimuth `atan2(y, x)`.
-///
-/// ```
-/// let m = axisym::presets::get("tau-triangular").unwrap();
-/// let r = axisym::calibration::Region::of(&m);
-/// assert!(r.r[0] < m.home().tcp[0] && m.home().tcp[0] < r.r[1]);
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Region {
-    /// `[r_min, r_max]` (m).
-    pub r: [f64; 2],
-    /// `[z_min, z_max]` (m).
-    pub z: [f64; 2],
-    /// `[min, max]` azimuth (rad).
-    pub azimuth: [f64; 2],
-}
-
-impl Region {
-    /// The default: the box of [`workspace::Bounds::of`] the manipulator
-    /// over ±90° of azimuth about home's.
-    pub fn of(m: &Manipulator) -> Self {
-        let b = workspace::Bounds::of(m);
-        let h = m.home().tcp;
-        let az = h[1].atan2(h[0]);
-        let half = std::f64::consts::FRAC_PI_2;
-        Region {
-            r: b.r,
-            z: b.z,
-            azimuth: [az - half, az + half],
-        }
-    }
-
-    fn check(&self) -> Result<(), CalibrationError> {
-        let ok = |v: [f64; 2]| v[0].is_finite() && v[1].is_finite() && v[0] <= v[1];
-        if !(ok(self.r) && ok(self.z) && ok(self.azimuth) && self.r[0] >= 0.0) {
-            return Err(CalibrationError::InvalidOption {
-                option: "region",
-                rule: "finite ranges [min, max] with min ≤ max and r ≥ 0",
-            });
-        }
-        Ok(())
-    }
-}
 
 /// How to plan.
 ///
@@ -80,8 +36,8 @@ pub struct PlanOptions {
     /// Candidate configurations to choose from.
     pub candidates: usize,
     /// Smallest scaled distance of a candidate to an inverse and to a
-    /// direct singularity ([`singularities::SingularityReport::inverse`],
-    /// [`singularities::SingularityReport::direct`]), as a fraction of
+    /// direct singularity ([`crate::analysis::singularities::SingularityReport::inverse`],
+    /// [`crate::analysis::singularities::SingularityReport::direct`]), as a fraction of
     /// home's. The most informative poses lie near the edges of the
     /// workspace; too close to a direct singularity, the real robot's
     /// readings may belong to no nearby assembly of the nominal model.
@@ -97,6 +53,14 @@ pub struct PlanOptions {
     /// offset (deterministic sign patterns), so that the real robot can be
     /// sent there. 0 turns the check off.
     pub build_tolerance: f64,
+    /// Largest sensitivity of a candidate to build errors, as a multiple
+    /// of home's: the RMS TCP displacement that random errors of one
+    /// `build_tolerance` in every length (and `build_tolerance`/scale rad in
+    /// every angle) cause there, on the nominal robot and on the four built
+    /// off it. It grows without bound toward a direct singularity, where
+    /// the real robot's pose at the planned readings is far from the
+    /// nominal one, or missing.
+    pub max_sensitivity: f64,
 }
 
 impl Default for PlanOptions {
@@ -104,10 +68,11 @@ impl Default for PlanOptions {
         PlanOptions {
             region: None,
             candidates: 10_000,
-            min_singular_distance: 0.3,
+            min_singular_distance: SINGULAR_MARGIN,
             fix: Vec::new(),
             max_exchanges: 500,
             build_tolerance: 1e-3,
+            max_sensitivity: 5.0,
         }
     }
 }
@@ -151,13 +116,7 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
             rule: "a fraction of home's distance in [0, 1]",
         });
     }
-    let (min_inverse, min_direct) = match singularities::report(m, &Configuration::from(m.home())) {
-        Ok(r) => (
-            options.min_singular_distance * r.inverse,
-            options.min_singular_distance * r.direct,
-        ),
-        Err(_) => (0.0, 0.0),
-    };
+    let margin = SingularMargin::of(m, options.min_singular_distance);
     let model = ErrorModel::new(m);
     let fixed = model.select(&options.fix)?;
     let values = model.values(m.spec());
@@ -200,7 +159,34 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
     } else {
         Vec::new()
     };
-    let limits = m.spec().limits;
+    // the RMS TCP displacement of random build errors of one tolerance
+    // unit (lengths t, angles t/scale) at a configuration
+    let unit = if options.build_tolerance > 0.0 {
+        options.build_tolerance
+    } else {
+        1e-3
+    };
+    let weights: Vec<f64> = model
+        .parameters()
+        .iter()
+        .map(|p| {
+            if p.kind.is_angle() {
+                unit / m.scale()
+            } else {
+                unit
+            }
+        })
+        .collect();
+    let sensitivity = |j: &DMatrix<f64>| -> f64 {
+        (0..j.ncols())
+            .map(|c| j.column(c).norm_squared() * weights[c] * weights[c])
+            .sum::<f64>()
+            .sqrt()
+    };
+    let h = m.home();
+    let home_sensitivity = tcp_jacobian(&g, h.q, [h.tcp[0], h.tcp[1], h.tcp[2], h.phi])
+        .map_or(f64::INFINITY, |j| sensitivity(&j));
+    let sensitivity_limit = options.max_sensitivity * home_sensitivity;
     let mut configs = Vec::new();
     let mut blocks = Vec::new();
     let attempts = options.candidates.saturating_mul(20).max(100);
@@ -208,26 +194,13 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
         if configs.len() >= options.candidates {
             break;
         }
-        let (u, v, w) = (halton(k, 2), halton(k, 3), halton(k, 5));
-        let r2 =
-            region.r[0] * region.r[0] + u * (region.r[1] * region.r[1] - region.r[0] * region.r[0]);
-        let r = r2.max(0.0).sqrt();
-        let az = region.azimuth[0] + v * (region.azimuth[1] - region.azimuth[0]);
-        let z = region.z[0] + w * (region.z[1] - region.z[0]);
-        let tcp = [r * az.cos(), r * az.sin(), z];
+        let tcp = region.point(halton(k, 2), halton(k, 3), halton(k, 5));
         let Ok(sol) = crate::ik::solve(m, tcp) else {
             continue;
         };
         let c = Configuration::new(tcp, sol);
-        if workspace::check_limits(m, &c, &limits).violated().is_some() {
+        if !margin.admits(m, &c) {
             continue;
-        }
-        match singularities::report(m, &c) {
-            Ok(rep)
-                if rep.kind().is_none()
-                    && rep.inverse >= min_inverse
-                    && rep.direct >= min_direct => {}
-            _ => continue,
         }
         let pose = [tcp[0], tcp[1], tcp[2], c.phi];
         if !perturbed
@@ -239,6 +212,19 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
         let Some(j) = tcp_jacobian(&g, c.q, pose) else {
             continue;
         };
+        // how far a build error moves the TCP here, on the drawing and on
+        // the robots built off it
+        let mut worst = sensitivity(&j);
+        for p in &perturbed {
+            let s = p
+                .pose(c.q, pose, m.scale())
+                .and_then(|x| tcp_jacobian(p, c.q, x))
+                .map_or(f64::INFINITY, |jp| sensitivity(&jp));
+            worst = worst.max(s);
+        }
+        if !(worst <= sensitivity_limit) {
+            continue;
+        }
         configs.push(c);
         blocks.push(j);
     }
@@ -255,7 +241,7 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
     for (k, b) in blocks.iter().enumerate() {
         all.view_mut((3 * k, 0), (3, model.len())).copy_from(b);
     }
-    let setup = Setup::from_jacobian(&model, &all, &fixed, &values, configs.len());
+    let setup = Setup::from_jacobian(&model, &all, &fixed, &[], &values, configs.len());
     let jp = setup.reduce(&all, &setup.null);
     let spectrum =
         identifiability::spectrum(&jp, &setup.null).ok_or(CalibrationError::TooFewCandidates {
@@ -280,18 +266,6 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
         candidates: configs.len(),
         exchanges,
     })
-}
-
-/// The radical inverse of `k` in base `b`: the Halton sequence.
-fn halton(mut k: usize, b: usize) -> f64 {
-    let mut f = 1.0;
-    let mut out = 0.0;
-    while k > 0 {
-        f /= b as f64;
-        out += f * (k % b) as f64;
-        k /= b;
-    }
-    out
 }
 
 /// `det(I₃ + s·G M⁻¹ Gᵀ)`: the factor by which adding (`s = 1`) or removing
