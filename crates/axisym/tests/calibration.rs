@@ -468,3 +468,260 @@ fn planned_configurations_assemble_on_a_perturbed_robot() {
         }
     }
 }
+
+/// The real robot's configurations at `n` TCPs spread over the nominal
+/// robot's region, admitted by the prediction's margin.
+fn spread(
+    real: &Manipulator,
+    nominal: &Manipulator,
+    n: usize,
+    rng: &mut Rng,
+) -> Vec<Configuration> {
+    let region = calibration::Region::of(nominal);
+    let margin = calibration::SingularMargin::of(real, calibration::SINGULAR_MARGIN);
+    let mut out = Vec::new();
+    for _ in 0..100 * n {
+        if out.len() >= n {
+            break;
+        }
+        let r = rng.range(region.r[0].powi(2), region.r[1].powi(2)).sqrt();
+        let az = rng.range(region.azimuth[0], region.azimuth[1]);
+        let tcp = [
+            r * az.cos(),
+            r * az.sin(),
+            rng.range(region.z[0], region.z[1]),
+        ];
+        if let Ok(sol) = axisym::ik::solve(real, tcp) {
+            let c = Configuration::new(tcp, sol);
+            if margin.admits(real, &c) {
+                out.push(c);
+            }
+        }
+    }
+    out
+}
+
+fn rms_on(model: &Manipulator, configs: &[Configuration]) -> f64 {
+    let pairs: Vec<([f64; 3], [f64; 3])> = configs.iter().map(|c| (c.q, c.tcp)).collect();
+    fk_rms(model, &pairs)
+}
+
+/// Issue 22, item 3: a true arm-2 encoder offset of 0.1° comes back whole
+/// in `arm2.offset`; the θ of arm 2's first link stays nominal.
+#[test]
+fn offset_vs_theta_gauge_the_offset_carries_it() {
+    let m = axisym::presets::get("tau-quadrilateral").unwrap();
+    let model = ErrorModel::new(&m);
+    let mut v = model.values(m.spec());
+    let offset = 0.1_f64.to_radians();
+    v[model.index("arm2.offset").unwrap()] += offset;
+    let real = Manipulator::new(model.apply(&m, &v).unwrap()).unwrap();
+    let plan = calibration::plan(
+        &m,
+        30,
+        &calibration::PlanOptions {
+            candidates: 300,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let rows: Vec<Measurement> = plan
+        .configurations
+        .iter()
+        .map(|c| Measurement {
+            q: c.q,
+            tcp: fk::solve(&real, c.q, FkSeed::Home).unwrap().tcp,
+        })
+        .collect();
+    for prior in [None, Some(calibration::Prior::default())] {
+        let o = Options {
+            prior,
+            ..Options::default()
+        };
+        let cal = calibration::identify(&m, &rows, &o).unwrap();
+        let get = |n: &str| cal.estimates.iter().find(|e| e.name == n).unwrap();
+        let o2 = get("arm2.offset");
+        assert!((o2.value - offset).abs() < 1e-9, "{prior:?}: {}", o2.value);
+        let theta = get("arm2.link1.theta");
+        assert_eq!(theta.value, theta.nominal);
+        assert!(!theta.free);
+        assert!(cal.after.rms < 1e-9, "{prior:?}: {}", cal.after.rms);
+        let g = cal
+            .gauges
+            .iter()
+            .find(|g| g.name.starts_with("arm2.offset"))
+            .unwrap();
+        assert!(
+            g.description.contains("offset carries"),
+            "{}",
+            g.description
+        );
+    }
+}
+
+/// Issue 22, item 3: one 3 mm outlier among 60 rows with 10 µm noise costs
+/// that row only (before, `--outliers 5` dropped three good rows too).
+#[test]
+fn one_outlier_costs_one_row() {
+    let m = axisym::presets::get("tau-quadrilateral").unwrap();
+    let mut rng = Rng(0x0071);
+    let (_, real) = perturbed(&m, &mut rng);
+    let configs = configurations(&real, 60, &mut rng);
+    let mut rows = measure(&configs, 10e-6, &mut rng);
+    rows[17].tcp[0] += 3e-3;
+    let o = Options {
+        outliers: Some(5.0),
+        ..Options::default()
+    };
+    let cal = calibration::identify(&m, &rows, &o).unwrap();
+    assert_eq!(cal.dropped, vec![18]);
+    assert!(cal.after.rms < 3e-5, "{}", cal.after.rms);
+}
+
+/// Issue 22, item 1: 60 measurements a user picked around home on a
+/// Symmetric SCARA built 0.5 mm off. The fit sits at the noise level, but
+/// poses not used come out worse: the calibration says so and points to
+/// `--plan`; the prior (the default) does better on them than least
+/// squares.
+#[test]
+fn poses_picked_around_home_say_they_leave_parameters_open() {
+    let m = axisym::presets::get("symmetric-quadrilateral").unwrap();
+    let mut rng = Rng(0x5CA1);
+    let (_, real) = perturbed(&m, &mut rng);
+    let configs = configurations(&real, 60, &mut rng);
+    let rows = measure(&configs, 10e-6, &mut rng);
+    let other = spread(&real, &m, 100, &mut rng);
+    assert!(other.len() >= 95);
+    let map = calibration::identify(&m, &rows, &Options::default()).unwrap();
+    let ls = calibration::identify(
+        &m,
+        &rows,
+        &Options {
+            prior: None,
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    let (map_rms, ls_rms) = (
+        rms_on(&map.manipulator, &other),
+        rms_on(&ls.manipulator, &other),
+    );
+    assert!(map.after.rms < 3e-5, "{}", map.after.rms);
+    assert!(
+        map_rms <= ls_rms,
+        "MAP {map_rms:e}, least squares {ls_rms:e}"
+    );
+    // worse than the fit on poses not used, and it says so
+    assert!(map_rms > 2.0 * map.after.rms, "{map_rms:e}");
+    let p = map.predicted.unwrap();
+    assert!(p.rms > 2.0 * map.after.rms, "{p:?}");
+    let said = map
+        .failures
+        .iter()
+        .find(|f| matches!(f, calibration::Failure::Inaccurate { .. }))
+        .unwrap_or_else(|| panic!("{:?}", map.failures));
+    assert!(said.to_string().contains("--plan"), "{said}");
+}
+
+/// No input makes `identify` panic: random readings and TCPs, NaN,
+/// infinities, huge and tiny values, duplicated rows, every option.
+#[test]
+fn no_input_makes_identify_panic() {
+    let m = axisym::presets::get("tau-triangular").unwrap();
+    let mut rng = Rng(0xBAD);
+    let h = m.home();
+    let specials = [f64::NAN, f64::INFINITY, -1e300, 1e-300, 0.0, 1e9];
+    for case in 0..40 {
+        let n = rng.below(30) + 1;
+        let rows: Vec<Measurement> = (0..n)
+            .map(|_| {
+                let mut q = [0.0; 3];
+                let mut x = [0.0; 3];
+                for i in 0..3 {
+                    q[i] = h.q[i] + rng.range(-0.3, 0.3) * (case % 4) as f64;
+                    x[i] = h.tcp[i] + rng.range(-0.05, 0.05) * (case % 3) as f64;
+                }
+                if rng.below(10) == 0 {
+                    q[rng.below(3)] = specials[rng.below(specials.len())];
+                }
+                if rng.below(10) == 0 {
+                    x[rng.below(3)] = specials[rng.below(specials.len())];
+                }
+                Measurement { q, tcp: x }
+            })
+            .collect();
+        let options = Options {
+            skip_bad_rows: case % 2 == 0,
+            outliers: (case % 5 == 0).then_some(1.5),
+            prior: (case % 3 != 0).then(calibration::Prior::default),
+            noise: [50e-6, 1e-12, 1.0][case % 3],
+            max_iterations: [100, 1, 0][case % 3],
+            ..Options::default()
+        };
+        if let Ok(cal) = calibration::identify(&m, &rows, &options) {
+            assert!(cal.after.rms.is_finite());
+            if let Some(p) = cal.predicted {
+                assert!(p.rms.is_finite() && p.max.is_finite());
+            }
+        }
+    }
+    // options out of range are errors
+    for o in [
+        Options {
+            noise: f64::NAN,
+            ..Options::default()
+        },
+        Options {
+            noise: -1.0,
+            ..Options::default()
+        },
+        Options {
+            outliers: Some(f64::INFINITY),
+            ..Options::default()
+        },
+        Options {
+            prior: Some(calibration::Prior {
+                length: 0.0,
+                ..Default::default()
+            }),
+            ..Options::default()
+        },
+    ] {
+        assert!(matches!(
+            calibration::identify(&m, &[], &o),
+            Err(CalibrationError::InvalidOption { .. })
+        ));
+    }
+}
+
+/// Every row skipped: the error says how many and why.
+#[test]
+fn all_rows_skipped_says_why() {
+    let (m, rows) = small_case();
+    // readings in degrees read as radians: nothing assembles
+    let bad: Vec<Measurement> = rows
+        .iter()
+        .map(|r| Measurement {
+            q: r.q.map(f64::to_degrees),
+            tcp: r.tcp,
+        })
+        .collect();
+    let o = Options {
+        skip_bad_rows: true,
+        ..Options::default()
+    };
+    match calibration::identify(&m, &bad, &o) {
+        Err(
+            e @ CalibrationError::TooManySkipped {
+                usable: 0,
+                total: 30,
+                ..
+            },
+        ) => {
+            let text = e.to_string();
+            assert!(text.contains("0 of 30 rows usable"), "{text}");
+            assert!(text.contains("row 1"), "{text}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
