@@ -293,3 +293,100 @@ fn bad_rows_are_named() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("row 2: the measured TCP is"), "{err}");
 }
+
+/// Issue 22, item 4: radians read with `--degrees` skip every row; the
+/// error says so, why, and hints at the flag (exit 2).
+#[test]
+fn radians_with_degrees_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    measurements(dir.path(), 30);
+    let meas = dir.path().join("measurements.csv");
+    let cal = dir.path().join("cal.toml");
+    let (code, out, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&meas),
+        "-o",
+        s(&cal),
+        "--degrees",
+    ]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("0 of 30 rows usable"), "{err}");
+    assert!(
+        err.contains("30 whose TCP is far") || err.contains("cannot assemble"),
+        "{err}"
+    );
+    assert!(err.contains("drop --degrees"), "{err}");
+}
+
+/// The accuracy to expect is printed and in the report; a calibration
+/// whose residual is far above the expected noise says it failed (exit 1).
+#[test]
+fn predicted_accuracy_and_failure_are_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    measurements(dir.path(), 30);
+    let meas = dir.path().join("measurements.csv");
+    // 0.2 mm of error on one axis of every other row: no model fits it
+    let text = std::fs::read_to_string(&meas).unwrap();
+    let noisy: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 || i % 2 == 0 {
+                return l.to_string();
+            }
+            let mut v: Vec<String> = l.split(',').map(str::to_string).collect();
+            v[5] = (v[5].parse::<f64>().unwrap() + 2e-4).to_string();
+            v.join(",")
+        })
+        .collect();
+    let noisy_path = dir.path().join("noisy.csv");
+    std::fs::write(&noisy_path, noisy.join("\n") + "\n").unwrap();
+    let cal = dir.path().join("cal.toml");
+    let report = dir.path().join("report.json");
+    // the exact measurements: ok, and the prediction is in the report
+    let (code, out, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&meas),
+        "-o",
+        s(&cal),
+        "--report",
+        s(&report),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("accuracy to expect on poses not measured"),
+        "{out}"
+    );
+    assert!(out.contains("calibration: ok"), "{out}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let rms = json["predicted"]["rms"].as_f64().unwrap();
+    let max = json["predicted"]["max"].as_f64().unwrap();
+    assert!(rms > 0.0 && rms <= max, "{json}");
+    assert_eq!(json["failed"], false);
+    // the corrupted ones: written, but failed, with the rows to check
+    let (code, out, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&noisy_path),
+        "-o",
+        s(&cal),
+        "--report",
+        s(&report),
+        "--noise",
+        "10e-6",
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(err.contains("the calibration failed"), "{err}");
+    assert!(err.contains("does not fit the measurements"), "{err}");
+    assert!(out.contains("calibration: FAILED"), "{out}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(json["failed"], true);
+    assert!(!json["failures"].as_array().unwrap().is_empty());
+}

@@ -1,12 +1,17 @@
 //! `axisym calibrate`: identify a robot's geometry and encoder offsets from
 //! measured TCP positions, or plan where to measure (`--plan N`).
 //!
-//! Exit status: 0 when every row was used, 1 when some rows were skipped (or
-//! dropped as outliers) and the rest sufficed, 2 for bad input.
+//! Exit status: 0 when every row was used and the calibration succeeded, 1
+//! when some rows were skipped (or dropped as outliers) and the rest
+//! sufficed, or when the calibration failed (did not converge, does not fit
+//! the data to the expected noise, leaves poses not measured far worse than
+//! the noise: said on stderr with a hint), 2 for bad input.
 
 use crate::csv_io;
 use anyhow::{anyhow, bail, Context, Result};
-use axisym::calibration::{self, Calibration, Measurement, Options, PlanOptions, Region};
+use axisym::calibration::{
+    self, Calibration, CalibrationError, Measurement, Options, PlanOptions, Prior, Region,
+};
 use axisym::{robot_file, Manipulator};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -51,13 +56,27 @@ pub struct Args {
     /// Plan N measurement poses instead of calibrating.
     #[arg(long, value_name = "N")]
     pub plan: Option<usize>,
-    /// With --plan: the region, `r=MIN:MAX,z=MIN:MAX,azimuth=MIN:MAX`
-    /// (m, m, degrees); any part may be left out.
+    /// The region, `r=MIN:MAX,z=MIN:MAX,azimuth=MIN:MAX` (m, m, degrees;
+    /// any part may be left out): where --plan chooses the poses, and
+    /// where calibrating predicts the accuracy. Default: the workspace box,
+    /// ±90° of azimuth about home's.
     #[arg(long, value_name = "REGION", allow_hyphen_values = true)]
     pub region: Option<String>,
     /// With --plan: candidate configurations to choose from.
     #[arg(long, value_name = "N", default_value_t = 10_000)]
     pub candidates: usize,
+    /// The expected measurement noise, standard deviation per axis (m): a
+    /// residual more than 3 times it fails the calibration.
+    #[arg(long, value_name = "M", default_value_t = 50e-6)]
+    pub noise: f64,
+    /// The build tolerance of the drawing (m, one standard deviation of
+    /// every length): the prior of the fit (MAP, Tikhonov toward the
+    /// nominal values). 0: plain least squares, no prior.
+    #[arg(long, value_name = "M", default_value_t = 0.5e-3)]
+    pub tolerance: f64,
+    /// The build tolerance of every link angle θ (degrees).
+    #[arg(long, value_name = "DEG", default_value_t = 0.1)]
+    pub tolerance_angle: f64,
 }
 
 /// Runs the command.
@@ -184,15 +203,44 @@ fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
         bail!("the measurements file is missing");
     };
     let rows = read_measurements(input, args.degrees)?;
+    let mut region = Region::of(m);
+    if let Some(text) = &args.region {
+        parse_region(text, &mut region)?;
+    }
+    if !(args.tolerance >= 0.0 && args.tolerance.is_finite()) {
+        bail!("--tolerance: `{}` is not a length ≥ 0 (m)", args.tolerance);
+    }
+    if !(args.tolerance_angle > 0.0 && args.tolerance_angle.is_finite()) {
+        bail!(
+            "--tolerance-angle: `{}` is not a positive angle (degrees)",
+            args.tolerance_angle
+        );
+    }
+    if !(args.noise > 0.0 && args.noise.is_finite()) {
+        bail!("--noise: `{}` is not a positive length (m)", args.noise);
+    }
+    let prior = (args.tolerance > 0.0).then(|| Prior {
+        length: args.tolerance,
+        angle: args.tolerance_angle.to_radians(),
+        ..Prior::default()
+    });
     let options = Options {
         fix: args.fix.clone(),
         outliers: args.outliers,
         skip_bad_rows: !args.strict,
+        noise: args.noise,
+        prior,
+        region: Some(region),
         ..Options::default()
     };
     let cal = calibration::identify(m, &rows, &options).map_err(|e| {
+        let hint = match &e {
+            CalibrationError::TooManySkipped { .. }
+            | CalibrationError::TooFewMeasurements { .. } => units_hint(&rows, args.degrees),
+            _ => String::new(),
+        };
         anyhow!(
-            "{}: {e} (rows count from 1 after the header)",
+            "{}: {e} (rows count from 1 after the header){hint}",
             input.display()
         )
     })?;
@@ -229,11 +277,57 @@ fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
     if !cal.dropped.is_empty() {
         let _ = writeln!(err, "warning: rows dropped as outliers: {:?}", cal.dropped);
     }
-    Ok(if cal.skipped.is_empty() && cal.dropped.is_empty() {
-        ExitCode::SUCCESS
+    if cal.failed() {
+        let _ = writeln!(
+            err,
+            "error: the calibration failed ({} written, but do not trust it):",
+            args.output.display()
+        );
+        for f in &cal.failures {
+            let _ = writeln!(err, "  - {f}");
+        }
+    }
+    Ok(
+        if cal.skipped.is_empty() && cal.dropped.is_empty() && !cal.failed() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    )
+}
+
+/// A hint when the readings' units look wrong: with `--degrees`, values
+/// that all look like radians; without it, values beyond a turn.
+fn units_hint(rows: &[Measurement], degrees: bool) -> String {
+    let k = if degrees {
+        180.0 / std::f64::consts::PI
     } else {
-        ExitCode::from(1)
-    })
+        1.0
+    };
+    let values: Vec<f64> = rows
+        .iter()
+        .flat_map(|r| r.q)
+        .filter(|v| v.is_finite())
+        .map(|v| v * k)
+        .collect();
+    if values.is_empty() {
+        return String::new();
+    }
+    let largest = values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let tau = 2.0 * std::f64::consts::PI;
+    if degrees && largest <= tau {
+        format!(
+            "; hint: every reading is within ±{largest:.3} (as given), as radians would be: \
+             drop --degrees if they are radians"
+        )
+    } else if !degrees && largest > tau {
+        format!(
+            "; hint: readings up to {largest:.1} are beyond a turn in radians: add --degrees if \
+             they are degrees"
+        )
+    } else {
+        String::new()
+    }
 }
 
 fn summary(cal: &Calibration, total: usize) -> String {
@@ -281,6 +375,31 @@ fn summary(cal: &Calibration, total: usize) -> String {
     for g in &cal.gauges {
         let _ = writeln!(s, "  {}: {}", g.name, g.description);
     }
+    match &cal.predicted {
+        Some(p) => {
+            let _ = writeln!(
+                s,
+                "accuracy to expect on poses not measured (over the region, {} poses): RMS {:.3e} m, \
+                 worst pose {:.3e} m at ({:.3}, {:.3}, {:.3})",
+                p.poses, p.rms, p.max, p.max_at[0], p.max_at[1], p.max_at[2]
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "accuracy to expect on poses not measured: unknown (no redundant measurements)"
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "calibration: {}",
+        if cal.failed() {
+            "FAILED (see the errors on stderr)"
+        } else {
+            "ok"
+        }
+    );
     let o = &cal.observability;
     let _ = writeln!(
         s,
@@ -321,6 +440,11 @@ fn report(cal: &Calibration) -> Result<String> {
             "product": o.product, "smallest": o.smallest,
             "noise_amplification": o.noise_amplification,
         },
+        "predicted": cal.predicted.map(|p| json!({
+            "rms": p.rms, "max": p.max, "max_at": p.max_at, "poses": p.poses,
+        })),
+        "failed": cal.failed(),
+        "failures": cal.failures.iter().map(|f| f.to_string()).collect::<Vec<_>>(),
         "dropped": cal.dropped,
         "skipped": cal.skipped.iter().map(|s| json!({
             "row": s.row, "reason": s.error.to_string(),
