@@ -31,7 +31,10 @@ fn matrix<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>
 /// names (``"arm1.link2.a"``, ``"arm2.offset"``, prefixes ending in ``*``)
 /// kept at their nominal values; ``outliers`` drops rows whose residual
 /// exceeds that many times the median and fits again; ``skip_bad_rows``
-/// skips unusable rows instead of raising.
+/// skips unusable rows instead of raising. ``noise`` is the measurement
+/// noise to expect per axis (m); ``tolerance`` (m) and ``tolerance_angle``
+/// (degrees) the drawing's build tolerance, the prior of the fit
+/// (``tolerance=0``: plain least squares).
 ///
 /// Returns a dict: ``manipulator`` (the calibrated ``Manipulator``),
 /// ``toml`` (its robot file), ``rows`` (the rows used, from 1),
@@ -42,7 +45,9 @@ fn matrix<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>
 /// ``description``, ``components``), ``observability`` (``condition``,
 /// ``product``, ``smallest``, ``noise_amplification``,
 /// ``singular_values``), ``sigma``, ``dropped`` and ``skipped`` (rows and
-/// reasons).
+/// reasons), ``predicted`` (the TCP error to expect on poses not measured:
+/// ``rms``, ``max``, ``max_at``, ``poses``; or ``None``), ``failed`` and
+/// ``failures`` (why not to trust it, with hints).
 ///
 /// Raises ``ValueError`` naming the row for bad input.
 ///
@@ -52,7 +57,8 @@ fn matrix<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>
 /// >>> r["after"]["rms"] < 1e-9
 /// True
 #[pyfunction]
-#[pyo3(signature = (robot, q, tcp, fix = None, outliers = None, skip_bad_rows = false))]
+#[pyo3(signature = (robot, q, tcp, fix = None, outliers = None, skip_bad_rows = false, noise = 50e-6, tolerance = 0.5e-3, tolerance_angle = 0.1))]
+#[allow(clippy::too_many_arguments)]
 pub fn calibrate<'py>(
     py: Python<'py>,
     robot: &PyManipulator,
@@ -61,7 +67,15 @@ pub fn calibrate<'py>(
     fix: Option<Vec<String>>,
     outliers: Option<f64>,
     skip_bad_rows: bool,
+    noise: f64,
+    tolerance: f64,
+    tolerance_angle: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if !(tolerance >= 0.0 && tolerance.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "`tolerance` must be a length >= 0 (m), not {tolerance}"
+        )));
+    }
     let q = rows3(py, q, "q")?;
     let tcp = rows3(py, tcp, "tcp")?;
     if q.len() != tcp.len() {
@@ -80,6 +94,12 @@ pub fn calibrate<'py>(
         fix: fix.unwrap_or_default(),
         outliers,
         skip_bad_rows,
+        noise,
+        prior: (tolerance > 0.0).then(|| calibration::Prior {
+            length: tolerance,
+            angle: tolerance_angle.to_radians(),
+            ..calibration::Prior::default()
+        }),
         ..Options::default()
     };
     let nominal = &robot.inner;
@@ -139,6 +159,20 @@ pub fn calibrate<'py>(
         .map(|s| (s.row, s.error.to_string()))
         .collect();
     out.set_item("skipped", skipped)?;
+    match &cal.predicted {
+        Some(p) => {
+            let d = PyDict::new(py);
+            d.set_item("rms", p.rms)?;
+            d.set_item("max", p.max)?;
+            d.set_item("max_at", p.max_at.to_vec())?;
+            d.set_item("poses", p.poses)?;
+            out.set_item("predicted", d)?;
+        }
+        None => out.set_item("predicted", py.None())?,
+    }
+    out.set_item("failed", cal.failed())?;
+    let failures: Vec<String> = cal.failures.iter().map(|f| f.to_string()).collect();
+    out.set_item("failures", failures)?;
     Ok(out)
 }
 

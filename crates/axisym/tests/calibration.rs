@@ -443,7 +443,7 @@ fn planned_configurations_assemble_on_a_perturbed_robot() {
     ] {
         let m = axisym::presets::get(name).unwrap();
         let options = calibration::PlanOptions {
-            candidates: 500,
+            candidates: 250,
             ..Default::default()
         };
         let plan = calibration::plan(&m, 60, &options).unwrap();

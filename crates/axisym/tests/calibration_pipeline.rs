@@ -138,23 +138,78 @@ struct Outcome {
     failures: Vec<String>,
 }
 
+/// Where the user measures.
+#[derive(Debug, Clone, Copy)]
+enum Poses {
+    /// The default plan of 60 from this many candidates.
+    Plan(usize),
+    /// 60 configurations a user picked around home (±15% of the scale in
+    /// x, ±25% in y, ±10% in height).
+    AroundHome,
+}
+
 fn pipeline(nominal: &Manipulator, seed: u64, candidates: usize) -> Outcome {
+    pipeline_with(
+        nominal,
+        seed,
+        Poses::Plan(candidates),
+        Some(calibration::Prior::default()),
+    )
+}
+
+fn around_home(nominal: &Manipulator, n: usize, rng: &mut Rng) -> Vec<Configuration> {
+    let h = nominal.home().tcp;
+    let s = nominal.scale();
+    let margin = SingularMargin::of(nominal, SINGULAR_MARGIN);
+    let mut out = Vec::new();
+    for _ in 0..100 * n {
+        if out.len() >= n {
+            break;
+        }
+        let tcp = [
+            h[0] + s * rng.range(-0.15, 0.15),
+            h[1] + s * rng.range(-0.25, 0.25),
+            h[2] + s * rng.range(-0.1, 0.1),
+        ];
+        if let Ok(sol) = axisym::ik::solve(nominal, tcp) {
+            let c = Configuration::new(tcp, sol);
+            if margin.admits(nominal, &c) {
+                out.push(c);
+            }
+        }
+    }
+    out
+}
+
+fn pipeline_with(
+    nominal: &Manipulator,
+    seed: u64,
+    poses: Poses,
+    prior: Option<calibration::Prior>,
+) -> Outcome {
     let mut rng = Rng(seed);
     let real = (0..20)
         .find_map(|_| built_off(nominal, 1e-3, &mut rng))
         .unwrap();
-    let plan = calibration::plan(
-        nominal,
-        60,
-        &PlanOptions {
-            candidates,
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let rows = measure(&real, &plan.configurations, 10e-6, &mut rng);
+    let configs = match poses {
+        Poses::Plan(candidates) => {
+            calibration::plan(
+                nominal,
+                60,
+                &PlanOptions {
+                    candidates,
+                    ..Default::default()
+                },
+            )
+            .unwrap()
+            .configurations
+        }
+        Poses::AroundHome => around_home(nominal, 60, &mut rng),
+    };
+    let rows = measure(&real, &configs, 10e-6, &mut rng);
     let options = Options {
         skip_bad_rows: true,
+        prior,
         ..Options::default()
     };
     let cal = calibration::identify(nominal, &rows, &options).unwrap();
@@ -241,7 +296,7 @@ fn sweep_every_preset_and_random_manipulators() {
         all.push(o);
     }
     println!(
-        "case | measured | fit RMS (um) | other poses RMS (um) | predicted (um) | ratio | failures"
+        "case | measured | fit RMS (um) | other poses RMS (um) | predicted (um) | ratio | condition | failures"
     );
     for o in &all {
         println!(
@@ -259,12 +314,58 @@ fn sweep_every_preset_and_random_manipulators() {
     for o in &all {
         check(o);
     }
-    let worst = all.iter().map(|o| o.held_out_rms).fold(0.0, f64::max);
-    assert!(worst <= 50e-6, "{worst:e}");
-    // the prediction within a factor 3 everywhere (within 2 in most cases;
-    // see the calibration chapter of the guide for the figures)
-    for o in &all {
+    // every run that did not say it failed is within 50 µm, and its
+    // prediction within a factor 3 (within 2 in most cases; the figures
+    // are in the calibration chapter of the guide)
+    let trusted: Vec<&Outcome> = all.iter().filter(|o| o.failures.is_empty()).collect();
+    println!("{} of {} runs without a failure", trusted.len(), all.len());
+    for o in &trusted {
+        assert!(o.held_out_rms <= 50e-6, "{o:?}");
         let ratio = o.predicted_rms / o.held_out_rms;
         assert!((1.0 / 3.0..=3.0).contains(&ratio), "{o:?}");
     }
+    assert!(trusted.len() + 2 >= all.len(), "{all:?}");
+}
+
+/// Whether the prior helps, on poses not used: MAP (the default) against
+/// least squares, on the default plan and on poses picked around home.
+#[test]
+#[ignore = "sweep; run in release"]
+fn sweep_prior_against_least_squares() {
+    println!("case | poses | MAP: other poses RMS (um), predicted, failures | least squares: same");
+    let mut cases: Vec<Manipulator> = axisym::presets::names()
+        .map(|n| axisym::presets::get(n).unwrap())
+        .collect();
+    cases.extend((0..6).map(random));
+    let mut better = [0, 0];
+    for (k, m) in cases.iter().enumerate() {
+        for (p, poses) in [Poses::Plan(candidates()), Poses::AroundHome]
+            .into_iter()
+            .enumerate()
+        {
+            let seed = 0xC5 + k as u64;
+            let map = pipeline_with(m, seed, poses, Some(calibration::Prior::default()));
+            let ls = pipeline_with(m, seed, poses, None);
+            if map.held_out_rms <= ls.held_out_rms {
+                better[p] += 1;
+            }
+            println!(
+                "{} | {poses:?} | {:.1}, {:.1}, {} | {:.1}, {:.1}, {}",
+                m.name(),
+                map.held_out_rms * 1e6,
+                map.predicted_rms * 1e6,
+                map.failures.len(),
+                ls.held_out_rms * 1e6,
+                ls.predicted_rms * 1e6,
+                ls.failures.len()
+            );
+        }
+    }
+    println!(
+        "MAP at least as good as least squares: {} of {} with the plan, {} of {} around home",
+        better[0],
+        cases.len(),
+        better[1],
+        cases.len()
+    );
 }

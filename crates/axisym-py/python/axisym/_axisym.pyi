@@ -92,13 +92,17 @@ def calibrate(
     fix: Optional[Sequence[str]] = None,
     outliers: Optional[float] = None,
     skip_bad_rows: bool = False,
+    noise: float = 50e-6,
+    tolerance: float = 0.5e-3,
+    tolerance_angle: float = 0.1,
 ) -> Dict[str, Any]:
     """Identify the geometry and encoder offsets from (N, 3) joint readings and measured TCPs.
 
     Returns a dict with ``manipulator`` (calibrated), ``toml``, ``rows``,
     ``before``/``after`` (``rms``, ``max``, ``max_row``, ``errors``),
     ``parameters``, ``gauges``, ``observability``, ``sigma``, ``dropped``,
-    ``skipped``. ValueError naming the row for bad input.
+    ``skipped``, ``predicted`` (``rms``, ``max``, ``max_at``, ``poses`` or
+    None), ``failed``, ``failures``. ValueError naming the row for bad input.
     """
 
 def plan_measurements(

@@ -44,6 +44,13 @@ def test_plan_measure_calibrate_recovers_the_offsets():
     assert axisym.Manipulator.from_toml(result["toml"]).name == "tau-quadrilateral"
     params = {p["name"]: p for p in result["parameters"]}
     assert params["arm1.offset"]["free"]
+    # the offset carries the offset/theta gauge: theta stays nominal
+    assert params["arm1.offset"]["value"] == pytest.approx(0.0015, abs=1e-9)
+    held = [p for n, p in params.items() if n.startswith("arm1.") and n.endswith(".theta") and not p["free"]]
+    assert len(held) == 1 and held[0]["value"] == held[0]["nominal"]
+    # the accuracy to expect, and no failure
+    assert 0.0 <= result["predicted"]["rms"] <= result["predicted"]["max"]
+    assert result["failed"] is False and result["failures"] == []
 
 
 def test_fixed_and_bad_input():

@@ -35,6 +35,11 @@
 //! assert!(cal.before.rms > 1e-4 && cal.after.rms < 1e-9);
 //! ```
 
+/// The guide's calibration chapter, its examples tested with the crate's.
+#[cfg(doctest)]
+#[doc = include_str!("../../../../docs/guide/calibration.md")]
+struct GuideCalibration;
+
 mod accuracy;
 mod closure;
 mod diagnosis;

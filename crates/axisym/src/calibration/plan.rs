@@ -20,8 +20,12 @@ use super::jacobian::tcp_jacobian;
 use super::parameters::ErrorModel;
 use super::region::{halton, Region, SingularMargin, SINGULAR_MARGIN};
 use crate::analysis::Configuration;
+use crate::fk::{self, FkSeed, FkSolution};
 use crate::Manipulator;
 use nalgebra::{DMatrix, Matrix3};
+
+/// Robots built off the drawing that a candidate must assemble on.
+const PERTURBED_ROBOTS: usize = 12;
 
 /// How to plan.
 ///
@@ -48,7 +52,8 @@ pub struct PlanOptions {
     /// Largest number of DETMAX exchanges.
     pub max_exchanges: usize,
     /// Build tolerance (m): a candidate must also assemble, near its
-    /// nominal pose, on four robots that differ from the nominal one by
+    /// nominal pose and in home's working modes, on twelve robots that
+    /// differ from the nominal one by
     /// ±this in every length and ±3·this/scale rad in every angle and
     /// offset (deterministic sign patterns), so that the real robot can be
     /// sent there. 0 turns the check off.
@@ -56,7 +61,7 @@ pub struct PlanOptions {
     /// Largest sensitivity of a candidate to build errors, as a multiple
     /// of home's: the RMS TCP displacement that random errors of one
     /// `build_tolerance` in every length (and `build_tolerance`/scale rad in
-    /// every angle) cause there, on the nominal robot and on the four built
+    /// every angle) cause there, on the nominal robot and on the twelve built
     /// off it. It grows without bound toward a direct singularity, where
     /// the real robot's pose at the planned readings is far from the
     /// nominal one, or missing.
@@ -135,9 +140,9 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
             rule: "a length in [0, scale/10)",
         });
     }
-    let perturbed: Vec<Geometry> = if options.build_tolerance > 0.0 {
+    let perturbed: Vec<(Geometry, Option<Manipulator>)> = if options.build_tolerance > 0.0 {
         let mut state = 0x9E37_79B9_7F4A_7C15_u64;
-        (0..4)
+        (0..PERTURBED_ROBOTS)
             .map(|_| {
                 let mut v = values.clone();
                 for (i, p) in model.parameters().iter().enumerate() {
@@ -153,7 +158,14 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
                             t
                         };
                 }
-                Geometry::new(&model, &v)
+                // the robot itself where it validates: its forward
+                // kinematics also checks that the pose keeps home's working
+                // modes (a link near its arm may flip on the real robot)
+                let robot = model
+                    .apply(m, &v)
+                    .ok()
+                    .and_then(|spec| Manipulator::new(spec).ok());
+                (Geometry::new(&model, &v), robot)
             })
             .collect()
     } else {
@@ -203,23 +215,30 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
             continue;
         }
         let pose = [tcp[0], tcp[1], tcp[2], c.phi];
-        if !perturbed
+        let seed = FkSeed::Near {
+            q: c.q,
+            pose: FkSolution { tcp, phi: c.phi },
+        };
+        let reached: Option<Vec<[f64; 4]>> = perturbed
             .iter()
-            .all(|p| p.pose(c.q, pose, m.scale()).is_some())
-        {
+            .map(|(geometry, robot)| match robot {
+                Some(r) => fk::solve(r, c.q, seed)
+                    .ok()
+                    .map(|x| [x.tcp[0], x.tcp[1], x.tcp[2], x.phi]),
+                None => geometry.pose(c.q, pose, m.scale()),
+            })
+            .collect();
+        let Some(reached) = reached else {
             continue;
-        }
+        };
         let Some(j) = tcp_jacobian(&g, c.q, pose) else {
             continue;
         };
         // how far a build error moves the TCP here, on the drawing and on
         // the robots built off it
         let mut worst = sensitivity(&j);
-        for p in &perturbed {
-            let s = p
-                .pose(c.q, pose, m.scale())
-                .and_then(|x| tcp_jacobian(p, c.q, x))
-                .map_or(f64::INFINITY, |jp| sensitivity(&jp));
+        for ((geometry, _), x) in perturbed.iter().zip(&reached) {
+            let s = tcp_jacobian(geometry, c.q, *x).map_or(f64::INFINITY, |jp| sensitivity(&jp));
             worst = worst.max(s);
         }
         if !(worst <= sensitivity_limit) {
