@@ -29,8 +29,9 @@ fn matrix<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>
 /// ``q`` is an (N, 3) array of joint readings (rad), ``tcp`` an (N, 3) array
 /// of the TCP measured there in the base frame (m). ``fix`` lists parameter
 /// names (``"arm1.link2.a"``, ``"arm2.offset"``, prefixes ending in ``*``)
-/// kept at their nominal values; ``outliers`` drops rows whose residual
-/// exceeds that many times the median and fits again; ``skip_bad_rows``
+/// kept at their nominal values; ``outliers`` drops the row with the
+/// largest residual while it exceeds that many times the median, fitting
+/// again after each; ``skip_bad_rows``
 /// skips unusable rows instead of raising. ``noise`` is the measurement
 /// noise to expect per axis (m); ``tolerance`` (m) and ``tolerance_angle``
 /// (degrees) the drawing's build tolerance, the prior of the fit

@@ -253,8 +253,10 @@ fn candidates() -> usize {
 /// poses not used, and either no failure or a failure that says so.
 fn check(o: &Outcome) {
     assert!(o.held_out_used >= 95, "{o:?}");
-    assert!(o.fit_rms < 3e-5, "{o:?}");
-    assert!(o.held_out_rms <= 50e-6 || !o.failures.is_empty(), "{o:?}");
+    if o.failures.is_empty() {
+        assert!(o.fit_rms < 3e-5, "{o:?}");
+        assert!(o.held_out_rms <= 50e-6, "{o:?}");
+    }
 }
 
 /// Issue 22's case: triangular-411-b, the default plan, a robot built

@@ -46,8 +46,9 @@ pub struct Args {
     /// Joint readings in degrees (input, and the --plan output).
     #[arg(long)]
     pub degrees: bool,
-    /// Drop measurements whose residual exceeds this many times the median
-    /// after the fit, and fit again.
+    /// Drop the measurement with the largest residual while it exceeds
+    /// this many times the median, fitting again after each (one outlier
+    /// costs one row).
     #[arg(long, value_name = "K")]
     pub outliers: Option<f64>,
     /// Fail (exit 2) on the first unusable row instead of skipping it.
