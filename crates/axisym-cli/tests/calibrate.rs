@@ -368,6 +368,29 @@ fn predicted_accuracy_and_failure_are_reported() {
     let max = json["predicted"]["max"].as_f64().unwrap();
     assert!(rms > 0.0 && rms <= max, "{json}");
     assert_eq!(json["failed"], false);
+    // measurements of the nominal robot itself (the CSV's rounding only):
+    // converged at once, ok
+    let poses = dir.path().join("poses.csv");
+    let exact = dir.path().join("exact.csv");
+    let (code, _, err) = run(&[
+        "fk",
+        "--robot",
+        "tau-quadrilateral",
+        s(&poses),
+        "-o",
+        s(&exact),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&exact),
+        "-o",
+        s(&cal),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("calibration: ok"), "{out}");
     // the corrupted ones: written, but failed, with the rows to check
     let (code, out, err) = run(&[
         "calibrate",

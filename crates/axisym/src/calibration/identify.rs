@@ -954,13 +954,15 @@ fn fit(
         }
         if !accepted {
             // no step lowers the cost: a minimum when the Gauss–Newton
-            // step would gain next to nothing
+            // step would gain next to nothing, or when the residual is at
+            // the rounding level of the data
             let gain: f64 = spec
                 .directions
                 .iter()
                 .map(|(_, u, _)| u.dot(&r).powi(2))
                 .sum();
-            break gain <= 1e-8 * cost;
+            let floor = (1e-12 * scale).powi(2) * nd as f64;
+            break gain <= 1e-8 * cost || cost <= floor;
         }
     };
     let g = Geometry::new(model, values);
