@@ -6,7 +6,7 @@
 //! | [`jacobian`] | `∂q/∂(x, y, z)`, `∂φ/∂(x, y, z)`, `∂(x, y, z)/∂q`, `∂φ/∂q` by implicit differentiation of the four independent length equations |
 //! | [`singularities`] | scaled distances to the inverse (Type 1) and direct (Type 2) singularities, and which one |
 //! | [`merit`] | singular values and condition number of the IK Jacobian; `φ_m` and `φ_p` of eq. (13) |
-//! | [`path_derivatives`] | `q'(s)`, `φ'(s)`, `q''(s)`, `φ''(s)` along a TCP path, exactly: what the motion planner needs |
+//! | [`path_derivatives()`] | `q'(s)`, `φ'(s)`, `q''(s)`, `φ''(s)` along a TCP path, exactly: what the motion planner needs |
 //! | [`workspace`] | the reachable workspace in the half-plane (r, z) with the robot's limits, on a grid in parallel |
 //!
 //! Everything takes a [`Configuration`] (a closed pose: from the IK or the

@@ -103,8 +103,13 @@ impl PathDerivatives {
 }
 
 /// `q'`, `φ'`, `q''`, `φ''` at a closed configuration of a path whose TCP
-/// has derivatives `dp = p'(s)` and `ddp = p''(s)` there (see the module
-/// docs for the equations).
+/// has derivatives `dp = p'(s)` and `ddp = p''(s)` there: the four
+/// independent length equations `r_k = (|d_k|² − l_k²)/(2 l_k) = 0`
+/// differentiated once and twice along the path,
+/// `C·(q', φ') = −A_xyz·p'` (P1) and `C·(q'', φ'') = −A_xyz·p'' − w` (P2),
+/// with `C = [B | A_φ]` of [`super::jacobian`] and `w_k` the part of `r_k''`
+/// without the second derivatives, `(|d_k'|² + d_k·(∂²_φd φ'² +
+/// ∂²_ψd q_i'²))/l_k`; one LU factorisation of `C` serves both.
 ///
 /// # Errors
 ///
