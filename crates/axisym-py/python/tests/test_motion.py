@@ -89,3 +89,53 @@ def test_time_optimal_against_toppra(name: str) -> None:
     # than it by more than its own grid error
     assert ours <= 1.005 * theirs, (ours, theirs)
     assert ours >= 0.99 * theirs, (ours, theirs)
+
+
+def robot_with_mass() -> axisym.Manipulator:
+    text = axisym.Manipulator.preset("tau-triangular").to_toml()
+    text += "\n[mass]\narm_inertia = [1.0, 1.0, 1.0]\nlink_mass = 0.05\nplatform_mass = 0.3\npayload = 0.2\n"
+    return axisym.Manipulator.from_toml(text)
+
+
+def test_torque_limits_hold_and_match_toppra() -> None:
+    pytest.importorskip("toppra")
+    import toppra.constraint as constraint
+
+    m = robot_with_mass()
+    w = waypoints()
+    fast_limits = dict(velocity=VELOCITY, acceleration=(80.0, 80.0, 80.0))
+    free = axisym.trajectory(m, w, **fast_limits)
+    tau = free["tau"]
+    peak = np.abs(tau).max()
+    hold = max(np.abs(tau[0]).max(), np.abs(tau[-1]).max())
+    limit = max(0.6 * peak, 1.1 * hold)
+    assert limit < 0.9 * peak, "the torque limit must bind"
+    ours = axisym.trajectory(m, w, torque=(limit, limit, limit), **fast_limits)
+    assert (np.abs(ours["tau"]) / limit).max() <= 1.005
+    assert ours["summary"]["duration"] > free["summary"]["duration"]
+    # the torques are those of the mass model at the samples
+    again = axisym.inverse_dynamics(m, ours["q"], ours["qd"], ours["qdd"])
+    assert np.abs(again.tau[1:-1] - ours["tau"][1:-1]).max() < 1e-9 * peak
+
+    # toppra with its joint-torque constraint on axisym's inverse dynamics
+    import toppra as ta
+    import toppra.algorithm as algo
+
+    ss, qs = joint_samples(m, w)
+    path = ta.SplineInterpolator(ss, qs)
+
+    def inv_dyn(q, qd, qdd):
+        return axisym.inverse_dynamics(m, q[None, :], qd[None, :], qdd[None, :]).tau[0]
+
+    v = np.array(VELOCITY)
+    a = np.array(fast_limits["acceleration"])
+    lim = np.array([limit] * 3)
+    constraints = [
+        constraint.JointVelocityConstraint(np.column_stack([-v, v])),
+        constraint.JointAccelerationConstraint(np.column_stack([-a, a])),
+        constraint.JointTorqueConstraint(inv_dyn, np.column_stack([-lim, lim]), np.zeros(3)),
+    ]
+    instance = algo.TOPPRA(constraints, path, gridpoints=np.linspace(0.0, ss[-1], 1000), parametrizer="ParametrizeConstAccel")
+    theirs = instance.compute_trajectory().duration
+    assert ours["summary"]["duration"] <= 1.005 * theirs, (ours["summary"]["duration"], theirs)
+    assert ours["summary"]["duration"] >= 0.99 * theirs
