@@ -1,6 +1,6 @@
 //! Profiles the motion planner on one task: `cargo run --release -p axisym
 //! --example motion_profile [N]` plans the curved sweep N times (for
-//! `valgrind --tool=callgrind`, or timing).
+//! `valgrind --tool=callgrind`, or timing); `[N] [GRID] [PERIOD]`.
 
 use axisym::motion::{plan, MotionLimits, Path, PlanOptions};
 
@@ -22,14 +22,24 @@ fn main() {
         acceleration: Some([25.0, 30.0, 35.0]),
         ..Default::default()
     };
+    let grid: Option<usize> = std::env::args().nth(2).and_then(|a| a.parse().ok());
+    let period: f64 = std::env::args()
+        .nth(3)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1e-3);
+    let options = PlanOptions {
+        grid,
+        period,
+        ..PlanOptions::default()
+    };
     let started = std::time::Instant::now();
     let mut samples = 0;
     for _ in 0..n {
-        let t = plan(&m, &path, &limits, &PlanOptions::default(), None).expect("plan");
+        let t = plan(&m, &path, &limits, &options, None).expect("plan");
         samples += t.samples.len();
     }
     let each = started.elapsed().as_secs_f64() / n as f64;
-    let t = plan(&m, &path, &limits, &PlanOptions::default(), None).expect("plan");
+    let t = plan(&m, &path, &limits, &options, None).expect("plan");
     println!(
         "{:.3} ms per plan, {} samples, {} gridpoints, {:.6} s",
         each * 1e3,

@@ -31,7 +31,7 @@ mod configuration;
 mod differentials;
 pub mod jacobian;
 pub mod merit;
-mod path_derivatives;
+pub(crate) mod path_derivatives;
 mod pose;
 pub mod singularities;
 #[cfg(feature = "std")]

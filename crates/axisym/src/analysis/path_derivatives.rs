@@ -36,7 +36,7 @@ use super::jacobian::ik_from;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
-use nalgebra::{Matrix3, Vector4};
+use nalgebra::{Matrix3, Matrix4, Matrix4x3, Vector3, Vector4};
 
 /// `q`, `φ` and their first two derivatives along a path, at one point.
 ///
@@ -121,56 +121,150 @@ pub fn path_derivatives(
     dp: [f64; 3],
     ddp: [f64; 3],
 ) -> Result<PathDerivatives, AnalysisError> {
+    along(m, c, dp, ddp, true)
+}
+
+/// Solves `C·u = r` for `C = [B | A_φ]`. Its rows are the coupled arm's two
+/// links, then one link of each other arm, and each row's `B` entry is in its
+/// own arm's column. So the first two rows are a 2×2 system in
+/// `(u_coupled, φ)`, and each of the other two rows then gives its arm's `u`.
+/// Where the rows are not in that order, LU.
+enum Solver {
+    Structured {
+        arms: [usize; 3],
+        /// `[b0, f0, b1, f1]` of the coupled rows and `1/det`.
+        coupled: [f64; 4],
+        inv_det: f64,
+        /// `(b, f)` of rows 2 and 3.
+        single: [(f64, f64); 2],
+    },
+    Lu(nalgebra::LU<f64, nalgebra::U4, nalgebra::U4>),
+}
+
+impl Solver {
+    fn new(m: &Manipulator, c: &Matrix4<f64>) -> Solver {
+        let k = &m.constraints;
+        let arms = [k[0].arm, k[2].arm, k[3].arm];
+        if k[1].arm == arms[0] && arms[0] != arms[1] && arms[0] != arms[2] && arms[1] != arms[2] {
+            let (b0, f0, b1, f1) = (c[(0, arms[0])], c[(0, 3)], c[(1, arms[0])], c[(1, 3)]);
+            Solver::Structured {
+                arms,
+                coupled: [b0, f0, b1, f1],
+                inv_det: 1.0 / (b0 * f1 - b1 * f0),
+                single: [(c[(2, arms[1])], c[(2, 3)]), (c[(3, arms[2])], c[(3, 3)])],
+            }
+        } else {
+            Solver::Lu(c.lu())
+        }
+    }
+
+    /// `u` (arms in the robot file's order, then φ), or `None` where `C` is
+    /// singular.
+    fn solve(&self, r: &Vector4<f64>) -> Option<Vector4<f64>> {
+        let u = match self {
+            Solver::Structured {
+                arms,
+                coupled: [b0, f0, b1, f1],
+                inv_det,
+                single,
+            } => {
+                let coupled = (r[0] * f1 - r[1] * f0) * inv_det;
+                let phi = (b0 * r[1] - b1 * r[0]) * inv_det;
+                let mut u = Vector4::zeros();
+                u[arms[0]] = coupled;
+                u[arms[1]] = (r[2] - single[0].1 * phi) / single[0].0;
+                u[arms[2]] = (r[3] - single[1].1 * phi) / single[1].0;
+                u[3] = phi;
+                u
+            }
+            Solver::Lu(lu) => lu.solve(r)?,
+        };
+        u.iter().all(|v| v.is_finite()).then_some(u)
+    }
+}
+
+/// [`path_derivatives`], with the IK Jacobian `dq_dx` only when asked for
+/// (zero otherwise: the motion planner's samples need no condition bound).
+/// One pass over the links gives `C`, `A_xyz` and what (P2) needs of each
+/// link, each sine and cosine computed once.
+pub(crate) fn along(
+    m: &Manipulator,
+    c: &Configuration,
+    dp: [f64; 3],
+    ddp: [f64; 3],
+    with_jacobian: bool,
+) -> Result<PathDerivatives, AnalysisError> {
     c.check()?;
     if !dp.iter().chain(ddp.iter()).all(|v| v.is_finite()) {
         return Err(AnalysisError::NonFinite {
             what: "path derivative",
         });
     }
-    let d = differentials(m, c);
     // The singular case goes through `ik_from` for its diagnosis (which arm,
     // or merging yaw roots); the regular one needs no SVD.
-    let singular = || match ik_from(m, c, &d, 0.0) {
+    let singular = || match ik_from(m, c, &differentials(m, c), 0.0) {
         Err(e) => e,
         Ok(_) => AnalysisError::NonFinite {
             what: "path derivative",
         },
     };
-    let lu = d.inverse_matrix().lu();
-    let a_xyz = d.pose.fixed_view::<4, 3>(0, 0);
-    let rhs: nalgebra::Matrix4x3<f64> = -a_xyz;
-    let jac = lu.solve(&rhs).ok_or_else(singular)?;
-    let dq_dx: Matrix3<f64> = jac.fixed_view::<3, 3>(0, 0).into_owned();
-    let u1 = jac * nalgebra::Vector3::from(dp);
-    let dq = [u1[0], u1[1], u1[2]];
-    let dphi = u1[3];
-    // w of (P2), link by link
     let (s, co) = c.phi.sin_cos();
-    let mut w = Vector4::zeros();
+    // per link: r = Rz(φ)·m (x, y), a sin ψ, a cos ψ, d = P − U
+    let mut link = [[0.0_f64; 7]; 4];
+    let mut cmat = Matrix4::zeros();
+    let mut a_xyz = Matrix4x3::zeros();
     for (row, k) in m.constraints.iter().enumerate() {
         let [mx, my, _] = k.m;
         let rx = co * mx - s * my;
         let ry = s * mx + co * my;
         let (sp, cp) = (c.q[k.arm] + k.theta).sin_cos();
-        let dvec = [
-            c.tcp[0] + rx - k.a * cp,
-            c.tcp[1] + ry - k.a * sp,
-            c.tcp[2] + k.dz,
-        ];
+        let (asp, acp) = (k.a * sp, k.a * cp);
+        let d = [c.tcp[0] + rx - acp, c.tcp[1] + ry - asp, c.tcp[2] + k.dz];
+        let l = k.l;
+        a_xyz[(row, 0)] = d[0] / l;
+        a_xyz[(row, 1)] = d[1] / l;
+        a_xyz[(row, 2)] = d[2] / l;
+        // ∂r/∂φ = d·[−r_y, r_x, 0]/l, ∂r/∂ψ = d·[a sin ψ, −a cos ψ, 0]/l
+        cmat[(row, 3)] = (d[0] * -ry + d[1] * rx) / l;
+        cmat[(row, k.arm)] = (d[0] * asp - d[1] * acp) / l;
+        link[row] = [rx, ry, asp, acp, d[0], d[1], d[2]];
+    }
+    let solver = Solver::new(m, &cmat);
+    let first = -(a_xyz * Vector3::from(dp));
+    let u1 = solver.solve(&first).ok_or_else(singular)?;
+    let dq = [u1[0], u1[1], u1[2]];
+    let dphi = u1[3];
+    let dq_dx = if with_jacobian {
+        let mut j = Matrix3::zeros();
+        for col in 0..3 {
+            let rhs: Vector4<f64> = -a_xyz.column(col);
+            let u = solver.solve(&rhs).ok_or_else(singular)?;
+            for row in 0..3 {
+                j[(row, col)] = u[row];
+            }
+        }
+        j
+    } else {
+        Matrix3::zeros()
+    };
+    // w of (P2), link by link
+    let mut w = Vector4::zeros();
+    for (row, k) in m.constraints.iter().enumerate() {
+        let [rx, ry, asp, acp, d0, d1, _] = link[row];
         let qi = dq[k.arm];
-        let d1 = [
-            dp[0] - ry * dphi + k.a * sp * qi,
-            dp[1] + rx * dphi - k.a * cp * qi,
+        let v = [
+            dp[0] - ry * dphi + asp * qi,
+            dp[1] + rx * dphi - acp * qi,
             dp[2],
         ];
         let phi2 = dphi * dphi;
         let q2 = qi * qi;
-        let dd0 = [-rx * phi2 + k.a * cp * q2, -ry * phi2 + k.a * sp * q2];
-        let norm2 = d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2];
-        w[row] = (norm2 + dvec[0] * dd0[0] + dvec[1] * dd0[1]) / k.l;
+        let dd = [-rx * phi2 + acp * q2, -ry * phi2 + asp * q2];
+        let norm2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        w[row] = (norm2 + d0 * dd[0] + d1 * dd[1]) / k.l;
     }
-    let second = -(a_xyz * nalgebra::Vector3::from(ddp)) - w;
-    let u2 = lu.solve(&second).ok_or_else(singular)?;
+    let second = -(a_xyz * Vector3::from(ddp)) - w;
+    let u2 = solver.solve(&second).ok_or_else(singular)?;
     let out = PathDerivatives {
         dq,
         dphi,

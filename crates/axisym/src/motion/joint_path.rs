@@ -1,11 +1,12 @@
 //! The path through the kinematics: on a grid of `s`, the IK (by
 //! continuation, on the robot's branch) and the exact joint derivatives
-//! `q'(s)`, `q''(s)` of [`crate::analysis::path_derivatives`]; the grid
+//! `q'(s)`, `q''(s)` of [`crate::analysis::path_derivatives()`]; the grid
 //! chosen from the path's curvature and refined where the joint path bends.
 
 use super::error::MotionError;
 use super::path::Path;
-use crate::analysis::{path_derivatives, Configuration};
+use crate::analysis::path_derivatives::along;
+use crate::analysis::Configuration;
 use crate::ik::PathIk;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
@@ -63,7 +64,7 @@ pub(crate) fn point(
     })?;
     // the derivatives do not depend on the turn the angles are counted in
     let c = Configuration::new(at.p, sol);
-    let d = path_derivatives(m, &c, at.dp, at.ddp)
+    let d = along(m, &c, at.dp, at.ddp, max_condition.is_finite())
         .map_err(|reason| MotionError::NoDerivative { s, reason })?;
     let condition = if max_condition.is_finite() {
         d.condition_bound()

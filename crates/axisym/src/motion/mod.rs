@@ -6,7 +6,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`Path`] (`path`) | the TCP path from waypoints: natural cubic spline, or polyline with quintic corner blends; exact `p'`, `p''` |
-//! | `joint_path` | the IK on a grid of `s` with the exact `q'`, `q''` of [`crate::analysis::path_derivatives`]; refused where out of reach, near a singularity, or jumping branch |
+//! | `joint_path` | the IK on a grid of `s` with the exact `q'`, `q''` of [`crate::analysis::path_derivatives()`]; refused where out of reach, near a singularity, or jumping branch |
 //! | `lp` | the 2-variable LPs, by Fourier–Motzkin elimination |
 //! | `topp` | TOPP-RA: controllable sets backward, greedy forward |
 //! | `time_law` | `s(t)`: piecewise quadratic, smoothed, stretched |

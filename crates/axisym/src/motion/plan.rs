@@ -19,8 +19,9 @@ use alloc::vec::Vec;
 
 /// Inverse dynamics for the torque limits and columns: the drive torques at
 /// a closed configuration with joint rates and accelerations (N·m), `None`
-/// where they cannot be computed (a singular pose).
-pub trait InverseDynamics {
+/// where they cannot be computed (a singular pose). `Sync`: the samples are
+/// computed on all cores.
+pub trait InverseDynamics: Sync {
     /// `τ(q, q̇, q̈)` at the configuration `c`.
     fn torque(
         &self,
@@ -33,7 +34,9 @@ pub trait InverseDynamics {
 
 /// Gridpoints over the whole path when none is asked for, before the
 /// refinement where the path or the joint path turns.
-const AUTO_GRID: usize = 500;
+const AUTO_GRID: usize = 300;
+/// ... and at least one a this many metres of path.
+const AUTO_SPACING: f64 = 5e-3;
 /// One more gridpoint per this much turning of the TCP path (rad).
 const TURN_PER_POINT: f64 = 1.0_f64.to_radians();
 
@@ -42,6 +45,8 @@ const TURN_PER_POINT: f64 = 1.0_f64.to_radians();
 const HOLD: f64 = 1e-6;
 /// The same for values from finite differences of the samples.
 const HOLD_DIFFERENCES: f64 = 2e-4;
+/// Samples a chunk of the (parallel) sampling.
+const SAMPLE_CHUNK: usize = 64;
 /// Jerk passes at most before the uniform stretch takes what is left.
 const JERK_PASSES: usize = 12;
 
@@ -81,7 +86,8 @@ fn torque_rows(
 /// The grid's `s` values on a stretch `[a, b]` of a path of `length`:
 /// `count` over the whole path spread uniformly, or (`None`) on each piece
 /// of the path (line, blend, spline segment) uniformly, as many as the
-/// piece's share of [`AUTO_GRID`] plus one per [`TURN_PER_POINT`] of its
+/// piece's share of [`AUTO_GRID`] (or of one per [`AUTO_SPACING`] of path,
+/// whichever is more) plus one per [`TURN_PER_POINT`] of its
 /// turning; with the points where the path's own feed changes, sorted and
 /// without near-duplicates.
 fn grid_s(path: &Path, (a, b): (f64, f64), length: f64, count: Option<usize>) -> Vec<f64> {
@@ -104,7 +110,7 @@ fn grid_s(path: &Path, (a, b): (f64, f64), length: f64, count: Option<usize>) ->
                 if to <= from {
                     continue;
                 }
-                let share = AUTO_GRID as f64 * (to - from) / length;
+                let share = (AUTO_GRID as f64).max(length / AUTO_SPACING) * (to - from) / length;
                 let turn = turning(path, from, to) / TURN_PER_POINT;
                 uniform(from, to, (share + turn).ceil() as usize);
             }
@@ -240,7 +246,7 @@ fn tighten(
 /// stops (sharp corners); on each stretch the IK runs on a grid of `s`
 /// (chosen from the path's and the joint path's curvature, or
 /// `options.grid` points over the whole path) with the exact `q'`, `q''`
-/// ([`crate::analysis::path_derivatives`]); TOPP-RA gives the time-optimal
+/// ([`crate::analysis::path_derivatives()`]); TOPP-RA gives the time-optimal
 /// `ṡ(s)` under the velocity, acceleration, TCP and torque limits; with
 /// jerk limits, a moving average of width `max_k a_k/j_k` makes `s̈`
 /// continuous and jerk passes tighten the limits locally wherever a sample
@@ -462,9 +468,6 @@ fn sample(
     dynamics: Option<&dyn InverseDynamics>,
     statics: &mut Vec<[f64; 3]>,
 ) -> Result<Vec<Sample>, MotionError> {
-    let mut out = Vec::with_capacity(count + 1);
-    statics.clear();
-    let mut ik = PathIk::new(m);
     let mut starts = Vec::with_capacity(stretches.len());
     let mut t0 = 0.0;
     for s in stretches {
@@ -472,8 +475,7 @@ fn sample(
         t0 += s.law.duration();
     }
     let last_s = path.length();
-    let mut previous: Option<GridPoint> = None;
-    for k in 0..=count {
+    let state_at = |k: usize| {
         let t = k as f64 * period;
         let j = starts.partition_point(|t0| *t0 <= t).saturating_sub(1);
         let mut state = stretches[j].law.at(t - starts[j]);
@@ -482,27 +484,28 @@ fn sample(
             state.sd = 0.0;
             state.sdd = 0.0;
         }
-        let p = point(m, path, state.s, &mut ik, f64::INFINITY, previous.as_ref())?;
-        previous = Some(p);
+        (t, j, state)
+    };
+    let one = |k: usize, ik: &mut PathIk| -> Result<(Sample, [f64; 3]), MotionError> {
+        let (t, _, state) = state_at(k);
+        let p = point(m, path, state.s, ik, f64::INFINITY, None)?;
         let mut qd = [0.0; 3];
         let mut qdd = [0.0; 3];
-        for i in 0..3 {
-            qd[i] = p.dq[i] * state.sd;
-            qdd[i] = p.dq[i] * state.sdd + p.ddq[i] * state.sd * state.sd;
-        }
-        let tau = dynamics.and_then(|d| d.torque(m, &p.configuration(), qd, qdd));
-        if let Some(d) = dynamics {
-            // the torque at rest there: what a uniform stretch leaves
-            let at_rest = d.torque(m, &p.configuration(), [0.0; 3], [0.0; 3]);
-            statics.push(at_rest.unwrap_or([0.0; 3]));
-        }
         let mut tcp_velocity = [0.0; 3];
         let mut tcp_acceleration = [0.0; 3];
         for i in 0..3 {
+            qd[i] = p.dq[i] * state.sd;
+            qdd[i] = p.dq[i] * state.sdd + p.ddq[i] * state.sd * state.sd;
             tcp_velocity[i] = p.dp[i] * state.sd;
             tcp_acceleration[i] = p.dp[i] * state.sdd + p.ddp[i] * state.sd * state.sd;
         }
-        out.push(Sample {
+        let c = p.configuration();
+        let tau = dynamics.and_then(|d| d.torque(m, &c, qd, qdd));
+        // the torque at rest there: what a uniform stretch leaves
+        let at_rest = dynamics
+            .and_then(|d| d.torque(m, &c, [0.0; 3], [0.0; 3]))
+            .unwrap_or([0.0; 3]);
+        let sample = Sample {
             t,
             s: state.s,
             sd: state.sd,
@@ -515,7 +518,50 @@ fn sample(
             qd,
             qdd,
             tau,
-        });
+        };
+        Ok((sample, at_rest))
+    };
+    // Chunks of samples, each with its own IK tracker started from the
+    // grid's point nearest its first sample: the samples do not depend on
+    // the thread count.
+    let chunk = |c: usize| -> Result<Vec<(Sample, [f64; 3])>, MotionError> {
+        let (from, to) = (c * SAMPLE_CHUNK, ((c + 1) * SAMPLE_CHUNK).min(count + 1));
+        let mut ik = PathIk::new(m);
+        let (_, j, state) = state_at(from);
+        let points = &stretches[j].points;
+        let nearest = points
+            .partition_point(|p| p.s < state.s)
+            .min(points.len() - 1);
+        let _ = ik.solve(points[nearest].tcp);
+        (from..to).map(|k| one(k, &mut ik)).collect()
+    };
+    let chunks = (count + 1).div_ceil(SAMPLE_CHUNK);
+    #[cfg(feature = "std")]
+    let parts: Vec<_> = {
+        use rayon::prelude::*;
+        (0..chunks).into_par_iter().map(chunk).collect()
+    };
+    #[cfg(not(feature = "std"))]
+    let parts: Vec<_> = (0..chunks).map(chunk).collect();
+    let mut out = Vec::with_capacity(count + 1);
+    statics.clear();
+    for part in parts {
+        for (sample, at_rest) in part? {
+            out.push(sample);
+            if dynamics.is_some() {
+                statics.push(at_rest);
+            }
+        }
+    }
+    // the angles continued from sample to sample across ±π
+    let tau = 2.0 * core::f64::consts::PI;
+    for k in 1..out.len() {
+        let (before, after) = out.split_at_mut(k);
+        let (prev, next) = (&before[k - 1], &mut after[0]);
+        for i in 0..3 {
+            next.q[i] += tau * ((prev.q[i] - next.q[i]) / tau).round();
+        }
+        next.phi += tau * ((prev.phi - next.phi) / tau).round();
     }
     // the ends at rest exactly, holding the pose
     for end in [0, out.len().saturating_sub(1)] {
