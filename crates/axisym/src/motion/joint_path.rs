@@ -7,7 +7,7 @@ use super::error::MotionError;
 use super::path::Path;
 use crate::analysis::path_derivatives::along;
 use crate::analysis::Configuration;
-use crate::ik::PathIk;
+use crate::ik::{semi_numerical, YawSeed};
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
@@ -24,6 +24,8 @@ pub(crate) struct GridPoint {
     pub phi: f64,
     pub dq: [f64; 3],
     pub ddq: [f64; 3],
+    /// `φ'(s)`: the predictor of the next point's yaw seed.
+    pub dphi: f64,
     /// The path's own speed limit here (m/s), if any.
     pub feed: Option<f64>,
 }
@@ -46,18 +48,23 @@ pub(crate) fn unwrap_near(q: [f64; 3], near: Option<&GridPoint>) -> [f64; 3] {
     core::array::from_fn(|k| q[k] + tau * ((near.q[k] - q[k]) / tau).round())
 }
 
-/// Solves one point of the path: IK from the tracker (angles continued from
-/// `near`), derivatives, the singularity bound.
+/// Solves one point of the path: the IK seeded from `near`, a point of the
+/// path close by, with its yaw carried to `s` to first order
+/// (`φ + φ' Δs`: continuation with a predictor), or from the reference seed
+/// without one; its angles continued from `near`'s; the derivatives; the
+/// singularity bound.
 pub(crate) fn point(
     m: &Manipulator,
     path: &Path,
     s: f64,
-    ik: &mut PathIk,
     max_condition: f64,
     near: Option<&GridPoint>,
 ) -> Result<GridPoint, MotionError> {
     let at = path.at(s);
-    let sol = ik.solve(at.p).map_err(|reason| MotionError::Unreachable {
+    let seed = near.map_or(YawSeed::Reference, |n| {
+        YawSeed::Near(n.phi + n.dphi * (s - n.s))
+    });
+    let sol = semi_numerical::solve(m, at.p, seed).map_err(|reason| MotionError::Unreachable {
         s,
         tcp: at.p,
         reason,
@@ -90,6 +97,7 @@ pub(crate) fn point(
         }),
         dq: d.dq,
         ddq: d.ddq,
+        dphi: d.dphi,
         feed: path.feed_at(s),
     })
 }
@@ -142,9 +150,7 @@ fn bridge(
     if depth == BRIDGE_DEPTH {
         return Err(jump);
     }
-    let mut ik = PathIk::new(m);
-    let _ = ik.solve(a.tcp);
-    let mid = point(m, path, 0.5 * (a.s + b.s), &mut ik, max_condition, Some(a))?;
+    let mid = point(m, path, 0.5 * (a.s + b.s), max_condition, Some(a))?;
     bridge(m, path, a, &mid, max_condition, depth + 1, out)?;
     out.push(mid);
     bridge(m, path, &mid, b, max_condition, depth + 1, out)
@@ -163,10 +169,9 @@ pub(crate) fn grid(
     max_condition: f64,
     max_points: usize,
 ) -> Result<Vec<GridPoint>, MotionError> {
-    let mut ik = PathIk::new(m);
     let mut points: Vec<GridPoint> = Vec::with_capacity(s_values.len());
     for s in s_values {
-        let p = point(m, path, s, &mut ik, max_condition, points.last())?;
+        let p = point(m, path, s, max_condition, points.last())?;
         if let Some(prev) = points.last().copied() {
             bridge(m, path, &prev, &p, max_condition, 0, &mut points)?;
         }
@@ -176,7 +181,6 @@ pub(crate) fn grid(
         for _ in 0..3 {
             let mut refined = Vec::with_capacity(points.len() * 2);
             let mut changed = false;
-            let mut ik_mid = PathIk::new(m);
             for pair in points.windows(2) {
                 refined.push(pair[0]);
                 let (a, b) = (&pair[0], &pair[1]);
@@ -186,16 +190,8 @@ pub(crate) fn grid(
                         .fold(0.0_f64, |m, v| m.max(v.abs()));
                 let turn = (0..3).fold(0.0_f64, |m, k| m.max((b.dq[k] - a.dq[k]).abs()));
                 if turn > 0.02 * scale && points.len() + refined.len() < max_points {
-                    // seed the midpoint's IK from its left neighbour
-                    let _ = ik_mid.solve(a.tcp);
-                    let mid = point(
-                        m,
-                        path,
-                        0.5 * (a.s + b.s),
-                        &mut ik_mid,
-                        max_condition,
-                        Some(a),
-                    )?;
+                    // the midpoint's IK seeded from its left neighbour
+                    let mid = point(m, path, 0.5 * (a.s + b.s), max_condition, Some(a))?;
                     bridge(m, path, a, &mid, max_condition, 0, &mut refined)?;
                     refined.push(mid);
                     bridge(m, path, &mid, b, max_condition, 0, &mut refined)?;
@@ -228,6 +224,7 @@ mod tests {
             phi: 0.0,
             dq,
             ddq: [0.0; 3],
+            dphi: 0.0,
             feed: None,
         }
     }

@@ -11,7 +11,6 @@ use super::time_law::TimeLaw;
 use super::topp::{time_optimal, Scale, TorqueRows};
 use super::trajectory::{BindingRun, Peaks, Sample, Summary, Trajectory};
 use crate::analysis::Configuration;
-use crate::ik::PathIk;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
@@ -486,9 +485,10 @@ fn sample(
         }
         (t, j, state)
     };
-    let one = |k: usize, ik: &mut PathIk| -> Result<(Sample, [f64; 3]), MotionError> {
+    let one = |k: usize, near: &mut GridPoint| -> Result<(Sample, [f64; 3]), MotionError> {
         let (t, _, state) = state_at(k);
-        let p = point(m, path, state.s, ik, f64::INFINITY, None)?;
+        let p = point(m, path, state.s, f64::INFINITY, Some(near))?;
+        *near = p;
         let mut qd = [0.0; 3];
         let mut qdd = [0.0; 3];
         let mut tcp_velocity = [0.0; 3];
@@ -521,19 +521,18 @@ fn sample(
         };
         Ok((sample, at_rest))
     };
-    // Chunks of samples, each with its own IK tracker started from the
-    // grid's point nearest its first sample: the samples do not depend on
-    // the thread count.
+    // Chunks of samples, each sample's IK seeded from the one before it (the
+    // chunk's first from the grid's nearest point): the samples do not
+    // depend on the thread count.
     let chunk = |c: usize| -> Result<Vec<(Sample, [f64; 3])>, MotionError> {
         let (from, to) = (c * SAMPLE_CHUNK, ((c + 1) * SAMPLE_CHUNK).min(count + 1));
-        let mut ik = PathIk::new(m);
         let (_, j, state) = state_at(from);
         let points = &stretches[j].points;
         let nearest = points
             .partition_point(|p| p.s < state.s)
             .min(points.len() - 1);
-        let _ = ik.solve(points[nearest].tcp);
-        (from..to).map(|k| one(k, &mut ik)).collect()
+        let mut near = points[nearest];
+        (from..to).map(|k| one(k, &mut near)).collect()
     };
     let chunks = (count + 1).div_ceil(SAMPLE_CHUNK);
     #[cfg(feature = "std")]
