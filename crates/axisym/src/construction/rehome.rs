@@ -32,8 +32,6 @@ use crate::formulas::length_equation::LinkConstants;
 use crate::formulas::structure;
 use crate::formulas::yaw_roots;
 use crate::manipulator::Manipulator;
-#[cfg(not(feature = "std"))]
-use crate::math::Float as _;
 use crate::model::error::ModelError;
 use crate::model::spec::{Home, ManipulatorSpec, STRUCTURE_TOLERANCE};
 use alloc::vec::Vec;
