@@ -127,6 +127,10 @@ fn check_continuity(a: &GridPoint, b: &GridPoint) -> Result<(), MotionError> {
     Ok(())
 }
 
+/// An interval is bisected where the joint tangent `q'` changes by more than
+/// this fraction of its size between its ends.
+const REFINE: f64 = 0.02;
+
 /// Deepest bisection of an interval where the IK's step is not what the
 /// derivatives predict: 2⁻¹⁶ of the grid's spacing.
 const BRIDGE_DEPTH: usize = 16;
@@ -158,7 +162,7 @@ fn bridge(
 
 /// The gridpoints at `s_values` (sorted, within one stretch between stops),
 /// then, with `refine`, refined by bisection where the joint tangent turns
-/// by more than 2 % between neighbours (three passes at most, `max_points`
+/// by more than [`REFINE`] between neighbours (three passes at most, `max_points`
 /// in all). Where the IK's step between neighbours is not what the
 /// derivatives predict, the interval is bisected first ([`bridge`]).
 pub(crate) fn grid(
@@ -189,7 +193,7 @@ pub(crate) fn grid(
                         .chain(b.dq.iter())
                         .fold(0.0_f64, |m, v| m.max(v.abs()));
                 let turn = (0..3).fold(0.0_f64, |m, k| m.max((b.dq[k] - a.dq[k]).abs()));
-                if turn > 0.02 * scale && points.len() + refined.len() < max_points {
+                if turn > REFINE * scale && points.len() + refined.len() < max_points {
                     // the midpoint's IK seeded from its left neighbour
                     let mid = point(m, path, 0.5 * (a.s + b.s), max_condition, Some(a))?;
                     bridge(m, path, a, &mid, max_condition, 0, &mut refined)?;
