@@ -68,15 +68,15 @@ pub fn trajectory<'py>(
         }
     };
     let m = &robot.inner;
-    let drives = MotionLimits::from_drives(&m.spec().drives);
     let limits = MotionLimits {
-        velocity: velocity.or(drives.velocity),
-        acceleration: acceleration.or(drives.acceleration),
-        jerk: jerk.or(drives.jerk),
-        torque: torque.or(drives.torque),
+        velocity,
+        acceleration,
+        jerk,
+        torque,
         feed,
         tcp_acceleration,
-    };
+    }
+    .or(&MotionLimits::from_drives(&m.spec().drives));
     let options = PlanOptions {
         grid,
         period,

@@ -153,15 +153,15 @@ fn limits(m: &Manipulator, args: &Args) -> MotionLimits {
         1.0
     };
     let convert = |v: Option<[f64; 3]>| v.map(|v| [v[0] * unit, v[1] * unit, v[2] * unit]);
-    let drives = MotionLimits::from_drives(&m.spec().drives);
-    MotionLimits {
-        velocity: convert(args.velocity).or(drives.velocity),
-        acceleration: convert(args.acceleration).or(drives.acceleration),
-        jerk: convert(args.jerk).or(drives.jerk),
-        torque: args.torque.or(drives.torque),
+    let flags = MotionLimits {
+        velocity: convert(args.velocity),
+        acceleration: convert(args.acceleration),
+        jerk: convert(args.jerk),
+        torque: args.torque,
         feed: args.feed,
         tcp_acceleration: args.tcp_acceleration,
-    }
+    };
+    flags.or(&MotionLimits::from_drives(&m.spec().drives))
 }
 
 /// Runs the command.

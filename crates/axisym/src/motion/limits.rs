@@ -45,6 +45,36 @@ impl MotionLimits {
         }
     }
 
+    /// These limits, each one not given taken from `fallback` (the flags
+    /// over the robot file's `[drives]`, for example).
+    ///
+    /// ```
+    /// use axisym::motion::MotionLimits;
+    /// let flags = MotionLimits { velocity: Some([1.0; 3]), ..Default::default() };
+    /// let file = MotionLimits { velocity: Some([2.0; 3]), acceleration: Some([9.0; 3]), ..Default::default() };
+    /// let both = flags.or(&file);
+    /// assert_eq!((both.velocity, both.acceleration), (Some([1.0; 3]), Some([9.0; 3])));
+    /// ```
+    pub fn or(&self, fallback: &MotionLimits) -> MotionLimits {
+        MotionLimits {
+            velocity: self.velocity.or(fallback.velocity),
+            acceleration: self.acceleration.or(fallback.acceleration),
+            jerk: self.jerk.or(fallback.jerk),
+            torque: self.torque.or(fallback.torque),
+            feed: self.feed.or(fallback.feed),
+            tcp_acceleration: self.tcp_acceleration.or(fallback.tcp_acceleration),
+        }
+    }
+
+    /// The TCP speed limit where the path has its own (`path_feed`): the
+    /// smaller of the two.
+    pub(crate) fn feed_with(&self, path_feed: Option<f64>) -> Option<f64> {
+        match (self.feed, path_feed) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
     /// Checks every given limit and that the timing is bounded.
     ///
     /// # Errors

@@ -28,8 +28,6 @@ struct Piece {
     start: f64,
     len: f64,
     coefficients: [[f64; 3]; 6],
-    /// Whether the piece is straight (its second derivative is zero).
-    straight: bool,
 }
 
 impl Piece {
@@ -199,7 +197,6 @@ impl Path {
                 start,
                 len,
                 coefficients: c,
-                straight: n == 2,
             });
             start += len;
         }
@@ -278,7 +275,6 @@ impl Path {
                     start: s,
                     len: straight,
                     coefficients: c,
-                    straight: true,
                 });
                 s += straight;
             }
@@ -409,11 +405,6 @@ impl Path {
             .collect()
     }
 
-    /// Whether the piece that contains `s` is straight.
-    pub fn is_straight_at(&self, s: f64) -> bool {
-        self.piece(s).straight
-    }
-
     fn piece(&self, s: f64) -> &Piece {
         let i = self.pieces.partition_point(|p| p.start <= s);
         &self.pieces[i.saturating_sub(1).min(self.pieces.len() - 1)]
@@ -479,7 +470,6 @@ fn blend_piece(
         start,
         len: l,
         coefficients: c,
-        straight: false,
     }
 }
 

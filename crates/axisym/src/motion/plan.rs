@@ -404,6 +404,7 @@ fn sample_and_check(
             count as usize,
             period,
             dynamics,
+            limits.torque.is_some(),
             &mut statics,
         )?;
         let (p, need) = check(&samples, &statics, limits, path, period);
@@ -458,6 +459,7 @@ fn sample_and_check(
 
 /// Samples the stretches one after the other at the period, each sample a
 /// pose solved by the IK with its exact derivatives.
+#[allow(clippy::too_many_arguments)]
 fn sample(
     m: &Manipulator,
     path: &Path,
@@ -465,6 +467,7 @@ fn sample(
     count: usize,
     period: f64,
     dynamics: Option<&dyn InverseDynamics>,
+    statics_wanted: bool,
     statics: &mut Vec<[f64; 3]>,
 ) -> Result<Vec<Sample>, MotionError> {
     let mut starts = Vec::with_capacity(stretches.len());
@@ -501,10 +504,14 @@ fn sample(
         }
         let c = p.configuration();
         let tau = dynamics.and_then(|d| d.torque(m, &c, qd, qdd));
-        // the torque at rest there: what a uniform stretch leaves
-        let at_rest = dynamics
-            .and_then(|d| d.torque(m, &c, [0.0; 3], [0.0; 3]))
-            .unwrap_or([0.0; 3]);
+        // the torque at rest there: what a uniform stretch leaves (for a
+        // torque limit's check), and what the drives hold at the ends
+        let at_rest = match dynamics {
+            Some(d) if statics_wanted || k == 0 || k == count => {
+                d.torque(m, &c, [0.0; 3], [0.0; 3]).unwrap_or([0.0; 3])
+            }
+            _ => [0.0; 3],
+        };
         let sample = Sample {
             t,
             s: state.s,
@@ -565,8 +572,7 @@ fn sample(
     // the ends at rest exactly, holding the pose
     for end in [0, out.len().saturating_sub(1)] {
         if let Some(sample) = out.get_mut(end) {
-            if let (Some(d), Some(g)) = (dynamics, statics.get(end)) {
-                let _ = d;
+            if let (Some(_), Some(g)) = (sample.tau, statics.get(end)) {
                 sample.tau = Some(*g);
             }
             sample.sd = 0.0;
@@ -652,11 +658,7 @@ fn check(
             }
         }
         let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        let feed = match (limits.feed, path.feed_at(s.s)) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        };
-        if let Some(feed) = feed {
+        if let Some(feed) = limits.feed_with(path.feed_at(s.s)) {
             let r = norm(s.tcp_velocity) / feed;
             peaks.feed = peaks.feed.max(r);
             fold(r, HOLD, 1.0);

@@ -87,11 +87,7 @@ fn rows_at(
         }
     }
     let speed2 = p.dp.iter().map(|v| v * v).sum::<f64>();
-    let feed = match (limits.feed, p.feed) {
-        (Some(a), Some(b)) => Some(a.min(b)),
-        (a, b) => a.or(b),
-    };
-    if let Some(feed) = feed {
+    if let Some(feed) = limits.feed_with(p.feed) {
         let bound = (feed * MARGIN * scale.speed).powi(2) / speed2;
         if bound < x_max {
             x_max = bound;
