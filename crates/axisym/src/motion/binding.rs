@@ -9,8 +9,6 @@ pub enum Binding {
     Velocity(u8),
     /// The acceleration limit of an arm.
     Acceleration(u8),
-    /// The jerk limit of an arm.
-    Jerk(u8),
     /// The torque limit of an arm.
     Torque(u8),
     /// The TCP speed limit.
@@ -26,7 +24,6 @@ impl core::fmt::Display for Binding {
         match self {
             Binding::Velocity(k) => write!(f, "velocity of arm {}", k + 1),
             Binding::Acceleration(k) => write!(f, "acceleration of arm {}", k + 1),
-            Binding::Jerk(k) => write!(f, "jerk of arm {}", k + 1),
             Binding::Torque(k) => write!(f, "torque of arm {}", k + 1),
             Binding::Feed => f.write_str("TCP feed"),
             Binding::TcpAcceleration => f.write_str("TCP acceleration"),
