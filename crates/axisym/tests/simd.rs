@@ -2,7 +2,8 @@
 //! the scalar semi-numerical solver from the reference seed: every lane's q
 //! and φ within 1e-12 rad, identical statuses, on every preset, on random
 //! manipulators, and with hostile lanes (NaN, ±∞, ±1e300) mixed with good
-//! ones; bit-identical across runs and thread counts.
+//! ones; bit-identical across runs and thread counts. The same from a
+//! seed near the solution (`try4_near`, the motion planner's samples).
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
@@ -73,7 +74,61 @@ fn compare_on(
             }
         }
     }
+    compare_near_on(backend, m, tcps)?;
     Ok(in_lanes)
+}
+
+/// The lanes from a seed near the solution (a path tracker's predicted
+/// yaw, `try4_near_on`) against the scalar solver from the same seed, four
+/// poses at a time; a few seeds far off (another root may be the nearest)
+/// and a few not finite (never a lane's). Returns how many poses had a
+/// close seed (within 0.02 rad) and how many of those the lanes solved.
+fn compare_near_on(
+    backend: Backend,
+    m: &Manipulator,
+    tcps: &[[f64; 3]],
+) -> Result<(usize, usize), TestCaseError> {
+    let mut rng = Rng(0x9e37 ^ tcps.len() as u64);
+    // poses with a close seed that the scalar solver solves, and how many
+    // of them the lanes solved
+    let (mut close, mut close_in_lanes) = (0, 0);
+    for group in tcps.chunks_exact(lanes::LANES) {
+        let four: [[f64; 3]; lanes::LANES] = group.try_into().unwrap();
+        let exact = four.map(|tcp| semi_numerical::solve(m, tcp, YawSeed::Reference));
+        let near: [f64; lanes::LANES] = core::array::from_fn(|i| {
+            let phi = exact[i].as_ref().map_or(0.3, |s| s.phi);
+            match rng.below(8) {
+                0 => f64::NAN,
+                1 => phi + rng.range(-1.5, 1.5),
+                _ => phi + rng.range(-0.02, 0.02),
+            }
+        });
+        let solved = lanes::try4_near_on(backend, m, &four, &near);
+        for i in 0..lanes::LANES {
+            if let Ok(e) = &exact[i] {
+                if (near[i] - e.phi).abs() <= 0.02 {
+                    close += 1;
+                    close_in_lanes += usize::from(solved[i].is_some());
+                }
+            }
+        }
+        for ((tcp, seed), lane) in four.iter().zip(&near).zip(solved) {
+            let Some(a) = lane else { continue };
+            prop_assert!(seed.is_finite(), "{tcp:?}: a lane from a seed {seed}");
+            let b = semi_numerical::solve(m, *tcp, YawSeed::Near(*seed));
+            let Ok(b) = b else {
+                return Err(TestCaseError::fail(format!(
+                    "{tcp:?} from {seed}: lane solved, scalar {b:?}"
+                )));
+            };
+            let d = config_diff(a.q, a.phi, b.q, b.phi);
+            prop_assert!(
+                d <= AGREE,
+                "{backend:?}, {tcp:?} from {seed}: {a:?} vs {b:?} ({d:e})"
+            );
+        }
+    }
+    Ok((close, close_in_lanes))
 }
 
 /// Poses around home: mostly reachable, some out of reach.
@@ -120,10 +175,16 @@ fn presets_agree_with_the_scalar_solver() {
             .iter()
             .filter(|t| semi_numerical::solve(&m, **t, YawSeed::Reference).is_ok())
             .count();
-        // the lanes do the bulk of the work (the fallback is the exception)
+        // the lanes do the bulk of the work (the fallback is the exception),
+        // from the reference seed and from a close one
         assert!(
             in_lanes * 10 >= solved * 9,
             "{name}: {in_lanes} of {solved} in lanes"
+        );
+        let (close, close_in_lanes) = compare_near_on(Backend::detect(), &m, &tcps).unwrap();
+        assert!(
+            close_in_lanes * 10 >= close * 9,
+            "{name}: {close_in_lanes} of {close} close seeds in lanes"
         );
         poison(&mut tcps, &mut rng, 3);
         compare(&m, &tcps).unwrap();

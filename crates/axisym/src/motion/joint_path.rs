@@ -4,10 +4,10 @@
 //! chosen from the path's curvature and refined where the joint path bends.
 
 use super::error::MotionError;
-use super::path::Path;
+use super::path::{Path, PathPoint};
 use crate::analysis::path_derivatives::along;
 use crate::analysis::Configuration;
-use crate::ik::{semi_numerical, YawSeed};
+use crate::ik::{lanes, semi_numerical, IkSolution, YawSeed};
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
@@ -44,8 +44,7 @@ impl GridPoint {
 /// path's joint angles are continuous).
 pub(crate) fn unwrap_near(q: [f64; 3], near: Option<&GridPoint>) -> [f64; 3] {
     let Some(near) = near else { return q };
-    let tau = 2.0 * core::f64::consts::PI;
-    core::array::from_fn(|k| q[k] + tau * ((near.q[k] - q[k]) / tau).round())
+    core::array::from_fn(|k| q[k] + turns_to(near.q[k], q[k]))
 }
 
 /// Solves one point of the path: the IK seeded from `near`, a point of the
@@ -69,6 +68,51 @@ pub(crate) fn point(
         tcp: at.p,
         reason,
     })?;
+    completed(m, path, s, &at, sol, max_condition, near)
+}
+
+/// Four points of the path at once, each as [`point`] with `near`: the IK
+/// of the four in SIMD lanes ([`lanes::try4_near`], each yaw seeded from
+/// `near` carried to its own `s`), the scalar solver for a lane they leave.
+pub(crate) fn points4(
+    m: &Manipulator,
+    path: &Path,
+    s: [f64; 4],
+    max_condition: f64,
+    near: &GridPoint,
+) -> Result<[GridPoint; 4], MotionError> {
+    let at = s.map(|s| path.at(s));
+    let seeds = s.map(|s| near.phi + near.dphi * (s - near.s));
+    let lanes = lanes::try4_near(m, &at.map(|a| a.p), &seeds);
+    let mut out = [*near; 4];
+    for j in 0..4 {
+        let sol =
+            match lanes[j] {
+                Some(sol) => sol,
+                None => semi_numerical::solve(m, at[j].p, YawSeed::Near(seeds[j])).map_err(
+                    |reason| MotionError::Unreachable {
+                        s: s[j],
+                        tcp: at[j].p,
+                        reason,
+                    },
+                )?,
+            };
+        out[j] = completed(m, path, s[j], &at[j], sol, max_condition, Some(near))?;
+    }
+    Ok(out)
+}
+
+/// A point from its IK solution: the angles continued from `near`'s, the
+/// derivatives, the singularity bound.
+fn completed(
+    m: &Manipulator,
+    path: &Path,
+    s: f64,
+    at: &PathPoint,
+    sol: IkSolution,
+    max_condition: f64,
+    near: Option<&GridPoint>,
+) -> Result<GridPoint, MotionError> {
     // the derivatives do not depend on the turn the angles are counted in
     let c = Configuration::new(at.p, sol);
     let d = along(m, &c, at.dp, at.ddp, max_condition.is_finite())
@@ -91,15 +135,25 @@ pub(crate) fn point(
         dp: at.dp,
         ddp: at.ddp,
         q: unwrap_near(sol.q, near),
-        phi: near.map_or(sol.phi, |n| {
-            let tau = 2.0 * core::f64::consts::PI;
-            sol.phi + tau * ((n.phi - sol.phi) / tau).round()
-        }),
+        phi: near.map_or(sol.phi, |n| sol.phi + turns_to(n.phi, sol.phi)),
         dq: d.dq,
         ddq: d.ddq,
         dphi: d.dphi,
         feed: path.feed_at(s),
     })
+}
+
+/// The whole turns that bring `angle` within π of `near` (zero when it
+/// already is: the common case, without a rounding call).
+#[inline]
+pub(crate) fn turns_to(near: f64, angle: f64) -> f64 {
+    let tau = 2.0 * core::f64::consts::PI;
+    let d = near - angle;
+    if d.abs() <= core::f64::consts::PI {
+        0.0
+    } else {
+        tau * (d / tau).round()
+    }
 }
 
 /// The joint step between two gridpoints that the second-order Taylor
@@ -160,6 +214,111 @@ fn bridge(
     bridge(m, path, &mid, b, max_condition, depth + 1, out)
 }
 
+/// Gridpoints per piece of the continuation that runs on its own thread.
+const GRID_CHUNK: usize = 48;
+
+/// Two solutions of the same pose on the same branch (the angles modulo a
+/// turn): distinct roots are far further apart than this (rad).
+const SAME_ROOT: f64 = 1e-7;
+
+/// The IK continued along `s_values` from `start` (or from the reference
+/// seed), each point from the one before, bridged where the step is not
+/// what the derivatives predict.
+fn continue_from(
+    m: &Manipulator,
+    path: &Path,
+    s_values: &[f64],
+    max_condition: f64,
+    start: Option<&GridPoint>,
+    out: &mut Vec<GridPoint>,
+) -> Result<(), MotionError> {
+    let mut prev = start.copied();
+    for &s in s_values {
+        let p = point(m, path, s, max_condition, prev.as_ref())?;
+        if let Some(prev) = prev {
+            bridge(m, path, &prev, &p, max_condition, 0, out)?;
+        }
+        out.push(p);
+        prev = Some(p);
+    }
+    Ok(())
+}
+
+/// The continuation along `s_values`, in pieces of [`GRID_CHUNK`] run in
+/// parallel. Every piece but the first starts from the reference seed; at
+/// each join the piece's first point is solved again from the last point
+/// before it and must be the same root (then the piece is taken, its angles
+/// counted in the same turn), else the piece is continued again from there.
+/// So the result is the sequential continuation's (to rounding), whatever
+/// the thread count.
+fn continued(
+    m: &Manipulator,
+    path: &Path,
+    s_values: &[f64],
+    max_condition: f64,
+) -> Result<Vec<GridPoint>, MotionError> {
+    let pieces: Vec<&[f64]> = s_values.chunks(GRID_CHUNK).collect();
+    let speculative = |piece: &[f64]| {
+        let mut out = Vec::with_capacity(piece.len() + 16);
+        continue_from(m, path, piece, max_condition, None, &mut out).map(|()| out)
+    };
+    let rest = pieces.get(1..).unwrap_or_default();
+    // the first piece (not speculative: it starts the path) beside the others
+    #[cfg(feature = "std")]
+    let (first, solved): (_, Vec<_>) = {
+        use rayon::prelude::*;
+        rayon::join(
+            || pieces.first().map(|p| speculative(p)),
+            || rest.par_iter().map(|p| speculative(p)).collect(),
+        )
+    };
+    #[cfg(not(feature = "std"))]
+    let (first, solved): (_, Vec<_>) = (
+        pieces.first().map(|p| speculative(p)),
+        rest.iter().map(|p| speculative(p)).collect(),
+    );
+    let mut points = match first {
+        Some(first) => first?,
+        None => Vec::new(),
+    };
+    points.reserve(s_values.len());
+    let tau = 2.0 * core::f64::consts::PI;
+    for (piece, result) in rest.iter().zip(solved) {
+        let Some(prev) = points.last().copied() else {
+            break;
+        };
+        let joined = result.ok().and_then(|mut solved| {
+            let head = point(m, path, piece[0], max_condition, Some(&prev)).ok()?;
+            let first = *solved.first()?;
+            let turns = |a: f64, b: f64| ((a - b) / tau).round();
+            let q_turns: [f64; 3] = core::array::from_fn(|k| turns(head.q[k], first.q[k]));
+            let phi_turns = turns(head.phi, first.phi);
+            let same = (0..3)
+                .all(|k| (head.q[k] - first.q[k] - tau * q_turns[k]).abs() <= SAME_ROOT)
+                && (head.phi - first.phi - tau * phi_turns).abs() <= SAME_ROOT;
+            if !same {
+                return None;
+            }
+            for p in &mut solved {
+                for k in 0..3 {
+                    p.q[k] += tau * q_turns[k];
+                }
+                p.phi += tau * phi_turns;
+            }
+            solved[0] = head;
+            Some(solved)
+        });
+        match joined {
+            Some(solved) => {
+                bridge(m, path, &prev, &solved[0], max_condition, 0, &mut points)?;
+                points.extend(solved);
+            }
+            None => continue_from(m, path, piece, max_condition, Some(&prev), &mut points)?,
+        }
+    }
+    Ok(points)
+}
+
 /// The gridpoints at `s_values` (sorted, within one stretch between stops),
 /// then, with `refine`, refined by bisection where the joint tangent turns
 /// by more than [`REFINE`] between neighbours (three passes at most, `max_points`
@@ -173,14 +332,7 @@ pub(crate) fn grid(
     max_condition: f64,
     max_points: usize,
 ) -> Result<Vec<GridPoint>, MotionError> {
-    let mut points: Vec<GridPoint> = Vec::with_capacity(s_values.len());
-    for s in s_values {
-        let p = point(m, path, s, max_condition, points.last())?;
-        if let Some(prev) = points.last().copied() {
-            bridge(m, path, &prev, &p, max_condition, 0, &mut points)?;
-        }
-        points.push(p);
-    }
+    let mut points = continued(m, path, &s_values, max_condition)?;
     if refine {
         for _ in 0..3 {
             let mut refined = Vec::with_capacity(points.len() * 2);

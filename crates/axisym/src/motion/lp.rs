@@ -1,21 +1,25 @@
 //! The small linear programs of the time-optimal timing, solved exactly.
 //!
 //! TOPP-RA's sets are 2-variable LPs in `(u, x) = (s̈, ṡ²)` over a few dozen
-//! half-planes `α u + β x ≤ γ`. Their projection onto `x`, the only thing
-//! the backward pass needs, is an interval that Fourier–Motzkin elimination
-//! gives in closed form: `u` can be chosen for a given `x` iff every lower
-//! bound on `u` is below every upper bound. For a row `n` with `α_n < 0`
-//! (a lower bound on `u`) and a row `p` with `α_p > 0` (an upper bound):
+//! half-planes `α u + β x ≤ γ`. Each half-plane with `α ≠ 0` bounds `u` by a
+//! line in `x` ([`Line`]: `u ≥ a + b x` when `α < 0`, `u ≤ a + b x` when
+//! `α > 0`, with `a = γ/α`, `b = −β/α`); one with `α = 0` bounds `x`
+//! directly. The projection onto `x`, the only thing the backward pass
+//! needs, is an interval that Fourier–Motzkin elimination gives in closed
+//! form: `u` can be chosen for a given `x` iff every lower line is below
+//! every upper line,
 //!
 //! ```text
-//! (β_n x − γ_n)/(−α_n) ≤ (γ_p − β_p x)/α_p
-//!   ⇔  (α_p β_n − α_n β_p) x ≤ α_p γ_n − α_n γ_p
+//! a_n + b_n x ≤ a_p + b_p x   ⇔   (b_n − b_p) x ≤ a_p − a_n
 //! ```
 //!
-//! and a row with `α = 0` bounds `x` directly. The interval of `x` is the
-//! intersection of these `O(n_lower · n_upper)` half-lines: exact, no
-//! iteration, no general LP solver. The forward pass fixes `x` and needs the
-//! largest `u`: the smallest upper bound, after checking the lower ones.
+//! so the interval of `x` is the intersection of these
+//! `O(n_lower · n_upper)` half-lines: exact, no iteration, no general LP
+//! solver. The forward pass fixes `x` and needs the largest `u`: the lowest
+//! upper line there, after checking the lower ones.
+
+use super::binding::Binding;
+use alloc::vec::Vec;
 
 /// One half-plane `alpha·u + beta·x ≤ gamma`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,7 +28,70 @@ pub(crate) struct Row {
     pub beta: f64,
     pub gamma: f64,
     /// What the row stands for (the planner's [`super::binding::Binding`]).
-    pub tag: super::binding::Binding,
+    pub tag: Binding,
+}
+
+/// A bound on `u` by a line in `x`: `u ≥ a + b x` (a lower line) or
+/// `u ≤ a + b x` (an upper line).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Line {
+    pub a: f64,
+    pub b: f64,
+    /// What the line stands for.
+    pub tag: Binding,
+}
+
+impl Line {
+    /// `u` on the line at `x`.
+    #[inline]
+    pub(crate) fn at(&self, x: f64) -> f64 {
+        self.a + self.b * x
+    }
+}
+
+/// Below this `|α|` a row is taken as a bound on `x` alone: `γ/α` would
+/// overflow (the `α u` it drops is below 1e-8 for any `|u| < 1e290`).
+const TINY_ALPHA: f64 = 1e-298;
+
+/// The half-planes of one LP, sorted by what they bound: lower and upper
+/// lines on `u`, and rows `β x ≤ γ` on `x` alone.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Halfplanes {
+    pub lower: Vec<Line>,
+    pub upper: Vec<Line>,
+    /// `(β, γ)` of the rows with `α = 0`.
+    pub on_x: Vec<(f64, f64)>,
+}
+
+impl Halfplanes {
+    /// Sorts `row` into its list.
+    pub(crate) fn push(&mut self, row: Row) {
+        if row.alpha.abs() < TINY_ALPHA {
+            self.on_x.push((row.beta, row.gamma));
+            return;
+        }
+        let inverse = 1.0 / row.alpha;
+        let line = Line {
+            a: row.gamma * inverse,
+            b: -row.beta * inverse,
+            tag: row.tag,
+        };
+        if row.alpha > 0.0 {
+            self.upper.push(line);
+        } else {
+            self.lower.push(line);
+        }
+    }
+
+    /// The half-planes of `rows`.
+    #[cfg(test)]
+    pub(crate) fn of(rows: &[Row]) -> Halfplanes {
+        let mut h = Halfplanes::default();
+        for r in rows {
+            h.push(*r);
+        }
+        h
+    }
 }
 
 /// A closed interval `[lo, hi]`, with the row that sets `hi` (if any).
@@ -32,37 +99,40 @@ pub(crate) struct Row {
 pub(crate) struct Interval {
     pub lo: f64,
     pub hi: f64,
-    pub hi_tag: Option<super::binding::Binding>,
+    pub hi_tag: Option<Binding>,
 }
 
-/// The interval of `x` for which some `u` satisfies every row, or `None`
-/// when there is none. `x` is also kept in `[x_lo, x_hi]`.
-pub(crate) fn project_x(rows: &[Row], x_lo: f64, x_hi: f64) -> Option<Interval> {
+/// The interval of `x` for which some `u` lies between every lower and
+/// every upper line and every row on `x` holds, or `None` when there is
+/// none. `x` is also kept in `[x_lo, x_hi]`.
+pub(crate) fn project_x(
+    lower: &[Line],
+    upper: &[Line],
+    on_x: &[(f64, f64)],
+    x_lo: f64,
+    x_hi: f64,
+) -> Option<Interval> {
     let mut lo = x_lo;
     let mut hi = x_hi;
-    let mut bound = |kappa: f64, rho: f64| -> bool {
-        if kappa > 0.0 {
-            hi = hi.min(rho / kappa);
-        } else if kappa < 0.0 {
-            lo = lo.max(rho / kappa);
-        } else if rho < 0.0 {
-            return false;
-        }
-        true
+    // `κ x ≤ ρ`, without branches (the signs of κ are data): a bound above
+    // for κ > 0, below for κ < 0, infeasible for κ = 0 and ρ < 0
+    let mut empty = false;
+    let mut bound = |kappa: f64, rho: f64| {
+        let r = rho / kappa;
+        hi = if kappa > 0.0 && r < hi { r } else { hi };
+        lo = if kappa < 0.0 && r > lo { r } else { lo };
+        empty |= kappa == 0.0 && rho < 0.0;
     };
-    for r in rows {
-        if r.alpha == 0.0 && !bound(r.beta, r.gamma) {
-            return None;
+    for &(beta, gamma) in on_x {
+        bound(beta, gamma);
+    }
+    for n in lower {
+        for p in upper {
+            bound(n.b - p.b, p.a - n.a);
         }
     }
-    for n in rows.iter().filter(|r| r.alpha < 0.0) {
-        for p in rows.iter().filter(|r| r.alpha > 0.0) {
-            let kappa = p.alpha * n.beta - n.alpha * p.beta;
-            let rho = p.alpha * n.gamma - n.alpha * p.gamma;
-            if !bound(kappa, rho) {
-                return None;
-            }
-        }
+    if empty {
+        return None;
     }
     (lo <= hi).then_some(Interval {
         lo,
@@ -71,25 +141,29 @@ pub(crate) fn project_x(rows: &[Row], x_lo: f64, x_hi: f64) -> Option<Interval> 
     })
 }
 
-/// The interval of `u` allowed by every row at a fixed `x` (empty rows with
-/// `α = 0` are checked with the slack `slack`), or `None` when it is empty
-/// beyond that slack.
-pub(crate) fn u_range(rows: &[Row], x: f64, slack: f64) -> Option<Interval> {
-    let mut lo = f64::NEG_INFINITY;
+/// The interval of `u` allowed by every line at a fixed `x` (the rows on
+/// `x` alone are checked with the slack `slack`), or `None` when it is
+/// empty beyond that slack.
+pub(crate) fn u_range(
+    lower: &[Line],
+    upper: &[Line],
+    on_x: &[(f64, f64)],
+    x: f64,
+    slack: f64,
+) -> Option<Interval> {
+    if on_x.iter().any(|&(beta, gamma)| gamma - beta * x < -slack) {
+        return None;
+    }
+    let lo = lower
+        .iter()
+        .fold(f64::NEG_INFINITY, |lo, l| lo.max(l.at(x)));
     let mut hi = f64::INFINITY;
     let mut hi_tag = None;
-    for r in rows {
-        let rhs = r.gamma - r.beta * x;
-        if r.alpha > 0.0 {
-            let v = rhs / r.alpha;
-            if v < hi {
-                hi = v;
-                hi_tag = Some(r.tag);
-            }
-        } else if r.alpha < 0.0 {
-            lo = lo.max(rhs / r.alpha);
-        } else if rhs < -slack {
-            return None;
+    for l in upper {
+        let v = l.at(x);
+        if v < hi {
+            hi = v;
+            hi_tag = Some(l.tag);
         }
     }
     let tolerance = if hi.is_finite() {
@@ -108,15 +182,17 @@ pub(crate) fn u_range(rows: &[Row], x: f64, slack: f64) -> Option<Interval> {
 mod tests {
     use super::*;
 
-    fn rows(list: &[(f64, f64, f64)]) -> Vec<Row> {
-        list.iter()
+    fn rows(list: &[(f64, f64, f64)]) -> Halfplanes {
+        let rows: Vec<Row> = list
+            .iter()
             .map(|&(alpha, beta, gamma)| Row {
                 alpha,
                 beta,
                 gamma,
-                tag: crate::motion::binding::Binding::Braking,
+                tag: Binding::Braking,
             })
-            .collect()
+            .collect();
+        Halfplanes::of(&rows)
     }
 
     /// The projection against a brute-force scan of the (u, x) plane.
@@ -134,14 +210,14 @@ mod tests {
             let list: Vec<(f64, f64, f64)> = (0..n)
                 .map(|_| (next(), next(), next().abs() + 0.1))
                 .collect();
-            let r = rows(&list);
-            let got = project_x(&r, 0.0, 2.0);
+            let h = rows(&list);
+            let got = project_x(&h.lower, &h.upper, &h.on_x, 0.0, 2.0);
             // scan x on a fine grid and ask for any u by a 1-D check
             let mut scan_lo = f64::INFINITY;
             let mut scan_hi = f64::NEG_INFINITY;
             for j in 0..=2000 {
                 let x = 2.0 * j as f64 / 2000.0;
-                if u_range(&r, x, 0.0).is_some_and(|i| i.lo <= i.hi) {
+                if u_range(&h.lower, &h.upper, &h.on_x, x, 0.0).is_some_and(|i| i.lo <= i.hi) {
                     scan_lo = scan_lo.min(x);
                     scan_hi = scan_hi.max(x);
                 }
@@ -159,11 +235,27 @@ mod tests {
     #[test]
     fn a_box_projects_to_its_side() {
         // |u| ≤ 1, x ≤ 3 − u  → x ≤ 4 (at u = −1)
-        let r = rows(&[(1.0, 0.0, 1.0), (-1.0, 0.0, 1.0), (1.0, 1.0, 3.0)]);
-        let i = project_x(&r, 0.0, f64::INFINITY).unwrap();
+        let h = rows(&[(1.0, 0.0, 1.0), (-1.0, 0.0, 1.0), (1.0, 1.0, 3.0)]);
+        let i = project_x(&h.lower, &h.upper, &h.on_x, 0.0, f64::INFINITY).unwrap();
         assert_eq!((i.lo, i.hi), (0.0, 4.0));
-        let u = u_range(&r, 2.5, 0.0).unwrap();
+        let u = u_range(&h.lower, &h.upper, &h.on_x, 2.5, 0.0).unwrap();
         assert_eq!((u.lo, u.hi), (-1.0, 0.5));
-        assert!(project_x(&rows(&[(0.0, 1.0, -1.0)]), 0.0, 1.0).is_none());
+        let empty = rows(&[(0.0, 1.0, -1.0)]);
+        assert!(project_x(&empty.lower, &empty.upper, &empty.on_x, 0.0, 1.0).is_none());
+    }
+
+    #[test]
+    fn a_row_without_u_bounds_x_alone() {
+        // 2x ≤ 3 and −x ≤ −0.5, with |u| ≤ 1: x in [0.5, 1.5]
+        let h = rows(&[
+            (0.0, 2.0, 3.0),
+            (0.0, -1.0, -0.5),
+            (1.0, 0.0, 1.0),
+            (-1.0, 0.0, 1.0),
+        ]);
+        let i = project_x(&h.lower, &h.upper, &h.on_x, 0.0, 10.0).unwrap();
+        assert_eq!((i.lo, i.hi), (0.5, 1.5));
+        assert!(u_range(&h.lower, &h.upper, &h.on_x, 1.6, 1e-9).is_none());
+        assert!(u_range(&h.lower, &h.upper, &h.on_x, 1.0, 0.0).is_some());
     }
 }

@@ -4,10 +4,10 @@
 
 use super::binding::Binding;
 use super::error::MotionError;
-use super::joint_path::{grid, point, GridPoint};
+use super::joint_path::{grid, point, points4, turns_to, GridPoint};
 use super::limits::{MotionLimits, PlanOptions, MAX_SAMPLES};
 use super::path::Path;
-use super::time_law::TimeLaw;
+use super::time_law::{PathState, TimeLaw};
 use super::topp::{time_optimal, Scale, TorqueRows};
 use super::trajectory::{BindingRun, Peaks, Sample, Summary, Trajectory};
 use crate::analysis::Configuration;
@@ -488,10 +488,7 @@ fn sample(
         }
         (t, j, state)
     };
-    let one = |k: usize, near: &mut GridPoint| -> Result<(Sample, [f64; 3]), MotionError> {
-        let (t, _, state) = state_at(k);
-        let p = point(m, path, state.s, f64::INFINITY, Some(near))?;
-        *near = p;
+    let make = |k: usize, t: f64, state: &PathState, p: &GridPoint| -> (Sample, [f64; 3]) {
         let mut qd = [0.0; 3];
         let mut qdd = [0.0; 3];
         let mut tcp_velocity = [0.0; 3];
@@ -526,48 +523,96 @@ fn sample(
             qdd,
             tau,
         };
-        Ok((sample, at_rest))
+        (sample, at_rest)
     };
-    // Chunks of samples, each sample's IK seeded from the one before it (the
-    // chunk's first from the grid's nearest point): the samples do not
+    // Chunks of samples, each sample's IK seeded from the sample before its
+    // group of four (the chunk's first group from the grid's nearest
+    // point), the four solved together in SIMD lanes: the samples do not
     // depend on the thread count.
-    let chunk = |c: usize| -> Result<Vec<(Sample, [f64; 3])>, MotionError> {
-        let (from, to) = (c * SAMPLE_CHUNK, ((c + 1) * SAMPLE_CHUNK).min(count + 1));
-        let (_, j, state) = state_at(from);
-        let points = &stretches[j].points;
-        let nearest = points
-            .partition_point(|p| p.s < state.s)
-            .min(points.len() - 1);
-        let mut near = points[nearest];
-        (from..to).map(|k| one(k, &mut near)).collect()
+    let chunk =
+        |c: usize, slots: &mut [Sample], rests: &mut [[f64; 3]]| -> Result<(), MotionError> {
+            let from = c * SAMPLE_CHUNK;
+            let (_, j, state) = state_at(from);
+            let points = &stretches[j].points;
+            let nearest = points
+                .partition_point(|p| p.s < state.s)
+                .min(points.len() - 1);
+            let mut near = points[nearest];
+            let n = slots.len();
+            let mut put = |i: usize, (sample, at_rest): (Sample, [f64; 3])| {
+                slots[i] = sample;
+                rests[i] = at_rest;
+            };
+            let mut i = 0;
+            while i < n {
+                let k = from + i;
+                if n - i >= 4 {
+                    let states: [(f64, usize, PathState); 4] =
+                        core::array::from_fn(|l| state_at(k + l));
+                    let solved =
+                        points4(m, path, states.map(|(_, _, st)| st.s), f64::INFINITY, &near)?;
+                    for (l, (p, (t, _, st))) in solved.iter().zip(&states).enumerate() {
+                        put(i + l, make(k + l, *t, st, p));
+                    }
+                    near = solved[3];
+                    i += 4;
+                } else {
+                    let (t, _, st) = state_at(k);
+                    let p = point(m, path, st.s, f64::INFINITY, Some(&near))?;
+                    put(i, make(k, t, &st, &p));
+                    near = p;
+                    i += 1;
+                }
+            }
+            Ok(())
+        };
+    // every slot is written by its chunk (or the whole call fails)
+    let blank = Sample {
+        t: 0.0,
+        s: 0.0,
+        sd: 0.0,
+        sdd: 0.0,
+        tcp: [0.0; 3],
+        tcp_velocity: [0.0; 3],
+        tcp_acceleration: [0.0; 3],
+        phi: 0.0,
+        q: [0.0; 3],
+        qd: [0.0; 3],
+        qdd: [0.0; 3],
+        tau: None,
     };
-    let chunks = (count + 1).div_ceil(SAMPLE_CHUNK);
+    let mut out = alloc::vec![blank; count + 1];
+    statics.clear();
+    statics.resize(count + 1, [0.0; 3]);
     #[cfg(feature = "std")]
-    let parts: Vec<_> = {
+    let results: Vec<Result<(), MotionError>> = {
         use rayon::prelude::*;
-        (0..chunks).into_par_iter().map(chunk).collect()
+        out.par_chunks_mut(SAMPLE_CHUNK)
+            .zip(statics.par_chunks_mut(SAMPLE_CHUNK))
+            .enumerate()
+            .map(|(c, (slots, rests))| chunk(c, slots, rests))
+            .collect()
     };
     #[cfg(not(feature = "std"))]
-    let parts: Vec<_> = (0..chunks).map(chunk).collect();
-    let mut out = Vec::with_capacity(count + 1);
-    statics.clear();
-    for part in parts {
-        for (sample, at_rest) in part? {
-            out.push(sample);
-            if dynamics.is_some() {
-                statics.push(at_rest);
-            }
-        }
+    let results: Vec<Result<(), MotionError>> = out
+        .chunks_mut(SAMPLE_CHUNK)
+        .zip(statics.chunks_mut(SAMPLE_CHUNK))
+        .enumerate()
+        .map(|(c, (slots, rests))| chunk(c, slots, rests))
+        .collect();
+    // the first failure along the path
+    results.into_iter().collect::<Result<(), MotionError>>()?;
+    if dynamics.is_none() {
+        statics.clear();
     }
     // the angles continued from sample to sample across ±π
-    let tau = 2.0 * core::f64::consts::PI;
     for k in 1..out.len() {
         let (before, after) = out.split_at_mut(k);
         let (prev, next) = (&before[k - 1], &mut after[0]);
         for i in 0..3 {
-            next.q[i] += tau * ((prev.q[i] - next.q[i]) / tau).round();
+            next.q[i] += turns_to(prev.q[i], next.q[i]);
         }
-        next.phi += tau * ((prev.phi - next.phi) / tau).round();
+        next.phi += turns_to(prev.phi, next.phi);
     }
     // the ends at rest exactly, holding the pose
     for end in [0, out.len().saturating_sub(1)] {

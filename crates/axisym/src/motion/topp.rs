@@ -30,7 +30,7 @@ use super::binding::Binding;
 use super::error::MotionError;
 use super::joint_path::GridPoint;
 use super::limits::MotionLimits;
-use super::lp::{project_x, u_range, Interval, Row};
+use super::lp::{project_x, u_range, Halfplanes, Interval, Line, Row};
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
 use alloc::vec::Vec;
@@ -165,12 +165,43 @@ pub(crate) struct Profile {
     pub x_max: Vec<f64>,
 }
 
-/// Rows of each interval (both ends), laid out flat, and each gridpoint's
-/// speed bound.
+/// The half-planes of each interval (its rows at both ends), laid out flat:
+/// interval `i`'s lower lines are `h.lower[lower_at[i]..lower_at[i + 1]]`,
+/// the last of them a slot for the next gridpoint's set (written by each
+/// pass), and alike for the upper lines and the rows on `x`.
 struct Intervals {
-    rows: Vec<Row>,
-    offsets: Vec<usize>,
+    h: Halfplanes,
+    lower_at: Vec<usize>,
+    upper_at: Vec<usize>,
+    on_x_at: Vec<usize>,
     x_max: Vec<(f64, Binding)>,
+}
+
+impl Intervals {
+    /// Interval `i`'s lower and upper lines and rows on `x`.
+    fn of(&self, i: usize) -> (&[Line], &[Line], &[(f64, f64)]) {
+        (
+            &self.h.lower[self.lower_at[i]..self.lower_at[i + 1]],
+            &self.h.upper[self.upper_at[i]..self.upper_at[i + 1]],
+            &self.h.on_x[self.on_x_at[i]..self.on_x_at[i + 1]],
+        )
+    }
+
+    /// Writes interval `i`'s slots: `lo ≤ x + 2Δ u ≤ hi` at the next
+    /// gridpoint, as `u ≥ (lo − x)/2Δ` and `u ≤ (hi − x)/2Δ`.
+    fn set_next(&mut self, i: usize, delta: f64, lo: f64, hi: f64) {
+        let b = -1.0 / (2.0 * delta);
+        self.h.lower[self.lower_at[i + 1] - 1] = Line {
+            a: -lo * b,
+            b,
+            tag: Binding::Braking,
+        };
+        self.h.upper[self.upper_at[i + 1] - 1] = Line {
+            a: -hi * b,
+            b,
+            tag: Binding::Braking,
+        };
+    }
 }
 
 fn intervals(
@@ -180,47 +211,62 @@ fn intervals(
     scales: &[Scale],
 ) -> Intervals {
     let n = points.len();
-    let mut per_point: Vec<Row> = Vec::new();
-    let mut point_offsets = Vec::with_capacity(n + 1);
     let mut x_max = Vec::with_capacity(n);
-    point_offsets.push(0);
-    for (i, p) in points.iter().enumerate() {
-        let t = torque.and_then(|t| t.get(i));
-        x_max.push(rows_at(p, limits, t, scales[i], &mut per_point));
-        point_offsets.push(per_point.len());
+    // each interval has the rows of both its ends: those of one point are
+    // kept for the next interval
+    let mut here: Vec<Row> = Vec::new();
+    let mut next: Vec<Row> = Vec::new();
+    if let Some(p) = points.first() {
+        let t = torque.and_then(|t| t.first());
+        x_max.push(rows_at(p, limits, t, scales[0], &mut here));
     }
-    let mut rows = Vec::with_capacity(2 * per_point.len());
-    let mut offsets = Vec::with_capacity(n);
-    offsets.push(0);
+    let per_interval = 2 * here.len() + 1;
+    let mut h = Halfplanes {
+        lower: Vec::with_capacity(n * per_interval / 2 + n),
+        upper: Vec::with_capacity(n * per_interval / 2 + n),
+        on_x: Vec::new(),
+    };
+    let (mut lower_at, mut upper_at, mut on_x_at) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    lower_at.push(0);
+    upper_at.push(0);
+    on_x_at.push(0);
+    let slot = Line {
+        a: 0.0,
+        b: 0.0,
+        tag: Binding::Braking,
+    };
     for i in 0..n.saturating_sub(1) {
         let delta = points[i + 1].s - points[i].s;
-        rows.extend_from_slice(&per_point[point_offsets[i]..point_offsets[i + 1]]);
-        for r in &per_point[point_offsets[i + 1]..point_offsets[i + 2]] {
-            rows.push(Row {
+        next.clear();
+        let t = torque.and_then(|t| t.get(i + 1));
+        x_max.push(rows_at(&points[i + 1], limits, t, scales[i + 1], &mut next));
+        for r in &here {
+            h.push(*r);
+        }
+        for r in &next {
+            h.push(Row {
                 alpha: r.alpha + 2.0 * delta * r.beta,
                 ..*r
             });
         }
-        let (next_max, tag) = x_max[i + 1];
-        if next_max.is_finite() {
-            rows.push(Row {
-                alpha: 2.0 * delta,
-                beta: 1.0,
-                gamma: next_max,
-                tag,
-            });
-        }
-        rows.push(Row {
-            alpha: -2.0 * delta,
-            beta: -1.0,
-            gamma: 0.0,
-            tag: Binding::Braking,
-        });
-        offsets.push(rows.len());
+        // the next gridpoint's speed bound and `x ≥ 0` there are implied by
+        // its set (`0 ≤ lo`, `hi ≤ x_max`), written into the slots
+        h.lower.push(slot);
+        h.upper.push(slot);
+        lower_at.push(h.lower.len());
+        upper_at.push(h.upper.len());
+        on_x_at.push(h.on_x.len());
+        core::mem::swap(&mut here, &mut next);
     }
     Intervals {
-        rows,
-        offsets,
+        h,
+        lower_at,
+        upper_at,
+        on_x_at,
         x_max,
     }
 }
@@ -233,27 +279,13 @@ pub(crate) fn time_optimal(
     scales: &[Scale],
 ) -> Result<Profile, MotionError> {
     let n = points.len();
-    let iv = intervals(points, limits, torque, scales);
+    let mut iv = intervals(points, limits, torque, scales);
     let mut sets = alloc::vec![Interval { lo: 0.0, hi: 0.0, hi_tag: None }; n];
-    let mut scratch: Vec<Row> = Vec::new();
     for i in (0..n - 1).rev() {
         let delta = points[i + 1].s - points[i].s;
-        scratch.clear();
-        scratch.extend_from_slice(&iv.rows[iv.offsets[i]..iv.offsets[i + 1]]);
-        let next = sets[i + 1];
-        scratch.push(Row {
-            alpha: 2.0 * delta,
-            beta: 1.0,
-            gamma: next.hi,
-            tag: Binding::Braking,
-        });
-        scratch.push(Row {
-            alpha: -2.0 * delta,
-            beta: -1.0,
-            gamma: -next.lo,
-            tag: Binding::Braking,
-        });
-        sets[i] = project_x(&scratch, 0.0, iv.x_max[i].0)
+        iv.set_next(i, delta, sets[i + 1].lo, sets[i + 1].hi);
+        let (lower, upper, on_x) = iv.of(i);
+        sets[i] = project_x(lower, upper, on_x, 0.0, iv.x_max[i].0)
             .ok_or(MotionError::Infeasible { s: points[i].s })?;
     }
     if sets[0].lo > 1e-12 * (1.0 + sets[0].hi) {
@@ -264,15 +296,10 @@ pub(crate) fn time_optimal(
     let mut binding = alloc::vec![Binding::Braking; n - 1];
     for i in 0..n - 1 {
         let delta = points[i + 1].s - points[i].s;
-        scratch.clear();
-        scratch.extend_from_slice(&iv.rows[iv.offsets[i]..iv.offsets[i + 1]]);
-        scratch.push(Row {
-            alpha: 2.0 * delta,
-            beta: 1.0,
-            gamma: sets[i + 1].hi,
-            tag: Binding::Braking,
-        });
-        let range = u_range(&scratch, x[i], 1e-9 * (1.0 + x[i]))
+        // braking ahead: `x + 2Δ u ≥ 0`; the next set's top
+        iv.set_next(i, delta, 0.0, sets[i + 1].hi);
+        let (lower, upper, on_x) = iv.of(i);
+        let range = u_range(lower, upper, on_x, x[i], 1e-9 * (1.0 + x[i]))
             .ok_or(MotionError::Infeasible { s: points[i].s })?;
         let next = (x[i] + 2.0 * delta * range.hi).clamp(sets[i + 1].lo.max(0.0), sets[i + 1].hi);
         x[i + 1] = if i + 1 == n - 1 { 0.0 } else { next };

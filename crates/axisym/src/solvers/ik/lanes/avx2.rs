@@ -65,6 +65,21 @@ pub(super) fn lanes(m: &Manipulator, tcps: &[[f64; 3]]) -> Option<LaneSolutions>
     Some(unsafe { lanes_avx2(m, tcps) })
 }
 
+/// The kernel on up to four TCPs from the yaw seeds `near`, in AVX2 lanes,
+/// or `None` where the CPU lacks AVX2 or FMA.
+#[inline]
+pub(super) fn lanes_near(
+    m: &Manipulator,
+    tcps: &[[f64; 3]],
+    near: &[f64; 4],
+) -> Option<LaneSolutions> {
+    if !available() {
+        return None;
+    }
+    // SAFETY: the CPU has AVX2 and FMA (checked just above).
+    Some(unsafe { lanes_near_avx2(m, tcps, near) })
+}
+
 /// `solve_slice` in AVX2 lanes; `false` (and `out` untouched) where the CPU
 /// lacks AVX2 or FMA.
 #[inline]
@@ -84,6 +99,11 @@ pub(super) fn solve_slice(
 #[target_feature(enable = "avx2,fma")]
 fn lanes_avx2(m: &Manipulator, tcps: &[[f64; 3]]) -> LaneSolutions {
     kernel::lanes::<F64x4>(m, tcps)
+}
+
+#[target_feature(enable = "avx2,fma")]
+fn lanes_near_avx2(m: &Manipulator, tcps: &[[f64; 3]], near: &[f64; 4]) -> LaneSolutions {
+    kernel::lanes_near::<F64x4>(m, tcps, near)
 }
 
 #[target_feature(enable = "avx2,fma")]

@@ -407,9 +407,15 @@ const NONE: LaneSolutions = LaneSolutions {
     q: [[0.0; LANES]; 3],
 };
 
-/// Steps 1–2 on four TCPs: `None` when no lane passes the TCP checks.
+/// Steps 1–2 on four TCPs: `None` when no lane passes the TCP checks. The
+/// yaw starts from `near` where given (a continuation's predicted yaw, as
+/// `YawSeed::Near`), else from the seed table.
 #[inline(always)]
-fn start<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]]) -> Option<Group<V>> {
+fn start<V: Lane>(
+    m: &Manipulator,
+    tcps: &[[f64; 3]],
+    near: Option<&[f64; LANES]>,
+) -> Option<Group<V>> {
     let tcp = |i: usize, c: usize| tcps.get(i).map_or(f64::NAN, |t| t[c]);
     let x = V::new(core::array::from_fn(|i| tcp(i, 0)));
     let y = V::new(core::array::from_fn(|i| tcp(i, 1)));
@@ -428,7 +434,10 @@ fn start<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]]) -> Option<Group<V>> {
         return None;
     }
     // 2. seed
-    let phi0 = seeds(m, x, y, z, r);
+    let phi0 = match near {
+        Some(near) => V::new(*near),
+        None => seeds(m, x, y, z, r),
+    };
     Some(Group {
         x,
         y,
@@ -443,7 +452,19 @@ fn start<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]]) -> Option<Group<V>> {
 /// lanes).
 #[inline(always)]
 pub(super) fn lanes<V: Lane>(m: &Manipulator, tcps: &[[f64; 3]]) -> LaneSolutions {
-    let [solved] = lanes_interleaved::<V, 1>(m, tcps);
+    let [solved] = lanes_interleaved::<V, 1>(m, tcps, None);
+    solved
+}
+
+/// [`lanes`] with each lane's yaw started from `near` (finite), as
+/// `semi_numerical::solve` with `YawSeed::Near` starts it.
+#[inline(always)]
+pub(super) fn lanes_near<V: Lane>(
+    m: &Manipulator,
+    tcps: &[[f64; 3]],
+    near: &[f64; LANES],
+) -> LaneSolutions {
+    let [solved] = lanes_interleaved::<V, 1>(m, tcps, Some(&[*near]));
     solved
 }
 
@@ -470,13 +491,14 @@ pub(super) fn or_scalar(
 pub(super) fn lanes_interleaved<V: Lane, const G: usize>(
     m: &Manipulator,
     tcps: &[[f64; 3]],
+    near: Option<&[[f64; LANES]; G]>,
 ) -> [LaneSolutions; G] {
     // no closures around vector code: a closure is a function of its own,
     // compiled without the caller's target features (see `avx2.rs`)
     let mut groups: [Option<Group<V>>; G] = [const { None }; G];
     let mut more = [false; G];
     for g in 0..G {
-        groups[g] = start::<V>(m, tcps.get(g * LANES..).unwrap_or(&[]));
+        groups[g] = start::<V>(m, tcps.get(g * LANES..).unwrap_or(&[]), near.map(|n| &n[g]));
         more[g] = groups[g].is_some();
     }
     for _ in 0..NEWTON_ITERATIONS {
@@ -642,7 +664,7 @@ pub(super) fn solve_slice<V: Lane>(
     let mut blocks = tcps.chunks_exact(INTERLEAVED * LANES);
     let mut slots = out.chunks_exact_mut(INTERLEAVED * LANES);
     for (block, slot) in (&mut blocks).zip(&mut slots) {
-        let solved = lanes_interleaved::<V, INTERLEAVED>(m, block);
+        let solved = lanes_interleaved::<V, INTERLEAVED>(m, block, None);
         for ((slot, group), s) in slot
             .chunks_exact_mut(LANES)
             .zip(block.chunks_exact(LANES))

@@ -197,6 +197,69 @@ pub fn try4_on(
     lanes_on(backend, m, tcps).solutions()
 }
 
+/// [`try4`] with each pose's yaw started from its own seed (`near`, as
+/// [`semi_numerical::solve`] with [`YawSeed::Near`] starts it: a path
+/// tracker's predicted yaw). `Some` where a lane solved its pose, and then
+/// it agrees with that scalar call to rounding; `None` where the pose
+/// needs the scalar path (a non-finite seed always does). Runs on
+/// [`Backend::detect`].
+///
+/// ```
+/// use axisym::ik::{lanes, semi_numerical, YawSeed};
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let tcps = [[1.0, 0.2, 0.1], [1.01, 0.2, 0.1], [1.02, 0.2, 0.1], [1.03, 0.2, 0.1]];
+/// let start = semi_numerical::solve(&m, tcps[0], YawSeed::Reference).unwrap();
+/// let out = lanes::try4_near(&m, &tcps, &[start.phi; 4]);
+/// for (tcp, lane) in tcps.iter().zip(&out) {
+///     let scalar = semi_numerical::solve(&m, *tcp, YawSeed::Near(start.phi)).unwrap();
+///     assert!((lane.unwrap().phi - scalar.phi).abs() < 1e-12);
+/// }
+/// ```
+pub fn try4_near(
+    m: &Manipulator,
+    tcps: &[[f64; 3]; LANES],
+    near: &[f64; LANES],
+) -> [Option<IkSolution>; LANES] {
+    try4_near_on(Backend::detect(), m, tcps, near)
+}
+
+/// [`try4_near`] on a chosen backend (the portable one if `backend` is not
+/// available here).
+///
+/// ```
+/// use axisym::ik::lanes::{try4_near_on, Backend};
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let home = m.home();
+/// for b in Backend::ALL {
+///     let out = try4_near_on(b, &m, &[home.tcp; 4], &[home.phi, home.phi, f64::NAN, home.phi]);
+///     assert!(out[0].is_some() && out[2].is_none());
+/// }
+/// ```
+pub fn try4_near_on(
+    backend: Backend,
+    m: &Manipulator,
+    tcps: &[[f64; 3]; LANES],
+    near: &[f64; LANES],
+) -> [Option<IkSolution>; LANES] {
+    // a lane without a finite seed is the scalar path's (it falls back to
+    // the reference seed there)
+    let mut tcps = *tcps;
+    for (tcp, phi) in tcps.iter_mut().zip(near) {
+        if !phi.is_finite() {
+            *tcp = [f64::NAN; 3];
+        }
+    }
+    let near = near.map(|phi| if phi.is_finite() { phi } else { 0.0 });
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if backend == Backend::Avx2Fma {
+        if let Some(s) = avx2::lanes_near(m, &tcps, &near) {
+            return s.solutions();
+        }
+    }
+    let _ = backend;
+    kernel::lanes_near::<wide::f64x4>(m, &tcps, &near).solutions()
+}
+
 /// Solves four independent poses, each from the reference seed: the lanes
 /// where they can, the scalar [`semi_numerical::solve`] for the others.
 /// Runs on [`Backend::detect`].
