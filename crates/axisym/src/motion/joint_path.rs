@@ -400,6 +400,51 @@ mod tests {
         }
     }
 
+    /// The continuation in parallel pieces is the sequential one, point for
+    /// point (to rounding), with the bridges where the sequential one has
+    /// them; also across the ±π wrap of the angles.
+    #[test]
+    fn pieces_give_the_sequential_continuation() {
+        for name in ["tau-triangular", "symmetric-parallel", "tau-quadrilateral"] {
+            let m = crate::presets::get(name).unwrap();
+            let h = m.home().tcp;
+            // a loop around the axis through home: the arm angles wrap
+            let waypoints: Vec<[f64; 3]> = (0..=24)
+                .map(|i| {
+                    let a = i as f64 * 0.2;
+                    let r = (h[0] * h[0] + h[1] * h[1]).sqrt();
+                    [r * a.cos(), r * a.sin(), h[2] + 0.02 * (3.0 * a).sin()]
+                })
+                .collect();
+            let path = Path::spline(&waypoints).unwrap();
+            let s_values: Vec<f64> = (0..=500)
+                .map(|i| path.length() * i as f64 / 500.0)
+                .collect();
+            let mut sequential = Vec::new();
+            continue_from(&m, &path, &s_values, 1e3, None, &mut sequential).unwrap();
+            let pieces = continued(&m, &path, &s_values, 1e3).unwrap();
+            assert_eq!(pieces.len(), sequential.len(), "{name}");
+            for (a, b) in pieces.iter().zip(&sequential) {
+                assert_eq!(a.s, b.s);
+                for k in 0..3 {
+                    assert!(
+                        (a.q[k] - b.q[k]).abs() < 1e-12,
+                        "{name} at {}: {a:?} vs {b:?}",
+                        a.s
+                    );
+                }
+                assert!((a.phi - b.phi).abs() < 1e-12, "{name} at {}", a.s);
+            }
+            // the loop turns the angles through more than π: the pieces'
+            // turns were counted from their joins
+            let first = sequential.first().unwrap().q[0];
+            assert!(
+                sequential.iter().any(|p| (p.q[0] - first).abs() > 4.0),
+                "{name}"
+            );
+        }
+    }
+
     #[test]
     fn angles_are_continued_across_the_wrap() {
         let near = at(0.0, [3.1, -3.1, 0.0], [0.0; 3]);
