@@ -12,6 +12,13 @@ axisym's IK solutions, TOPP-RA on 1,000 gridpoints, the sampling).
 
 from __future__ import annotations
 
+import os
+
+# BLAS on one thread: toppra's matrices are tiny (its time is the same
+# either way), and idle OpenBLAS worker threads spin on the cores that
+# axisym's two threads use. Set before NumPy loads OpenBLAS.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import statistics
 import time
