@@ -4,11 +4,14 @@
 //! registers, or one AVX register when the whole build targets AVX).
 //!
 //! Every pose starts from the reference seed ([`YawSeed::Reference`]), as
-//! [`semi_numerical::solve`] does for a cold pose. The lanes run together:
+//! [`semi_numerical::solve`] does for a cold pose, or with [`try4_near`]
+//! from a yaw of its own ([`YawSeed::Near`]: a path tracker's prediction,
+//! as the motion planner's samples use it). The lanes run together:
 //!
 //! 1. the TCP checks (finite, within the crude reach of every link);
 //! 2. the seed from the manipulator's seed table (the cell's index and the
-//!    radial interpolation in the lanes, the cell's line read per lane);
+//!    radial interpolation in the lanes, the cell's line read per lane), or
+//!    the given one;
 //! 3. Newton on the eliminated equation `E(φ)` of eq. (14)/(15), with masks:
 //!    a lane stops when its step is at rounding level or in the quadratic
 //!    regime, exactly as the scalar iteration does. [`solve_slice`] runs
