@@ -120,6 +120,11 @@ enum Command {
     /// The robot for simulators: a MuJoCo model (--mjcf FILE) with its mass
     /// model, assembled at home, the closed chains as equality constraints.
     Export(commands::export::Args),
+    /// The explorer in the browser: serves a page with the robot in 3D (drag
+    /// its TCP, edit its joints, the workspace map and the yaw along the
+    /// radial sweep) and its JSON API, on 127.0.0.1 unless --bind says
+    /// otherwise.
+    Serve(commands::serve::Args),
     /// Reproduces the paper's §VI: the radial sweep of three presets by the
     /// semi-numerical and the analytical method (and numerical, polynomial);
     /// prints the largest differences, writes Fig. 5 (PNG, SVG).
@@ -196,6 +201,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Rehome(args) => commands::rehome::run(&args),
         Command::Dynamics(args) => commands::dynamics::run(&args),
         Command::Export(args) => commands::export::run(&args),
+        Command::Serve(args) => commands::serve::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Analyze { common } => {

@@ -12,6 +12,7 @@ pub mod ik;
 pub mod ik_all;
 pub mod presets;
 pub mod rehome;
+pub mod serve;
 pub mod trajectory;
 pub mod verify;
 pub mod workspace;
