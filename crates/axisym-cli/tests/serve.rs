@@ -1,0 +1,118 @@
+//! `axisym serve`: it says where it listens once it answers, and its
+//! `/api/ik` gives the numbers of `axisym ik` (a real socket, a real process).
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+
+use assert_cmd::Command;
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::process::{Child, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_axisym");
+
+/// The server, ended when dropped.
+struct Server {
+    child: Child,
+    port: u16,
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn serve(args: &[&str]) -> Server {
+    let mut child = std::process::Command::new(BIN)
+        .arg("serve")
+        .args(args)
+        .args(["--port", "0"])
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let port = line
+        .trim_end()
+        .strip_prefix("listening on http://127.0.0.1:")
+        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+        .parse()
+        .unwrap();
+    Server { child, port }
+}
+
+/// A GET over HTTP/1.1: (status code, body).
+fn get(port: u16, path: &str) -> (u16, String) {
+    let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    write!(
+        s,
+        "GET {path} HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut text = String::new();
+    s.read_to_string(&mut text).unwrap();
+    let code = text[9..12].parse().unwrap();
+    let body = text.split_once("\r\n\r\n").unwrap().1.to_owned();
+    (code, body)
+}
+
+/// The numbers of a JSON array field, parsed exactly.
+fn field(body: &str, name: &str) -> Vec<f64> {
+    let key = format!("\"{name}\":");
+    let rest = &body[body.find(&key).unwrap() + key.len()..];
+    let text = match rest.strip_prefix('[') {
+        Some(array) => &array[..array.find(']').unwrap()],
+        None => &rest[..rest.find([',', '}']).unwrap()],
+    };
+    text.split(',').map(|v| v.parse().unwrap()).collect()
+}
+
+#[test]
+fn serve_prints_where_it_listens_and_answers_the_ik_of_axisym_ik() {
+    let server = serve(&["--robot", "tau-triangular"]);
+    let tcps = [[1.2, 0.1, 0.0], [0.8, -0.5, 0.2], [1.6, 0.2, -0.15]];
+    for tcp in tcps {
+        let csv = format!("x,y,z\n{},{},{}\n", tcp[0], tcp[1], tcp[2]);
+        let out = Command::new(BIN)
+            .args(["ik", "--robot", "tau-triangular"])
+            .write_stdin(csv)
+            .output()
+            .unwrap();
+        let out = String::from_utf8(out.stdout).unwrap();
+        let row: Vec<&str> = out.lines().nth(1).unwrap().split(',').collect();
+        assert_eq!(row[7], "ok");
+        let cli: Vec<f64> = row[3..7].iter().map(|v| v.parse().unwrap()).collect();
+        let (code, body) = get(
+            server.port,
+            &format!("/api/ik?x={}&y={}&z={}", tcp[0], tcp[1], tcp[2]),
+        );
+        assert_eq!(code, 200, "{body}");
+        assert!(body.contains("\"status\":\"ok\""), "{body}");
+        let mut api = field(&body, "q");
+        api.extend(field(&body, "phi"));
+        for (a, b) in api.iter().zip(&cli) {
+            assert!((a - b).abs() <= 1e-12, "{tcp:?}: {api:?} vs {cli:?}");
+        }
+    }
+    // a bad request is a 400 with the message, and the server goes on
+    let (code, body) = get(server.port, "/api/ik?x=nan&y=0&z=0");
+    assert_eq!(code, 400);
+    assert!(body.contains("`nan` is not a finite number"), "{body}");
+    assert_eq!(get(server.port, "/api/ik?x=1.2&y=0&z=0").0, 200);
+}
+
+#[test]
+fn serve_refuses_an_unknown_robot_as_every_command_does() {
+    let out = Command::new(BIN)
+        .args(["serve", "--robot", "no-such-robot", "--port", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("`no-such-robot` is neither a preset nor a robot file"),
+        "{err}"
+    );
+}

@@ -1,0 +1,382 @@
+//! The JSON API through the router (tower's `oneshot`, no socket): the
+//! answers equal the library's, hostile requests get 4xx JSON and the
+//! server keeps answering, sizes are capped, a rejected robot is kept.
+
+use axisym::ik::{self, Method, YawSeed};
+use axisym_server::{router, Explorer, Robot};
+use axum::body::Body;
+use axum::http::{Request, StatusCode};
+use axum::Router;
+use http_body_util::BodyExt;
+use serde_json::Value;
+use std::sync::Arc;
+use tower::ServiceExt;
+
+fn explorer() -> Arc<Explorer> {
+    Explorer::new(Robot::preset("tau-triangular").expect("a preset"))
+}
+
+async fn call(app: &Router, method: &str, uri: &str, body: Vec<u8>) -> (StatusCode, String) {
+    let request = Request::builder()
+        .method(method)
+        .uri(uri)
+        .body(Body::from(body))
+        .expect("a request");
+    let response = app.clone().oneshot(request).await.expect("an answer");
+    let status = response.status();
+    let bytes = response
+        .into_body()
+        .collect()
+        .await
+        .expect("a body")
+        .to_bytes();
+    (status, String::from_utf8_lossy(&bytes).into_owned())
+}
+
+async fn get_json(app: &Router, uri: &str) -> (StatusCode, Value) {
+    let (status, text) = call(app, "GET", uri, Vec::new()).await;
+    (status, serde_json::from_str(&text).expect("JSON"))
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+#[tokio::test]
+async fn ik_answers_the_librarys_numbers_exactly() {
+    let app = router(explorer());
+    let m = axisym::presets::get("tau-triangular").expect("a preset");
+    let method = Method::Auto.resolve(&m).expect("auto applies");
+    for tcp in [
+        [1.2, 0.1, 0.0],
+        [0.9, -0.4, 0.15],
+        [1.5, 0.3, -0.1],
+        [1.05, 0.0, 0.05],
+    ] {
+        let uri = format!("/api/ik?x={}&y={}&z={}", tcp[0], tcp[1], tcp[2]);
+        let (status, v) = get_json(&app, &uri).await;
+        assert_eq!(status, StatusCode::OK);
+        let sol = ik::solve_with(&m, tcp, method, YawSeed::Reference).expect("reachable");
+        assert_eq!(v["status"], "ok", "{tcp:?}");
+        assert_eq!(numbers(&v["q"]), sol.q.to_vec(), "{tcp:?}");
+        assert_eq!(v["phi"].as_f64(), Some(sol.phi), "{tcp:?}");
+        assert!(v["condition"].as_f64().expect("a condition") >= 1.0);
+        let nearest = v["singularity"]["nearest"].as_f64().expect("a distance");
+        assert!(nearest > 0.0 && nearest <= 1.0);
+        // six links to draw, each from an elbow at distance a from the axis
+        let arms = v["scene"]["arms"].as_array().expect("arms");
+        assert_eq!(
+            arms.iter()
+                .map(|a| a.as_array().map_or(0, Vec::len))
+                .sum::<usize>(),
+            6
+        );
+        assert_eq!(
+            v["scene"]["platform"]["joints"].as_array().map(Vec::len),
+            Some(6)
+        );
+    }
+}
+
+#[tokio::test]
+async fn fk_of_the_iks_readings_gives_the_tcp_back() {
+    let app = router(explorer());
+    let (_, pose) = get_json(&app, "/api/ik?x=1.1&y=0.2&z=0.05").await;
+    let q = numbers(&pose["q"]);
+    let (status, v) = get_json(
+        &app,
+        &format!("/api/fk?q1={}&q2={}&q3={}", q[0], q[1], q[2]),
+    )
+    .await;
+    assert_eq!(status, StatusCode::OK);
+    assert_eq!(v["status"], "ok");
+    for (a, b) in numbers(&v["tcp"]).iter().zip([1.1, 0.2, 0.05]) {
+        assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
+}
+
+#[tokio::test]
+async fn unreachable_pose_is_an_answer_with_its_reason() {
+    let app = router(explorer());
+    let (status, v) = get_json(&app, "/api/ik?x=5&y=0&z=0").await;
+    assert_eq!(status, StatusCode::OK);
+    assert_eq!(v["status"], "unreachable");
+    assert!(v["reason"]
+        .as_str()
+        .expect("a reason")
+        .contains("cannot reach"));
+    assert!(v["q"].is_null());
+}
+
+#[tokio::test]
+async fn every_solution_and_every_assembly() {
+    let app = router(explorer());
+    let (status, v) = get_json(&app, "/api/ik/all?x=1.2&y=0.1&z=0").await;
+    assert_eq!(status, StatusCode::OK);
+    let all = v["solutions"].as_array().expect("solutions");
+    assert!(all.iter().filter(|s| s["branch"] == "home").count() == 1);
+    let home = all.iter().find(|s| s["branch"] == "home").expect("home's");
+    let (_, one) = get_json(&app, "/api/ik?x=1.2&y=0.1&z=0").await;
+    for (a, b) in numbers(&home["q"]).iter().zip(numbers(&one["q"])) {
+        assert!((a - b).abs() < 1e-9);
+    }
+    let q = numbers(&one["q"]);
+    let (status, v) = get_json(
+        &app,
+        &format!("/api/fk/all?q1={}&q2={}&q3={}", q[0], q[1], q[2]),
+    )
+    .await;
+    assert_eq!(status, StatusCode::OK);
+    assert!(v["solutions"]
+        .as_array()
+        .expect("assemblies")
+        .iter()
+        .any(|s| s["branch"] == "home"));
+}
+
+#[tokio::test]
+async fn the_map_is_the_workspace_grid_and_its_size_is_capped() {
+    let app = router(explorer());
+    let (status, v) = get_json(&app, "/api/map?n=50").await;
+    assert_eq!(status, StatusCode::OK);
+    assert_eq!(v["resolution"], 50);
+    assert_eq!(v["status"].as_array().map(Vec::len), Some(2500));
+    assert_eq!(v["condition"].as_array().map(Vec::len), Some(2500));
+    assert!(v["reachable"].as_u64().expect("a count") > 100);
+    for n in ["401", "100000000000000000000", "-1", "1", "x"] {
+        let (status, v) = get_json(&app, &format!("/api/map?n={n}")).await;
+        assert_eq!(status, StatusCode::BAD_REQUEST, "n={n}");
+        assert!(
+            v["error"].as_str().expect("a message").contains("`n`"),
+            "{v}"
+        );
+    }
+    let (_, v) = get_json(&app, "/api/map?n=401").await;
+    assert_eq!(
+        v["error"],
+        "parameter `n`: 401 is too large: at most 400 cells per side"
+    );
+}
+
+#[tokio::test]
+async fn the_sweep_follows_the_radial_line() {
+    let app = router(explorer());
+    let (status, v) = get_json(&app, "/api/sweep?z=0&azimuth=0&n=151&r0=0.5&r1=2").await;
+    assert_eq!(status, StatusCode::OK);
+    assert_eq!(v["r"].as_array().map(Vec::len), Some(151));
+    let m = axisym::presets::get("tau-triangular").expect("a preset");
+    let sol = ik::solve(&m, [1.0, 0.0, 0.0]).expect("reachable");
+    let phi = v["phi"][50].as_f64().expect("solved at r = 1");
+    assert!((phi - sol.phi).abs() < 1e-12);
+    let (status, _) = get_json(&app, "/api/sweep?n=2001").await;
+    assert_eq!(status, StatusCode::BAD_REQUEST);
+}
+
+#[tokio::test]
+async fn hostile_requests_get_4xx_json_and_the_server_keeps_answering() {
+    let app = router(explorer());
+    let long = "x".repeat(5000);
+    let huge_body = vec![b'#'; 200_000];
+    let cases: Vec<(&str, String, Vec<u8>)> = vec![
+        ("GET", "/api/ik".into(), vec![]),
+        ("GET", "/api/ik?x=1&y=0".into(), vec![]),
+        ("GET", "/api/ik?x=nan&y=0&z=0".into(), vec![]),
+        ("GET", "/api/ik?x=NaN&y=0&z=0".into(), vec![]),
+        ("GET", "/api/ik?x=inf&y=0&z=0".into(), vec![]),
+        ("GET", "/api/ik?x=-infinity&y=0&z=0".into(), vec![]),
+        ("GET", "/api/ik?x=1e308&y=0&z=0".into(), vec![]),
+        ("GET", "/api/ik?x=1e999&y=0&z=0".into(), vec![]),
+        ("GET", "/api/ik?x=1&y=0&z=0&x=2".into(), vec![]),
+        ("GET", "/api/ik?x=%FF%FE&y=0&z=0".into(), vec![]),
+        ("GET", "/api/ik?x=1,2&y=0&z=0".into(), vec![]),
+        ("GET", format!("/api/ik?x=1&y=0&z=0&pad={long}"), vec![]),
+        ("GET", "/api/fk?q1=1&q2=nan&q3=0".into(), vec![]),
+        ("GET", "/api/fk?q1=1e12&q2=0&q3=0".into(), vec![]),
+        ("GET", "/api/ik/all?x=inf&y=0&z=0".into(), vec![]),
+        ("GET", "/api/fk/all?q1=1".into(), vec![]),
+        ("GET", "/api/map?n=2000".into(), vec![]),
+        ("GET", "/api/map?n=4000000000".into(), vec![]),
+        ("GET", "/api/sweep?n=100000".into(), vec![]),
+        ("GET", "/api/sweep?r0=2&r1=1".into(), vec![]),
+        ("GET", "/api/sweep?z=nan".into(), vec![]),
+        (
+            "POST",
+            "/api/robot/preset?name=no-such-robot".into(),
+            vec![],
+        ),
+        ("POST", "/api/robot/preset".into(), vec![]),
+        (
+            "POST",
+            "/api/robot".into(),
+            b"this is not toml [[[".to_vec(),
+        ),
+        ("POST", "/api/robot".into(), vec![0xff, 0xfe, 0x00]),
+        ("POST", "/api/robot".into(), huge_body.clone()),
+        ("POST", "/api/robot/edit".into(), b"{not json".to_vec()),
+        ("POST", "/api/robot/edit".into(), huge_body),
+        (
+            "POST",
+            "/api/robot/edit".into(),
+            br#"{"arm": 9, "link": 1, "field": "l", "value": 1}"#.to_vec(),
+        ),
+        (
+            "POST",
+            "/api/robot/edit".into(),
+            br#"{"arm": 1, "link": 1, "field": "l", "value": 1e400}"#.to_vec(),
+        ),
+        (
+            "POST",
+            "/api/robot/edit".into(),
+            br#"{"arm": 1, "link": 1, "field": "zz", "value": 1}"#.to_vec(),
+        ),
+        (
+            "POST",
+            "/api/robot/edit".into(),
+            br#"{"arm": 1, "link": 1, "field": "l", "value": -1}"#.to_vec(),
+        ),
+        (
+            "POST",
+            "/api/robot/edit".into(),
+            br#"{"arm": 1, "field": "mode", "value": "up"}"#.to_vec(),
+        ),
+        ("GET", "/api/nothing-here".into(), vec![]),
+        ("GET", "/../../etc/passwd".into(), vec![]),
+    ];
+    let before = call(&app, "GET", "/api/robot", vec![]).await.1;
+    for (method, uri, body) in cases {
+        let shown: String = uri.chars().take(60).collect();
+        let (status, text) = call(&app, method, &uri, body).await;
+        assert!(
+            status.is_client_error(),
+            "{method} {shown}: {status} {text}"
+        );
+        let v: Value =
+            serde_json::from_str(&text).unwrap_or_else(|_| panic!("{shown}: not JSON: {text}"));
+        assert!(
+            v["error"].as_str().is_some_and(|e| !e.is_empty()),
+            "{shown}: {text}"
+        );
+        // and the server still answers
+        let (status, v) = get_json(&app, "/api/ik?x=1.2&y=0&z=0").await;
+        assert_eq!((status, v["status"].as_str()), (StatusCode::OK, Some("ok")));
+    }
+    assert_eq!(
+        call(&app, "GET", "/api/robot", vec![]).await.1,
+        before,
+        "the robot is kept"
+    );
+}
+
+#[tokio::test]
+async fn the_messages_are_the_command_lines() {
+    let app = router(explorer());
+    let (_, v) = get_json(&app, "/api/ik?x=nan&y=0&z=0").await;
+    assert_eq!(v["error"], "parameter `x`: `nan` is not a finite number");
+    let (status, v) = call(&app, "POST", "/api/robot/preset?name=nope", vec![]).await;
+    assert_eq!(status, StatusCode::NOT_FOUND);
+    assert!(
+        v.contains("unknown preset `nope`; the presets are: tau-triangular"),
+        "{v}"
+    );
+}
+
+#[tokio::test]
+async fn a_robot_file_that_breaks_home_is_refused_with_its_error_and_the_robot_kept() {
+    let app = router(explorer());
+    let (_, before) = call(&app, "GET", "/api/robot", vec![]).await;
+    let (_, pose_before) = get_json(&app, "/api/ik?x=1.2&y=0.1&z=0").await;
+    // the coupled arm's third link 5 cm longer: home no longer closes
+    let mut spec = axisym::presets::spec("tau-triangular").expect("a preset");
+    spec.arms[0].links[2].l += 0.05;
+    let broken = axisym::robot_file::to_toml(&spec);
+    let file_error = axisym::robot_file::parse(&broken).expect_err("home is broken");
+    let (status, text) = call(&app, "POST", "/api/robot", broken.into_bytes()).await;
+    assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY);
+    let v: Value = serde_json::from_str(&text).expect("JSON");
+    assert_eq!(v["error"].as_str(), Some(file_error.to_string().as_str()));
+    assert!(
+        text.contains("home does not close: arm 1, link 3 misses"),
+        "{text}"
+    );
+    assert_eq!(call(&app, "GET", "/api/robot", vec![]).await.1, before);
+    assert_eq!(
+        get_json(&app, "/api/ik?x=1.2&y=0.1&z=0").await.1,
+        pose_before
+    );
+
+    // the same as an edit of one value
+    let edit = br#"{"arm": 1, "link": 3, "field": "l", "value": 1.6}"#.to_vec();
+    let (status, text) = call(&app, "POST", "/api/robot/edit", edit).await;
+    assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(
+        text.contains("home does not close: arm 1, link 3 misses"),
+        "{text}"
+    );
+    assert_eq!(call(&app, "GET", "/api/robot", vec![]).await.1, before);
+
+    // with home solved again it is accepted, and the robot changes
+    let edit = br#"{"arm": 1, "link": 3, "field": "l", "value": 1.53, "rehome": "tcp"}"#.to_vec();
+    let (status, text) = call(&app, "POST", "/api/robot/edit", edit).await;
+    assert_eq!(status, StatusCode::OK, "{text}");
+    let v: Value = serde_json::from_str(&text).expect("JSON");
+    assert_eq!(v["spec"]["arm"][0]["link"][2]["l"], 1.53);
+    assert_ne!(call(&app, "GET", "/api/robot", vec![]).await.1, before);
+}
+
+#[tokio::test]
+async fn a_valid_robot_file_or_a_preset_replaces_the_robot() {
+    let app = router(explorer());
+    let text = axisym::robot_file::to_toml(
+        &axisym::presets::spec("symmetric-parallel").expect("a preset"),
+    );
+    let (status, body) = call(&app, "POST", "/api/robot", text.clone().into_bytes()).await;
+    assert_eq!(status, StatusCode::OK, "{body}");
+    assert_eq!(call(&app, "GET", "/api/robot", vec![]).await.1, text);
+    let (_, v) = get_json(&app, "/api/robot/spec").await;
+    assert_eq!(v["spec"]["name"], "symmetric-parallel");
+    let (status, _) = call(
+        &app,
+        "POST",
+        "/api/robot/preset?name=tau-quadrilateral",
+        vec![],
+    )
+    .await;
+    assert_eq!(status, StatusCode::OK);
+    let (_, v) = get_json(&app, "/api/robot/spec").await;
+    assert_eq!(v["spec"]["name"], "tau-quadrilateral");
+    let (_, v) = get_json(&app, "/api/presets").await;
+    assert_eq!(
+        v.as_array().map(Vec::len),
+        Some(axisym::presets::names().count())
+    );
+}
+
+#[tokio::test]
+async fn the_page_and_three_js_are_served_from_the_binary() {
+    let app = router(explorer());
+    let (status, html) = call(&app, "GET", "/", vec![]).await;
+    assert_eq!(status, StatusCode::OK);
+    for id in [
+        "tcp-x",
+        "tcp-y",
+        "tcp-z",
+        "\"q1\"",
+        "\"q2\"",
+        "\"q3\"",
+        "\"phi\"",
+        "\"status\"",
+    ] {
+        assert!(html.contains(id), "{id}");
+    }
+    for path in axisym_server::asset_paths() {
+        let (status, body) = call(&app, "GET", path, vec![]).await;
+        assert_eq!(status, StatusCode::OK, "{path}");
+        assert!(!body.is_empty(), "{path}");
+    }
+    let (_, licence) = call(&app, "GET", "/vendor/three-LICENSE", vec![]).await;
+    assert!(licence.contains("MIT"));
+}
