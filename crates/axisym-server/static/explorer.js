@@ -9,7 +9,7 @@ const $ = (id) => document.getElementById(id);
 
 // What a test (or a curious user) can read: frames drawn, poses applied,
 // requests sent, the last request's round trip.
-const stats = { frames: 0, ticks: 0, poses: 0, requests: 0, lastRoundTripMs: 0, drags: 0 };
+const stats = { frames: 0, ticks: 0, poses: 0, requests: 0, lastRoundTripMs: 0, drags: 0, renderMs: 0 };
 window.explorerStats = stats;
 
 const state = {
@@ -25,11 +25,14 @@ const state = {
   sweepInflight: false,
   allInflight: false,
   dirty: true,
+  plotsAt: 0,
 };
 
 // ---------------------------------------------------------------- the 3D view
 const canvas = $('view');
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+// no multisampling: with software WebGL (no GPU) it costs more than the
+// rest of a frame together
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, powerPreference: 'high-performance' });
 renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
 renderer.setClearColor(0xffffff);
 const scene = new THREE.Scene();
@@ -182,7 +185,9 @@ const dragPlane = new THREE.Plane();
 const raycaster = new THREE.Raycaster();
 
 function render() {
+  const t0 = performance.now();
   renderer.render(scene, camera);
+  stats.renderMs += performance.now() - t0;
   stats.frames += 1;
 }
 
@@ -336,8 +341,15 @@ function applyPose(pose) {
   }
   if (pose.tcp) handle.position.fromArray(pose.tcp);
   state.dirty = true;
-  drawMap();
-  refreshExtras(!gesture);
+  // while the TCP is dragged, the map's marker and the sweep follow at
+  // most five times a second: each 2D redraw is composited again, which
+  // with software rendering costs the 3D view frames
+  const now = performance.now();
+  if (!gesture || now - state.plotsAt > 200) {
+    state.plotsAt = now;
+    drawMap();
+    refreshExtras(!gesture);
+  }
 }
 
 // The sweep through the TCP's height and azimuth, and every solution when
@@ -480,7 +492,7 @@ function drawMap() {
   cross(Math.hypot(h[0], h[1]), h[2], '#555', 4);
   const t = state.tcp;
   const [x, y] = at(Math.hypot(t[0], t[1]), t[2]);
-  ctx.strokeStyle = state.good && state.good.tcp === t ? '#000' : '#d00';
+  ctx.strokeStyle = state.good && state.good.tcp.every((v, i) => v === t[i]) ? '#000' : '#d00';
   ctx.lineWidth = 2;
   ctx.beginPath(); ctx.arc(x, y, 5, 0, 2 * Math.PI); ctx.stroke();
   ctx.fillStyle = '#333'; ctx.font = '10px sans-serif';
@@ -653,6 +665,8 @@ $('reset-view').addEventListener('click', () => fitView(state.info));
 
 // For tests and scripts: where the TCP handle is on the screen.
 window.explorer = {
+  renderer,
+  scene,
   handleOnScreen() {
     const v = handle.position.clone().project(camera);
     const r = canvas.getBoundingClientRect();
