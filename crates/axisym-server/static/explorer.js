@@ -16,7 +16,9 @@ const state = {
   info: null,        // /api/robot/spec
   good: null,        // the last pose with status ok
   tcp: [0, 0, 0],    // the TCP asked for last
-  inflight: false,
+  inflight: 0,       // pose requests out
+  sent: 0,           // pose requests sent
+  applied: 0,        // the newest answer applied
   pending: null,
   showAll: false,
   map: null,
@@ -287,8 +289,12 @@ function setReadout(id, v, digits) {
   el.dataset.value = v === null || v === undefined ? '' : String(v);
 }
 
-// A new TCP: the inputs show it, the server solves it (one request at a
-// time; while one is out, only the newest TCP waits).
+// A new TCP: the inputs show it, the server solves it. Up to
+// MAX_IN_FLIGHT requests are out at once (the round trip is mostly waiting
+// for the browser's processes, not the server's microseconds); beyond
+// that only the newest TCP waits, and an answer older than the last one
+// applied is dropped.
+const MAX_IN_FLIGHT = 3;
 function setTcp(tcp) {
   state.tcp = tcp;
   ['tcp-x', 'tcp-y', 'tcp-z'].forEach((id, i) => { $(id).value = String(+tcp[i].toFixed(6)); });
@@ -298,17 +304,20 @@ function setTcp(tcp) {
 }
 
 function requestPose(tcp) {
-  if (state.inflight) { state.pending = tcp; return; }
-  state.inflight = true;
+  if (state.inflight >= MAX_IN_FLIGHT) { state.pending = tcp; return; }
+  state.inflight += 1;
   stats.requests += 1;
+  const seq = ++state.sent;
   const t0 = performance.now();
   api(`/api/ik?x=${tcp[0]}&y=${tcp[1]}&z=${tcp[2]}`).then((r) => {
     stats.lastRoundTripMs = performance.now() - t0;
+    if (seq < state.applied) return;
+    state.applied = seq;
     applyPose(r.ok ? r.body : { status: r.body.status || 'invalid', reason: r.body.error });
   }).catch((e) => {
-    applyPose({ status: 'invalid', reason: String(e) });
+    if (seq >= state.applied) { state.applied = seq; applyPose({ status: 'invalid', reason: String(e) }); }
   }).finally(() => {
-    state.inflight = false;
+    state.inflight -= 1;
     if (state.pending) { const next = state.pending; state.pending = null; requestPose(next); }
   });
 }
@@ -335,7 +344,7 @@ function applyPose(pose) {
     $('method').textContent = pose.method;
     live.update(pose.scene, state.info.scale);
     handle.material.color.set(0xffc000);
-    ['fk-q1', 'fk-q2', 'fk-q3'].forEach((id, i) => { $(id).value = String(+pose.q[i].toFixed(9)); });
+    state.fkStale = true;
   } else {
     handle.material.color.set(0xff2000);
   }
@@ -347,6 +356,10 @@ function applyPose(pose) {
   const now = performance.now();
   if (!gesture || now - state.plotsAt > 200) {
     state.plotsAt = now;
+    if (state.fkStale && state.good) {
+      state.fkStale = false;
+      ['fk-q1', 'fk-q2', 'fk-q3'].forEach((id, i) => { $(id).value = String(+state.good.q[i].toFixed(9)); });
+    }
     drawMap();
     refreshExtras(!gesture);
   }
