@@ -294,10 +294,10 @@ def test_dragging_redraws_at_30_frames_per_second(session, server, playwright):
     report = "\n".join(lines + soft_lines) + f"\nload average before: {load_before:.2f} on {cores} cores\n"
     print("\ndragging the TCP handle (WebGL in SwiftShader both ways):\n" + report)
     (OUT / "fps.txt").write_text(report)
-    # Other jobs on the machine (load above its cores, e.g. a compiler on
-    # every core) starve the browser's processes: the target is then not
-    # judged, only reported, unless EXPLORER_FPS_STRICT=1.
-    if load_before > cores and os.environ.get("EXPLORER_FPS_STRICT") != "1":
+    # Other jobs on the machine (a load above twice its cores, e.g.
+    # compilers on every core) starve the browser's processes: the target
+    # is then not judged, only reported, unless EXPLORER_FPS_STRICT=1.
+    if load_before > 2 * cores and os.environ.get("EXPLORER_FPS_STRICT") != "1":
         print(f"machine loaded by other jobs: 30 frames/s not judged ({fps:.1f} measured)")
         assert fps >= 5 and poses >= 5
         return

@@ -35,7 +35,19 @@ const canvas = $('view');
 // no multisampling: with software WebGL (no GPU) it costs more than the
 // rest of a frame together
 const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, powerPreference: 'high-performance' });
-renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+const FULL_RESOLUTION = Math.min(window.devicePixelRatio || 1, 2);
+// While a gesture moves the view or the TCP, frames are drawn at this
+// fraction of the resolution (with software WebGL the pixels are most of a
+// frame's cost); on release the view is drawn again at full resolution.
+const MOVING_RESOLUTION = 0.6;
+renderer.setPixelRatio(FULL_RESOLUTION);
+function moving(on) {
+  const ratio = on ? FULL_RESOLUTION * MOVING_RESOLUTION : FULL_RESOLUTION;
+  if (renderer.getPixelRatio() !== ratio) {
+    renderer.setPixelRatio(ratio);
+    resize();
+  }
+}
 renderer.setClearColor(0xffffff);
 const scene = new THREE.Scene();
 const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 100);
@@ -212,7 +224,8 @@ function pointerRay(ev) {
 }
 
 canvas.addEventListener('pointerdown', (ev) => {
-  canvas.setPointerCapture(ev.pointerId);
+  try { canvas.setPointerCapture(ev.pointerId); } catch (e) { /* not an active pointer */ }
+  moving(true);
   const ray = pointerRay(ev);
   if (ev.button === 0 && raycaster.intersectObject(handle).length > 0) {
     // the TCP moves in the horizontal plane through it, or (Shift) in the
@@ -260,6 +273,7 @@ canvas.addEventListener('pointermove', (ev) => {
 const endGesture = () => {
   if (gesture && gesture.kind === 'tcp') refreshExtras(true);
   gesture = null;
+  moving(false);
 };
 canvas.addEventListener('pointerup', endGesture);
 canvas.addEventListener('pointercancel', endGesture);
