@@ -30,6 +30,7 @@ pub mod scene;
 pub use error::ApiError;
 pub use robot::{Edit, Robot};
 
+use axum::body::Bytes;
 use axum::extract::DefaultBodyLimit;
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
@@ -53,7 +54,7 @@ pub const MAX_BODY: usize = robot::MAX_ROBOT_FILE;
 #[derive(Debug)]
 pub struct Explorer {
     robot: RwLock<(u64, Arc<Robot>)>,
-    map: Mutex<Option<(u64, usize, Arc<String>)>>,
+    map: Mutex<Option<(u64, usize, Bytes)>>,
     heavy: Arc<Semaphore>,
 }
 
@@ -84,15 +85,15 @@ impl Explorer {
         *guard = (guard.0.wrapping_add(1), Arc::new(robot));
     }
 
-    fn cached_map(&self, revision: u64, n: usize) -> Option<Arc<String>> {
+    fn cached_map(&self, revision: u64, n: usize) -> Option<Bytes> {
         let guard = self.map.lock().unwrap_or_else(|e| e.into_inner());
         guard
             .as_ref()
             .filter(|(r, k, _)| *r == revision && *k == n)
-            .map(|(_, _, json)| Arc::clone(json))
+            .map(|(_, _, json)| json.clone())
     }
 
-    fn cache_map(&self, revision: u64, n: usize, json: Arc<String>) {
+    fn cache_map(&self, revision: u64, n: usize, json: Bytes) {
         let mut guard = self.map.lock().unwrap_or_else(|e| e.into_inner());
         *guard = Some((revision, n, json));
     }

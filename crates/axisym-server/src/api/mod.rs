@@ -76,23 +76,19 @@ pub async fn map(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response, A
     let n = map::resolution(&params(q)?)?;
     let (revision, robot) = ex.current();
     if let Some(json) = ex.cached_map(revision, n) {
-        return Ok(json_text(json));
+        return Ok(json_bytes(json));
     }
     let json = ex
-        .heavy(move || serde_json::to_string(&map::scan(&robot, n)))
+        .heavy(move || serde_json::to_vec(&map::scan(&robot, n)))
         .await?
         .map_err(|e| ApiError::BadRequest(format!("the map cannot be written: {e}")))?;
-    let json = Arc::new(json);
-    ex.cache_map(revision, n, Arc::clone(&json));
-    Ok(json_text(json))
+    let json = Bytes::from(json);
+    ex.cache_map(revision, n, json.clone());
+    Ok(json_bytes(json))
 }
 
-fn json_text(json: Arc<String>) -> Response {
-    (
-        [(header::CONTENT_TYPE, "application/json")],
-        String::clone(&json),
-    )
-        .into_response()
+fn json_bytes(json: Bytes) -> Response {
+    ([(header::CONTENT_TYPE, "application/json")], json).into_response()
 }
 
 /// `GET /api/sweep`.
