@@ -343,6 +343,21 @@ def test_every_solution_is_listed_when_asked(session):
     assert errors == []
 
 
+def test_a_design_is_shown_and_can_be_used(session):
+    page, errors = session
+    page.fill("#design-evaluations", "200")
+    page.click("#design-run")
+    page.wait_for_function("document.getElementById('design-result').textContent.includes('evaluations')")
+    text = page.text_content("#design-result")
+    print(f"\n{text}")
+    assert "yaw span" in text
+    if page.is_visible("#design-use"):
+        page.click("#design-use")
+        page.wait_for_function("document.getElementById('robot-name').textContent.includes('designed')")
+        page.wait_for_function("document.getElementById('status').textContent === 'ok'")
+    assert errors == []
+
+
 def test_the_map_and_the_plot_render(session):
     page, errors = session
     page.wait_for_function("window.explorer.state.map !== null && window.explorer.state.sweep !== null")

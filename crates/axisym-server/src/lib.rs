@@ -153,6 +153,7 @@ pub fn router(explorer: Arc<Explorer>) -> Router {
         .route("/api/fk/all", get(api::fk_all))
         .route("/api/map", get(api::map))
         .route("/api/sweep", get(api::sweep))
+        .route("/api/design", post(api::design))
         .route("/api/robot", get(api::robot_file).post(api::robot_replace))
         .route("/api/robot/spec", get(api::robot_spec))
         .route("/api/robot/edit", post(api::robot_edit))

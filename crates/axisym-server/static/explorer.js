@@ -89,58 +89,63 @@ const Y = new THREE.Vector3(0, 1, 0);
 const tmpA = new THREE.Vector3(), tmpB = new THREE.Vector3(), tmpD = new THREE.Vector3();
 
 // A rod between two points: a unit cylinder moved, turned and stretched.
-function placeRod(mesh, a, b, radius) {
+const tmpQ = new THREE.Quaternion(), tmpS = new THREE.Vector3(), tmpM = new THREE.Matrix4();
+function rodMatrix(a, b, radius) {
   tmpA.fromArray(a); tmpB.fromArray(b);
   tmpD.subVectors(tmpB, tmpA);
   const len = tmpD.length();
-  mesh.position.addVectors(tmpA, tmpB).multiplyScalar(0.5);
-  if (len > 1e-12) mesh.quaternion.setFromUnitVectors(Y, tmpD.divideScalar(len));
-  mesh.scale.set(radius, Math.max(len, 1e-9), radius);
+  tmpA.add(tmpB).multiplyScalar(0.5);
+  if (len > 1e-12) tmpQ.setFromUnitVectors(Y, tmpD.divideScalar(len)); else tmpQ.identity();
+  tmpS.set(radius, Math.max(len, 1e-9), radius);
+  return tmpM.compose(tmpA, tmpQ, tmpS);
+}
+function ballMatrix(at, radius) {
+  tmpA.fromArray(at);
+  tmpS.setScalar(radius);
+  return tmpM.compose(tmpA, tmpQ.identity(), tmpS);
 }
 
+const COLUMN_COLOR = new THREE.Color(0xb8b8b8);
+const JOINT_COLOR = new THREE.Color(0x707070);
+const ARM_THREE_COLORS = ARM_COLORS.map((c) => new THREE.Color(c));
+
 // One drawn configuration of the robot: column, upper arms, links, platform.
+// Every rod (upper arms, links, the yaw bar, the column) is one instance of
+// one instanced cylinder and every joint one of an instanced sphere, each
+// with its colour: three draw calls a view (with software WebGL the number
+// of draw calls, not the pixels, is most of a frame's cost).
 class RobotView {
   constructor(opacity, withColumn) {
     this.group = new THREE.Group();
+    this.see = opacity < 1;
     this.opacity = opacity;
-    const see = opacity < 1;
-    const mat = (color) => new THREE.MeshLambertMaterial({
-      color, transparent: see, opacity, depthWrite: !see });
-    this.armMats = ARM_COLORS.map(mat);
-    this.grey = mat(0x707070);
+    this.withColumn = withColumn;
+    this.material = new THREE.MeshLambertMaterial({
+      color: 0xffffff, transparent: this.see, opacity, depthWrite: !this.see });
     this.plateMat = new THREE.MeshLambertMaterial({
-      color: 0x8090a0, transparent: true, opacity: see ? opacity * 0.6 : 0.55,
+      color: 0x8090a0, transparent: true, opacity: this.see ? opacity * 0.6 : 0.55,
       side: THREE.DoubleSide, depthWrite: false });
-    this.column = null;
-    if (withColumn) {
-      this.column = new THREE.Mesh(UNIT_CYLINDER, new THREE.MeshLambertMaterial({ color: 0xb8b8b8 }));
-      this.group.add(this.column);
-    }
-    this.links = [];
+    this.rods = null;
+    this.balls = null;
     this.plate = new THREE.Mesh(new THREE.BufferGeometry(), this.plateMat);
     this.group.add(this.plate);
-    this.yaw = new THREE.Mesh(UNIT_CYLINDER, this.grey);
-    this.group.add(this.yaw);
-    this.tcpMark = new THREE.Mesh(UNIT_SPHERE, this.grey);
-    this.group.add(this.tcpMark);
     this.count = -1;
     scene.add(this.group);
   }
 
-  build(sceneData) {
-    for (const l of this.links) for (const m of l) this.group.remove(m);
-    this.links = [];
-    sceneData.arms.forEach((arm, i) => {
-      for (let j = 0; j < arm.length; j++) {
-        const upper = new THREE.Mesh(UNIT_CYLINDER, this.armMats[i]);
-        const link = new THREE.Mesh(UNIT_CYLINDER, this.armMats[i]);
-        const elbow = new THREE.Mesh(UNIT_SPHERE, this.armMats[i]);
-        const joint = new THREE.Mesh(UNIT_SPHERE, this.grey);
-        this.group.add(upper, link, elbow, joint);
-        this.links.push([upper, link, elbow, joint]);
-      }
-    });
-    const n = this.links.length;
+  build(n) {
+    for (const m of [this.rods, this.balls]) {
+      if (m) { this.group.remove(m); m.dispose(); }
+    }
+    // rods: an upper arm and a link per link, the yaw bar, the column;
+    // balls: an elbow and a platform joint per link, the TCP
+    this.rods = new THREE.InstancedMesh(UNIT_CYLINDER, this.material, 2 * n + 2);
+    this.balls = new THREE.InstancedMesh(UNIT_SPHERE, this.material, 2 * n + 1);
+    for (const m of [this.rods, this.balls]) {
+      m.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+      m.frustumCulled = false;
+      this.group.add(m);
+    }
     this.plate.geometry.dispose();
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(n * 9), 3));
@@ -150,38 +155,44 @@ class RobotView {
 
   update(s, scale) {
     const n = s.arms.reduce((k, a) => k + a.length, 0);
-    if (n !== this.count) this.build(s);
+    if (n !== this.count) this.build(n);
     const thick = 0.018 * scale, thin = 0.008 * scale;
-    let k = 0;
-    s.arms.forEach((arm) => {
+    let r = 0, b = 0;
+    s.arms.forEach((arm, i) => {
+      const color = ARM_THREE_COLORS[i % 3];
       for (const e of arm) {
-        const [upper, link, elbow, joint] = this.links[k++];
-        placeRod(upper, e.axis, e.elbow, thick);
-        placeRod(link, e.elbow, e.platform, thin);
-        elbow.position.fromArray(e.elbow); elbow.scale.setScalar(thick * 1.5);
-        joint.position.fromArray(e.platform); joint.scale.setScalar(thin * 1.8);
+        this.rods.setMatrixAt(r, rodMatrix(e.axis, e.elbow, thick)); this.rods.setColorAt(r++, color);
+        this.rods.setMatrixAt(r, rodMatrix(e.elbow, e.platform, thin)); this.rods.setColorAt(r++, color);
+        this.balls.setMatrixAt(b, ballMatrix(e.elbow, thick * 1.5)); this.balls.setColorAt(b++, color);
+        this.balls.setMatrixAt(b, ballMatrix(e.platform, thin * 1.8)); this.balls.setColorAt(b++, JOINT_COLOR);
       }
     });
     const p = s.platform;
+    const ya = 0.22 * scale;
+    this.rods.setMatrixAt(r, rodMatrix(p.tcp, [p.tcp[0] + ya * Math.cos(p.phi), p.tcp[1] + ya * Math.sin(p.phi), p.tcp[2]], thin * 0.8));
+    this.rods.setColorAt(r++, JOINT_COLOR);
+    const c = s.column;
+    this.rods.setMatrixAt(r, rodMatrix([0, 0, c.bottom], [0, 0, c.top], c.radius));
+    this.rods.setColorAt(r++, COLUMN_COLOR);
+    this.rods.count = this.withColumn ? r : r - 1;
+    this.balls.setMatrixAt(b, ballMatrix(p.tcp, thin * 1.6)); this.balls.setColorAt(b++, JOINT_COLOR);
+    this.balls.count = b;
+    for (const m of [this.rods, this.balls]) {
+      m.instanceMatrix.needsUpdate = true;
+      m.instanceColor.needsUpdate = true;
+    }
     // the plate: a fan of triangles from the TCP through the joints in angular order
     const pts = p.joints.map((j) => [Math.atan2(j[1] - p.tcp[1], j[0] - p.tcp[0]), j])
-      .sort((a, b) => a[0] - b[0]).map((x) => x[1]);
+      .sort((u, v) => u[0] - v[0]).map((x) => x[1]);
     const pos = this.plate.geometry.attributes.position;
     for (let i = 0; i < pts.length; i++) {
-      const a = pts[i], b = pts[(i + 1) % pts.length];
+      const u = pts[i], v = pts[(i + 1) % pts.length];
       pos.setXYZ(3 * i, p.tcp[0], p.tcp[1], p.tcp[2]);
-      pos.setXYZ(3 * i + 1, a[0], a[1], p.tcp[2]);
-      pos.setXYZ(3 * i + 2, b[0], b[1], p.tcp[2]);
+      pos.setXYZ(3 * i + 1, u[0], u[1], p.tcp[2]);
+      pos.setXYZ(3 * i + 2, v[0], v[1], p.tcp[2]);
     }
     pos.needsUpdate = true;
     this.plate.geometry.computeBoundingSphere();
-    const ya = 0.22 * scale;
-    placeRod(this.yaw, p.tcp, [p.tcp[0] + ya * Math.cos(p.phi), p.tcp[1] + ya * Math.sin(p.phi), p.tcp[2]], thin * 0.8);
-    this.tcpMark.position.fromArray(p.tcp); this.tcpMark.scale.setScalar(thin * 1.6);
-    if (this.column) {
-      const c = s.column;
-      placeRod(this.column, [0, 0, c.bottom], [0, 0, c.top], c.radius);
-    }
     this.group.visible = true;
   }
 
@@ -659,6 +670,7 @@ async function useRobot(info, toHome) {
   $('robot-error').textContent = '';
   $('robot-name').textContent = `${info.spec.name} (${info.clustering}, IK: ${info.method})`;
   buildEditor(info);
+  designDefaults(info);
   ghost.update(info.home_scene, info.scale);
   handle.scale.setScalar(0.03 * info.scale);
   const text = await fetch('/api/robot').then((r) => r.text());
@@ -668,6 +680,39 @@ async function useRobot(info, toHome) {
   loadMap();
   setTcp(toHome || !state.good ? info.home_tcp.slice() : state.tcp.slice());
 }
+
+// The design of the layout over a radial sweep (it does not replace the
+// robot; "use this design" does).
+let designed = null;
+function designDefaults(info) {
+  const h = info.home_tcp, r = Math.hypot(h[0], h[1]);
+  $('design-r0').value = (0.7 * r).toFixed(2);
+  $('design-r1').value = (1.3 * r).toFixed(2);
+  $('design-z').value = h[2].toFixed(2);
+  $('design-result').textContent = '';
+  $('design-use').hidden = true;
+}
+$('design-run').addEventListener('click', async () => {
+  const q = ['r0', 'r1', 'z', 'evaluations'].map((k) => `${k}=${encodeURIComponent($('design-' + k).value)}`).join('&');
+  $('design-result').textContent = 'designing…';
+  $('design-use').hidden = true;
+  const r = await api(`/api/design?${q}`, { method: 'POST' });
+  if (!r.ok) { $('design-result').textContent = r.body.error; return; }
+  const d = r.body, deg = (v) => (v === null ? '—' : (v * 180 / Math.PI).toFixed(3) + '°');
+  const cond = (v) => (v === null ? '—' : v.toFixed(1));
+  designed = d.robot_file;
+  $('design-result').innerHTML = `${d.outcome}${d.feasible ? '' : ' (not feasible: ' + d.after.violations.join('; ') + ')'}, ` +
+    `${d.evaluations} evaluations, ${(d.seconds * 1000).toFixed(0)} ms<br>yaw span ${deg(d.before.yaw_span)} → ${deg(d.after.yaw_span)}, ` +
+    `worst condition ${cond(d.before.worst_condition)} → ${cond(d.after.worst_condition)}<br>` +
+    d.changes.map((c) => `${c.name} ${c.start.toFixed(4)} → ${c.value.toFixed(4)}`).join(', ');
+  $('design-use').hidden = d.outcome !== 'improved';
+});
+$('design-use').addEventListener('click', async () => {
+  if (!designed) return;
+  const r = await api('/api/robot', { method: 'POST', headers: { 'content-type': 'application/toml' }, body: designed });
+  if (r.ok) await useRobot(r.body, false);
+  else $('robot-error').textContent = `not applied, the robot is kept: ${r.body.error}`;
+});
 
 async function download(name, blob) {
   const a = document.createElement('a');

@@ -380,3 +380,27 @@ async fn the_page_and_three_js_are_served_from_the_binary() {
     let (_, licence) = call(&app, "GET", "/vendor/three-LICENSE", vec![]).await;
     assert!(licence.contains("MIT"));
 }
+
+#[tokio::test]
+async fn a_design_over_the_sweep_lowers_the_yaw_span_and_keeps_the_robot() {
+    let app = router(explorer());
+    let before = call(&app, "GET", "/api/robot", vec![]).await.1;
+    let (status, text) = call(
+        &app,
+        "POST",
+        "/api/design?r0=0.9&r1=1.5&z=0&evaluations=60",
+        vec![],
+    )
+    .await;
+    assert_eq!(status, StatusCode::OK, "{text}");
+    let v: Value = serde_json::from_str(&text).expect("JSON");
+    let span = |f: &Value| f["yaw_span"].as_f64().expect("a span");
+    assert!(span(&v["after"]) <= span(&v["before"]), "{text}");
+    let file = v["robot_file"].as_str().expect("a robot file");
+    assert!(axisym::robot_file::parse(file).is_ok());
+    assert_eq!(call(&app, "GET", "/api/robot", vec![]).await.1, before);
+    for query in ["evaluations=0", "evaluations=100000", "r0=2&r1=1", "z=inf"] {
+        let (status, text) = call(&app, "POST", &format!("/api/design?{query}"), vec![]).await;
+        assert_eq!(status, StatusCode::BAD_REQUEST, "{query}: {text}");
+    }
+}

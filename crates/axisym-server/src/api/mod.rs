@@ -9,6 +9,7 @@
 //! | `GET /api/fk/all?q1=&q2=&q3=` | [`solutions::Solutions`] |
 //! | `GET /api/map?n=` | [`map::Map`] |
 //! | `GET /api/sweep?z=&azimuth=&n=&r0=&r1=` | [`sweep::Sweep`] |
+//! | `POST /api/design?r0=&r1=&z=&evaluations=` | [`design::Design`]: least yaw span over a radial sweep |
 //! | `GET /api/robot` | the robot file (TOML) |
 //! | `GET /api/robot/spec` | [`RobotInfo`] |
 //! | `POST /api/robot` (a robot file) | [`RobotInfo`], or 422 with the file's error |
@@ -16,6 +17,7 @@
 //! | `POST /api/robot/preset?name=` | [`RobotInfo`], or 404 |
 //! | `GET /api/presets` | the built-in robots' names and descriptions |
 
+pub mod design;
 pub mod map;
 pub mod pose;
 pub mod solutions;
@@ -96,6 +98,14 @@ pub async fn sweep(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response,
     let p = params(q)?;
     let robot = ex.robot();
     let answer = ex.heavy(move || sweep::sweep(&robot, &p)).await??;
+    Ok(Json(answer).into_response())
+}
+
+/// `POST /api/design`: on the blocking pool, bounded by its evaluations.
+pub async fn design(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response, ApiError> {
+    let p = params(q)?;
+    let robot = ex.robot();
+    let answer = ex.heavy(move || design::design(&robot, &p)).await??;
     Ok(Json(answer).into_response())
 }
 
