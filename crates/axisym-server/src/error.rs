@@ -42,6 +42,14 @@ pub enum ApiError {
     /// No such page or endpoint.
     #[error("no such endpoint: {0}")]
     NotFound(String),
+    /// The endpoint exists, not with this method.
+    #[error("{method} is not an operation of {path}")]
+    MethodNotAllowed {
+        /// The request's method.
+        method: String,
+        /// The request's path.
+        path: String,
+    },
     /// The body is larger than allowed.
     #[error("the body is larger than {limit} bytes")]
     TooLarge {
@@ -62,6 +70,7 @@ impl ApiError {
             }
             ApiError::RobotFile(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::UnknownPreset { .. } | ApiError::NotFound(_) => StatusCode::NOT_FOUND,
+            ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
             ApiError::TooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::Busy(_) => StatusCode::SERVICE_UNAVAILABLE,
         }

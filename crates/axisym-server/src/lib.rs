@@ -160,6 +160,7 @@ pub fn router(explorer: Arc<Explorer>) -> Router {
         .route("/api/robot/preset", post(api::robot_preset))
         .route("/api/presets", get(api::preset_list))
         .fallback(page)
+        .method_not_allowed_fallback(api::method_not_allowed)
         .layer(DefaultBodyLimit::max(MAX_BODY))
         .with_state(explorer)
 }

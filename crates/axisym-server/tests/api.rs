@@ -244,6 +244,9 @@ async fn hostile_requests_get_4xx_json_and_the_server_keeps_answering() {
             br#"{"arm": 1, "field": "mode", "value": "up"}"#.to_vec(),
         ),
         ("GET", "/api/nothing-here".into(), vec![]),
+        ("DELETE", "/api/ik?x=1&y=0&z=0".into(), vec![]),
+        ("PUT", "/api/robot".into(), b"name = 1".to_vec()),
+        ("GET", "/api/design".into(), vec![]),
         ("GET", "/../../etc/passwd".into(), vec![]),
     ];
     let before = call(&app, "GET", "/api/robot", vec![]).await.1;

@@ -254,3 +254,11 @@ pub async fn preset_list() -> Json<Vec<PresetInfo>> {
 pub async fn not_found(uri: axum::http::Uri) -> ApiError {
     ApiError::NotFound(crate::params::clip(uri.path()))
 }
+
+/// A known endpoint asked with another method (`DELETE /api/ik`).
+pub async fn method_not_allowed(method: axum::http::Method, uri: axum::http::Uri) -> ApiError {
+    ApiError::MethodNotAllowed {
+        method: method.to_string(),
+        path: crate::params::clip(uri.path()),
+    }
+}
