@@ -425,7 +425,7 @@ mod tests {
             let pieces = continued(&m, &path, &s_values, 1e3).unwrap();
             assert_eq!(pieces.len(), sequential.len(), "{name}");
             for (a, b) in pieces.iter().zip(&sequential) {
-                assert_eq!(a.s, b.s);
+                assert_eq!(a.s.to_bits(), b.s.to_bits());
                 for k in 0..3 {
                     assert!(
                         (a.q[k] - b.q[k]).abs() < 1e-12,
