@@ -310,15 +310,26 @@ pub fn identify(
                 nominal: &nominal_values,
                 weights: w.iter().map(|w| w * sigma_w).collect(),
             });
-            let f = fit(
-                &model,
-                &setup,
+            let (f, lost) = fit_staged(
+                &Stage {
+                    model: &model,
+                    setup: &setup,
+                    nominal: &nominal_values,
+                    min_rows: identifiable.div_ceil(3).max(1),
+                    max_iterations: options.max_iterations,
+                    scale,
+                    prior: prior.as_ref(),
+                },
                 &mut values,
                 &mut rows,
-                options.max_iterations,
-                scale,
-                prior.as_ref(),
             )?;
+            for row in lost {
+                let error = CalibrationError::LostAssembly { row };
+                if !options.skip_bad_rows {
+                    return Err(error);
+                }
+                skipped.push(SkippedRow { row, error });
+            }
             iterations += f.iterations;
             rounds += 1;
             let Some(s) = f.sigma else { break f };
@@ -803,9 +814,138 @@ pub(crate) struct Fit {
     unexcited: Vec<DVector<f64>>,
     iterations: usize,
     converged: bool,
+    /// The rows (indices) whose pose could not follow the last steps tried
+    /// when the fit stopped without an accepted step: next to a fold of
+    /// their assembly at the parameters reached.
+    lost: Vec<usize>,
     /// Residual standard deviation per axis, with the effective number of
     /// parameters `Σ |J_d v|² / s²` over the fit's directions.
     sigma: Option<f64>,
+}
+
+/// What [`fit_staged`] fits with.
+struct Stage<'a> {
+    model: &'a ErrorModel,
+    setup: &'a Setup,
+    nominal: &'a [f64],
+    /// Fewest rows that can identify the model: no row is set aside below.
+    min_rows: usize,
+    max_iterations: usize,
+    scale: f64,
+    prior: Option<&'a PriorRows<'a>>,
+}
+
+/// Rounds of setting rows aside and taking them back.
+const STAGES: usize = 4;
+
+/// [`fit`] with a robust start. A reading next to a fold of its assembly
+/// (a direct singularity that the build errors moved next to it) has a
+/// pose that moves much faster with the parameters than the linearisation
+/// says, or ends: on the nominal model's sheet, far from the real
+/// parameters, the fit can pull it onto the fold, where no step keeps its
+/// pose and Levenberg–Marquardt stalls (seen: a random 2/2/2 manipulator
+/// stuck at 8 mm RMS because of one reading 0.001 from a fold on the robot
+/// as built). Such rows ([`Fit::lost`]) are set aside and the rest fitted
+/// from the nominal model; each row set aside then gets its pose at the
+/// fitted parameters by continuation from its nominal pose along the
+/// straight line of parameters (the sheet continued from the nominal
+/// model's, as for every other row) and is taken back for a fit of all. A
+/// row lost again after being taken back, or whose pose does not continue,
+/// is not used: its row number is returned.
+fn fit_staged(
+    st: &Stage,
+    values: &mut [f64],
+    rows: &mut Vec<Row>,
+) -> Result<(Fit, Vec<usize>), CalibrationError> {
+    let run = |values: &mut [f64], rows: &mut Vec<Row>| {
+        fit(
+            st.model,
+            st.setup,
+            values,
+            rows,
+            st.max_iterations,
+            st.scale,
+            st.prior,
+        )
+    };
+    let mut f = run(values, rows)?;
+    let mut iterations = f.iterations;
+    let mut aside: Vec<Row> = Vec::new();
+    let mut taken_back: Vec<usize> = Vec::new();
+    let mut not_used: Vec<usize> = Vec::new();
+    for _ in 0..STAGES {
+        if f.lost.is_empty() {
+            if aside.is_empty() {
+                break;
+            }
+            // take them back on the sheet continued from the nominal pose
+            for mut row in aside.drain(..) {
+                match continued_pose(st, values, &row) {
+                    Some(pose) => {
+                        row.pose = pose;
+                        taken_back.push(row.number);
+                        rows.push(row);
+                    }
+                    None => not_used.push(row.number),
+                }
+            }
+            rows.sort_by_key(|r| r.number);
+        } else {
+            if rows.len() - f.lost.len() < st.min_rows {
+                break;
+            }
+            let lost: Vec<usize> = f.lost.iter().map(|&k| rows[k].number).collect();
+            let (out, kept): (Vec<Row>, Vec<Row>) = std::mem::take(rows)
+                .into_iter()
+                .partition(|r| lost.contains(&r.number));
+            *rows = kept;
+            for row in out {
+                if taken_back.contains(&row.number) {
+                    not_used.push(row.number);
+                } else {
+                    aside.push(row);
+                }
+            }
+            // the rest from the nominal model: the stalled fit may have
+            // been pulled far along weakly seen directions
+            values.copy_from_slice(st.nominal);
+            for row in rows.iter_mut() {
+                row.pose = row.nominal;
+            }
+        }
+        f = run(values, rows)?;
+        iterations += f.iterations;
+    }
+    not_used.extend(aside.iter().map(|r| r.number));
+    not_used.sort_unstable();
+    f.iterations = iterations;
+    Ok((f, not_used))
+}
+
+/// A row's pose at `values`, continued from its nominal pose along the
+/// straight line of parameters from the nominal ones (Newton at each step,
+/// halving a step that does not converge); `None` when it ends at a fold.
+fn continued_pose(st: &Stage, values: &[f64], row: &Row) -> Option<[f64; 4]> {
+    let mut pose = row.nominal;
+    let mut t = 0.0_f64;
+    let mut h = 0.125_f64;
+    let mut v = st.nominal.to_vec();
+    while t < 1.0 {
+        let next = (t + h).min(1.0);
+        for (k, x) in v.iter_mut().enumerate() {
+            *x = st.nominal[k] + next * (values[k] - st.nominal[k]);
+        }
+        match Geometry::new(st.model, &v).pose(row.meas.q, pose, st.scale) {
+            Some(p) => {
+                pose = p;
+                t = next;
+                h = (2.0 * h).min(0.25);
+            }
+            None if h > 1.0 / 1024.0 => h /= 2.0,
+            None => return None,
+        }
+    }
+    Some(pose)
 }
 
 /// Levenberg–Marquardt from `values`; updates `values` and the rows' poses.
@@ -874,6 +1014,7 @@ fn fit(
     let mut null_fit = setup.null.clone();
     let mut null_data = setup.null.clone();
     let mut first = true;
+    let mut stuck: Vec<usize> = Vec::new();
     let converged = loop {
         let g = Geometry::new(model, values);
         let j = stacked(&g, rows)?;
@@ -898,6 +1039,7 @@ fn fit(
         let s1 = spec.values.first().copied().unwrap_or(0.0);
         let mut lam = *lambda.get_or_insert(1e-6 * s1 * s1);
         let mut accepted = false;
+        stuck.clear();
         // Nielsen's update: grow the damping geometrically while steps fail
         let mut nu = 2.0;
         let mut converged = false;
@@ -912,15 +1054,23 @@ fn fit(
                 trial[i] += delta[k] / setup.scales[k];
             }
             let gt = Geometry::new(model, &trial);
-            let poses: Option<Vec<[f64; 4]>> = rows
+            let poses: Vec<Option<[f64; 4]>> = rows
                 .iter()
                 .map(|row| gt.pose(row.meas.q, row.pose, scale))
                 .collect();
-            let Some(poses) = poses else {
+            if poses.iter().any(Option::is_none) {
+                let new: Vec<usize> = poses
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, p)| p.is_none() && !stuck.contains(k))
+                    .map(|(k, _)| k)
+                    .collect();
+                stuck.extend(new);
                 lam *= nu;
                 nu *= 2.0;
                 continue;
-            };
+            }
+            let poses: Vec<[f64; 4]> = poses.into_iter().flatten().collect();
             let rt = residual(rows, Some(&poses), &trial);
             let ct = rt.norm_squared();
             // the reduction the linear model predicts
@@ -942,6 +1092,7 @@ fn fit(
                 };
                 lam *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
                 accepted = true;
+                stuck.clear();
                 break;
             }
             lam *= nu;
@@ -990,6 +1141,7 @@ fn fit(
         unexcited: null_data[setup.null.len()..].to_vec(),
         iterations,
         converged,
+        lost: stuck,
         sigma,
     })
 }
