@@ -152,15 +152,46 @@ impl Geometry {
     /// Newton on the four equations from `start`: the pose of reading `q`,
     /// or `None` when it does not converge (to 1e-12 of `scale`).
     pub(crate) fn pose(&self, q: [f64; 3], start: [f64; 4], scale: f64) -> Option<[f64; 4]> {
+        match self.newton(q, start, scale) {
+            (x, true) => Some(x),
+            (x, false) => {
+                let r = self.residuals(q, x);
+                (r.amax() <= 1e3 * 1e-12 * scale).then_some(x)
+            }
+        }
+    }
+
+    /// [`Self::pose`] without its fallback: `None` unless Newton settles
+    /// within its steps. Next to a fold of the assembly (a direct
+    /// singularity) Newton slows down, and just beyond one, where no pose
+    /// exists, it stalls at a small residual that the fallback would
+    /// accept: what the fit must not take for a pose.
+    pub(crate) fn settled_pose(
+        &self,
+        q: [f64; 3],
+        start: [f64; 4],
+        scale: f64,
+    ) -> Option<[f64; 4]> {
+        match self.newton(q, start, scale) {
+            (x, true) => Some(x),
+            _ => None,
+        }
+    }
+
+    /// Newton's steps from `start`: where they end, and whether they
+    /// settled (residual within 1e-12 of `scale`, step within 1e-9).
+    fn newton(&self, q: [f64; 3], start: [f64; 4], scale: f64) -> ([f64; 4], bool) {
         let mut x = start;
         let tol = 1e-12 * scale;
         let step_limit = 0.2 * scale;
         for _ in 0..NEWTON {
             let (r, p) = self.partials(q, x);
             if !r.iter().all(|v| v.is_finite()) {
-                return None;
+                return ([f64::NAN; 4], false);
             }
-            let dx = p.pose.lu().solve(&(-r))?;
+            let Some(dx) = p.pose.lu().solve(&(-r)) else {
+                return ([f64::NAN; 4], false);
+            };
             // keep a step within reach of the linearisation
             let len = dx.fixed_rows::<3>(0).norm() + scale * dx[3].abs();
             let t = if len > step_limit {
@@ -172,11 +203,10 @@ impl Geometry {
                 x[i] += t * dx[i];
             }
             if r.amax() <= tol && len <= 1e-9 * scale {
-                return Some(x);
+                return (x, true);
             }
         }
-        let r = self.residuals(q, x);
-        (r.amax() <= 1e3 * tol).then_some(x)
+        (x, false)
     }
 }
 

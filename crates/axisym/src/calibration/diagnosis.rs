@@ -57,7 +57,8 @@ pub enum Failure {
         sigma: f64,
         /// The expected noise per axis (m).
         noise: f64,
-        /// The rows (from 1) with the largest residuals, largest first.
+        /// The rows with the largest residuals, largest first (numbered from 1,
+        /// or by [`super::Options::row_numbers`]).
         rows: Vec<usize>,
     },
     /// The TCP error predicted over the region exceeds [`ACCURACY_FACTOR`]

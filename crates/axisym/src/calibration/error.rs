@@ -42,7 +42,8 @@ fn too_many_skipped(usable: usize, total: usize, needed: usize, skipped: &[Skipp
 }
 
 /// Why [`identify`](fn@super::identify) or [`plan`](fn@super::plan) failed.
-/// Rows count from 1, in the order the measurements were given.
+/// Rows count from 1, in the order the measurements were given, unless
+/// [`super::Options::row_numbers`] numbers them.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum CalibrationError {

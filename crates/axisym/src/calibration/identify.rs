@@ -24,7 +24,7 @@ use super::error::{CalibrationError, SkippedRow};
 use super::identifiability::{self, Gauge, Observability};
 use super::jacobian::tcp_jacobian;
 use super::measurement::Measurement;
-use super::parameters::ErrorModel;
+use super::parameters::{ErrorModel, Kind};
 use super::prior::Prior;
 use super::region::Region;
 use crate::fk::{self, FkSeed};
@@ -68,6 +68,11 @@ pub struct Options {
     /// Where the accuracy is predicted ([`Calibration::predicted`]);
     /// `None`: [`Region::of`] the nominal manipulator.
     pub region: Option<Region>,
+    /// The number each measurement goes by in errors, skipped and dropped
+    /// rows, residuals and failures, one per measurement (e.g. its line in
+    /// a file, as `axisym calibrate` gives them); `None`: its position,
+    /// from 1.
+    pub row_numbers: Option<Vec<usize>>,
 }
 
 impl Default for Options {
@@ -81,6 +86,7 @@ impl Default for Options {
             noise: 50e-6,
             prior: Some(Prior::default()),
             region: None,
+            row_numbers: None,
         }
     }
 }
@@ -88,7 +94,8 @@ impl Default for Options {
 /// The TCP errors of the used measurements under one model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Residuals {
-    /// The rows (from 1) of the used measurements, in input order.
+    /// The rows of the used measurements, in input order (from 1, or by
+    /// [`Options::row_numbers`]).
     pub rows: Vec<usize>,
     /// Their errors, model minus measurement (m).
     pub errors: Vec<[f64; 3]>,
@@ -243,6 +250,17 @@ pub fn identify(
     }
     let region = options.region.unwrap_or_else(|| Region::of(nominal));
     region.check()?;
+    if options
+        .row_numbers
+        .as_ref()
+        .is_some_and(|r| r.len() != measurements.len())
+    {
+        return Err(CalibrationError::InvalidOption {
+            option: "row_numbers",
+            rule: "one number per measurement",
+        });
+    }
+    let number = |k: usize| options.row_numbers.as_ref().map_or(k + 1, |r| r[k]);
     let model = ErrorModel::new(nominal);
     let user_fixed = model.select(&options.fix)?;
     let carried = carried_thetas(&model, &user_fixed);
@@ -255,14 +273,17 @@ pub fn identify(
     let mut rows = Vec::new();
     let mut skipped = Vec::new();
     for (k, meas) in measurements.iter().enumerate() {
-        match start_pose(nominal, meas, k + 1, options.gross * scale) {
+        match start_pose(nominal, meas, number(k), options.gross * scale) {
             Ok(pose) => rows.push(Row {
-                number: k + 1,
+                number: number(k),
                 meas: *meas,
                 pose,
                 nominal: pose,
             }),
-            Err(error) if options.skip_bad_rows => skipped.push(SkippedRow { row: k + 1, error }),
+            Err(error) if options.skip_bad_rows => skipped.push(SkippedRow {
+                row: number(k),
+                error,
+            }),
             Err(error) => return Err(error),
         }
     }
@@ -319,6 +340,7 @@ pub fn identify(
                     max_iterations: options.max_iterations,
                     scale,
                     prior: prior.as_ref(),
+                    noise: options.noise,
                 },
                 &mut values,
                 &mut rows,
@@ -337,7 +359,7 @@ pub fn identify(
                 break f;
             }
             let next = s.max(1e-12 * scale);
-            if (next / sigma_w - 1.0).abs() < 0.3 {
+            if (next / sigma_w - 1.0).abs() < SIGMA_AGREEMENT {
                 break f;
             }
             sigma_w = next;
@@ -366,9 +388,16 @@ pub fn identify(
 
     // covariance of the scaled free parameters: σ² Σ v vᵀ / s² over the
     // directions of the fit (with a prior: the posterior, the prior rows
-    // weighed by the same σ)
+    // weighed by the σ used, which agrees with the one estimated to
+    // SIGMA_AGREEMENT; the estimate itself, as it is the noise: the σ used
+    // was estimated at the previous round's prior weight, a little too
+    // strong from a start at `noise`, and comes out ~15 % too large)
     let nf = setup.free.len();
-    let sigma_c = if prior_used { Some(sigma_w) } else { sigma };
+    let sigma_c = if prior_used {
+        Some(sigma.unwrap_or(sigma_w))
+    } else {
+        sigma
+    };
     let cov = sigma_c.map(|s| {
         let mut c = DMatrix::zeros(nf, nf);
         for (sv, _, v) in &fit.full.directions {
@@ -376,6 +405,23 @@ pub fn identify(
         }
         c
     });
+    // with a prior, what the estimate's error is when the robot departs
+    // from the drawing by other than its tolerance
+    let spread = match (&options.prior, &cov) {
+        (Some(p), Some(c)) => Some(Spread::estimate(
+            &model,
+            &setup,
+            p,
+            c,
+            &values,
+            &nominal_values,
+        )),
+        _ => None,
+    };
+    let cov = match (cov, &spread) {
+        (Some(c), Some(s)) => Some(s.error_covariance(&c)),
+        (c, _) => c,
+    };
     let mut estimates: Vec<Estimate> = model
         .parameters()
         .iter()
@@ -458,6 +504,98 @@ pub fn identify(
         predicted,
         failures,
     })
+}
+
+/// Bounds of [`Spread`]'s factors.
+const SPREAD_BOUNDS: [f64; 2] = [0.1, 10.0];
+
+/// How far the robot departs from the drawing, as a factor `κ` of the
+/// prior's tolerance for each kind of parameter (lengths, link angles,
+/// encoder offsets), estimated from the fit (empirical Bayes), and the
+/// error covariance of the MAP estimate that follows.
+///
+/// The posterior covariance `H⁻¹ = (A + P⁻¹)⁻¹` (`A = σ⁻² JᵀJ`, `P` the
+/// prior's) is the estimate's expected squared error when the robot's
+/// deviations from the drawing are as the prior says. When they are `κ`
+/// times that (`D = κ² P`), the error of the same estimate has the
+/// covariance `H⁻¹ (A + P⁻¹ D P⁻¹) H⁻¹ = H⁻¹ + H⁻¹ (K − I) P⁻¹ H⁻¹`
+/// (`K` the diagonal of the `κ²`): wider along the directions the prior
+/// holds when the robot is further off than the tolerance, narrower when
+/// it is closer; the directions the data determine are unchanged. Per
+/// parameter, with `f = 1 − var/t²` the part of its variance the data
+/// determine, the fitted deviation `d` has `E[(d/t)²] = f² κ² + f (1 − f)`:
+/// `κ²` of a kind is `(Σ (d/t)² − Σ f (1 − f)) / Σ f²` over its free
+/// parameters, within [`SPREAD_BOUNDS`]; 1 (the prior as given) when the
+/// data determine less than one parameter of the kind (`Σ f² < 1`).
+struct Spread {
+    /// `κ²` of every free parameter.
+    kappa2: Vec<f64>,
+    /// `1 / (t_k · scale_k)²`: the prior's information in scaled
+    /// coordinates.
+    information: Vec<f64>,
+}
+
+impl Spread {
+    fn estimate(
+        model: &ErrorModel,
+        setup: &Setup,
+        prior: &Prior,
+        cov: &DMatrix<f64>,
+        values: &[f64],
+        nominal: &[f64],
+    ) -> Self {
+        let kinds = |i: usize| match model.parameters()[i].kind {
+            Kind::Theta => 1,
+            Kind::Offset => 2,
+            _ => 0,
+        };
+        let mut sums = [[0.0_f64; 3]; 3];
+        for (k, &i) in setup.free.iter().enumerate() {
+            let t = prior.of(model.parameters()[i].kind);
+            let var = cov[(k, k)].max(0.0) / (setup.scales[k] * setup.scales[k]);
+            let f = (1.0 - var / (t * t)).clamp(0.0, 1.0);
+            let d = (values[i] - nominal[i]) / t;
+            let s = &mut sums[kinds(i)];
+            s[0] += d * d;
+            s[1] += f * (1.0 - f);
+            s[2] += f * f;
+        }
+        let factor = sums.map(|[d2, ff, f2]| {
+            if f2 >= 1.0 {
+                ((d2 - ff) / f2).clamp(SPREAD_BOUNDS[0].powi(2), SPREAD_BOUNDS[1].powi(2))
+            } else {
+                1.0
+            }
+        });
+        let kappa2 = setup.free.iter().map(|&i| factor[kinds(i)]).collect();
+        let information = setup
+            .free
+            .iter()
+            .enumerate()
+            .map(|(k, &i)| {
+                let t = prior.of(model.parameters()[i].kind);
+                1.0 / (t * setup.scales[k]).powi(2)
+            })
+            .collect();
+        Spread {
+            kappa2,
+            information,
+        }
+    }
+
+    /// `H⁻¹ + H⁻¹ (K − I) P⁻¹ H⁻¹` from the posterior covariance `H⁻¹`.
+    fn error_covariance(&self, posterior: &DMatrix<f64>) -> DMatrix<f64> {
+        let n = posterior.nrows();
+        let middle = DMatrix::from_fn(n, n, |r, c| {
+            if r == c {
+                (self.kappa2[r] - 1.0) * self.information[r]
+            } else {
+                0.0
+            }
+        });
+        let c = posterior + posterior * middle * posterior;
+        (&c + c.transpose()) * 0.5
+    }
 }
 
 /// The `θ` kept nominal for the offset/θ gauge: that of the first distinct
@@ -568,6 +706,7 @@ fn diagnose(d: &Diagnosis) -> Vec<Failure> {
     out
 }
 
+#[derive(Clone, Copy)]
 struct Row {
     number: usize,
     meas: Measurement,
@@ -823,6 +962,79 @@ pub(crate) struct Fit {
     sigma: Option<f64>,
 }
 
+/// [`fit_aside`], and when its residual is far above the expected noise
+/// (the fit would fail, [`NOISE_FACTOR`]) a graduated start: on a robot
+/// whose TCP moves by centimetres for a millimetre of build error, the
+/// readings far from where the nominal model puts them are deep in the
+/// nonlinear range, and a fit of all of them from the nominal model can
+/// end in a local minimum (seen: `triangular-411-b` built ±1 mm off, its
+/// readings up to 13 cm from the nominal model, stuck at 18 mm RMS). The
+/// half of the rows nearest the nominal model is fitted first; then every
+/// row gets its pose at those parameters by continuation from its
+/// nominal pose, and all are fitted from there. The result with the
+/// smaller residual standard deviation is kept.
+fn fit_staged(
+    st: &Stage,
+    values: &mut [f64],
+    rows: &mut Vec<Row>,
+) -> Result<(Fit, Vec<usize>), CalibrationError> {
+    let all = rows.clone();
+    let (f, not_used) = fit_aside(st, values, rows)?;
+    let failing = f.sigma.is_none_or(|s| s > NOISE_FACTOR * st.noise);
+    if !failing || all.len() < 2 * st.min_rows {
+        return Ok((f, not_used));
+    }
+    // the nearer half first
+    let mut order: Vec<(f64, usize)> = all
+        .iter()
+        .enumerate()
+        .map(|(k, r)| (norm3(error_of(&r.meas, r.nominal)), k))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut near: Vec<Row> = order[..all.len() / 2]
+        .iter()
+        .map(|&(_, k)| Row {
+            pose: all[k].nominal,
+            ..all[k]
+        })
+        .collect();
+    near.sort_by_key(|r| r.number);
+    let mut v = st.nominal.to_vec();
+    let (first, _) = fit_aside(st, &mut v, &mut near)?;
+    let mut iterations = f.iterations + first.iterations;
+    // then all, on the sheets continued from the nominal poses
+    let mut lost = Vec::new();
+    let mut every: Vec<Row> = Vec::new();
+    for row in &all {
+        match continued_pose(st, &v, row) {
+            Some(pose) => every.push(Row { pose, ..*row }),
+            None => lost.push(row.number),
+        }
+    }
+    if every.len() < st.min_rows {
+        return Ok((f, not_used));
+    }
+    let (g, mut g_not_used) = fit_aside(st, &mut v, &mut every)?;
+    iterations += g.iterations;
+    let better = match (g.sigma, f.sigma) {
+        (Some(a), Some(b)) => a < b,
+        (Some(_), None) => true,
+        _ => false,
+    };
+    if !better {
+        let mut f = f;
+        f.iterations = iterations;
+        return Ok((f, not_used));
+    }
+    values.copy_from_slice(&v);
+    *rows = every;
+    g_not_used.extend(lost);
+    g_not_used.sort_unstable();
+    let mut g = g;
+    g.iterations = iterations;
+    Ok((g, g_not_used))
+}
+
 /// What [`fit_staged`] fits with.
 struct Stage<'a> {
     model: &'a ErrorModel,
@@ -833,7 +1045,13 @@ struct Stage<'a> {
     max_iterations: usize,
     scale: f64,
     prior: Option<&'a PriorRows<'a>>,
+    /// The expected measurement noise ([`Options::noise`]).
+    noise: f64,
 }
+
+/// How closely the noise weighing the prior must agree with the one the
+/// fit's residuals give (relative) before the fit stops refitting.
+const SIGMA_AGREEMENT: f64 = 0.05;
 
 /// Rounds of setting rows aside and taking them back.
 const STAGES: usize = 4;
@@ -852,7 +1070,7 @@ const STAGES: usize = 4;
 /// model's, as for every other row) and is taken back for a fit of all. A
 /// row lost again after being taken back, or whose pose does not continue,
 /// is not used: its row number is returned.
-fn fit_staged(
+fn fit_aside(
     st: &Stage,
     values: &mut [f64],
     rows: &mut Vec<Row>,
@@ -935,7 +1153,7 @@ fn continued_pose(st: &Stage, values: &[f64], row: &Row) -> Option<[f64; 4]> {
         for (k, x) in v.iter_mut().enumerate() {
             *x = st.nominal[k] + next * (values[k] - st.nominal[k]);
         }
-        match Geometry::new(st.model, &v).pose(row.meas.q, pose, st.scale) {
+        match Geometry::new(st.model, &v).settled_pose(row.meas.q, pose, st.scale) {
             Some(p) => {
                 pose = p;
                 t = next;
@@ -1056,7 +1274,7 @@ fn fit(
             let gt = Geometry::new(model, &trial);
             let poses: Vec<Option<[f64; 4]>> = rows
                 .iter()
-                .map(|row| gt.pose(row.meas.q, row.pose, scale))
+                .map(|row| gt.settled_pose(row.meas.q, row.pose, scale))
                 .collect();
             if poses.iter().any(Option::is_none) {
                 let new: Vec<usize> = poses
