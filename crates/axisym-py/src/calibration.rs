@@ -47,7 +47,9 @@ fn matrix<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>
 /// ``product``, ``smallest``, ``noise_amplification``,
 /// ``singular_values``), ``sigma``, ``dropped`` and ``skipped`` (rows and
 /// reasons), ``predicted`` (the TCP error to expect on poses not measured:
-/// ``rms``, ``max``, ``max_at``, ``poses``; or ``None``), ``failed`` and
+/// ``rms``, the median of its distribution, ``range``, its 10 % and 90 %
+/// quantiles, ``mean_square_root``, ``max``, ``max_at``, ``poses``; or
+/// ``None``), ``failed`` and
 /// ``failures`` (why not to trust it, with hints).
 ///
 /// Raises ``ValueError`` naming the row for bad input.
@@ -164,6 +166,8 @@ pub fn calibrate<'py>(
         Some(p) => {
             let d = PyDict::new(py);
             d.set_item("rms", p.rms)?;
+            d.set_item("range", p.range.to_vec())?;
+            d.set_item("mean_square_root", p.mean_square_root)?;
             d.set_item("max", p.max)?;
             d.set_item("max_at", p.max_at.to_vec())?;
             d.set_item("poses", p.poses)?;

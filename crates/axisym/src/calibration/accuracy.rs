@@ -10,27 +10,55 @@
 //! volume, on home's assembly of the calibrated model, within its limits,
 //! not singular). The instrument's own noise on a check measurement comes
 //! on top.
+//!
+//! The RMS over the region that one calibration leaves is `δpᵀ M δp` under
+//! the root, `M` the mean of `JᵀJ` over the configurations: a random
+//! quantity, `Σ λ_i z_i²` with `λ_i` the eigenvalues of `C^½ M C^½` and
+//! `z_i` independent standard normal deviates. Its mean is `tr(M C)`, but
+//! when a few weakly determined directions carry most of it (a few large
+//! `λ_i`) its spread is wide and skewed: with one dominant direction the
+//! RMS is `|z|` times the root mean square, below 0.67 of it half of the
+//! time. So the prediction is its distribution, evaluated from
+//! [`DRAWS`] fixed pseudo-random draws of `z`: the median
+//! ([`Accuracy::rms`], the value a user's check is as likely to fall above
+//! as below) and the 10 % and 90 % quantiles ([`Accuracy::range`]).
 
 use super::closure::Geometry;
 use super::jacobian::tcp_jacobian;
 use super::region::{halton, Region, SingularMargin, SINGULAR_MARGIN};
 use crate::analysis::Configuration;
 use crate::Manipulator;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Configurations the prediction is evaluated at (at most).
 pub const PREDICTION_POSES: usize = 256;
 
+/// Draws of the parameter error by which the distribution of the RMS is
+/// evaluated (fixed: the prediction is reproducible).
+pub const DRAWS: usize = 4096;
+
 /// The TCP error predicted over a region.
 ///
 /// ```
-/// let a = axisym::calibration::Accuracy { rms: 1e-5, max: 3e-5, max_at: [1.0, 0.0, 0.0], poses: 200 };
-/// assert!(a.max >= a.rms);
+/// let a = axisym::calibration::Accuracy {
+///     rms: 1e-5, range: [0.6e-5, 1.7e-5], mean_square_root: 1.1e-5,
+///     max: 3e-5, max_at: [1.0, 0.0, 0.0], poses: 200,
+/// };
+/// assert!(a.range[0] <= a.rms && a.rms <= a.range[1] && a.max >= a.mean_square_root);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Accuracy {
-    /// `sqrt(mean tr(J C Jᵀ))` over the configurations (m).
+    /// The RMS TCP error over the region to expect (m): the median of its
+    /// distribution over the estimate's uncertainty (see the module
+    /// `accuracy`), what a check on poses not used is as likely to exceed
+    /// as not.
     pub rms: f64,
+    /// Its 10 % and 90 % quantiles (m): four checks in five fall between.
+    pub range: [f64; 2],
+    /// `sqrt(mean tr(J C Jᵀ))` over the configurations (m): the root of the
+    /// expected mean square, at least [`Self::rms`] (much more when a few
+    /// weakly determined directions dominate).
+    pub mean_square_root: f64,
     /// The largest `sqrt(tr(J C Jᵀ))` (m): the predicted RMS error at the
     /// worst configuration.
     pub max: f64,
@@ -52,9 +80,11 @@ pub(crate) fn predict(
     cov: &DMatrix<f64>,
     region: &Region,
 ) -> Option<Accuracy> {
+    let nf = free.len();
     let mut sum = 0.0;
     let mut n = 0;
     let mut max = (0.0, [0.0; 3]);
+    let mut gram = DMatrix::<f64>::zeros(nf, nf);
     let margin = SingularMargin::of(m, SINGULAR_MARGIN);
     for k in 1..=4 * PREDICTION_POSES {
         if n >= PREDICTION_POSES {
@@ -71,22 +101,91 @@ pub(crate) fn predict(
         let Some(j) = tcp_jacobian(g, c.q, [tcp[0], tcp[1], tcp[2], c.phi]) else {
             continue;
         };
-        let js = DMatrix::from_fn(3, free.len(), |r, k| j[(r, free[k])] / scales[k]);
+        let js = DMatrix::from_fn(3, nf, |r, k| j[(r, free[k])] / scales[k]);
         let var = (&js * cov * js.transpose()).trace();
         if !var.is_finite() {
             continue;
         }
         let var = var.max(0.0);
         sum += var;
+        gram += js.transpose() * &js;
         n += 1;
         if var > max.0 {
             max = (var, tcp);
         }
     }
-    (n > 0).then(|| Accuracy {
-        rms: (sum / n as f64).sqrt(),
+    if n == 0 {
+        return None;
+    }
+    gram /= n as f64;
+    let mean = sum / n as f64;
+    let [low, median, high] = quantiles(&gram, cov, mean);
+    Some(Accuracy {
+        rms: median,
+        range: [low, high],
+        mean_square_root: mean.sqrt(),
         max: max.0.sqrt(),
         max_at: max.1,
         poses: n,
     })
+}
+
+/// The 10 %, 50 % and 90 % quantiles of `sqrt(Σ λ_i z_i²)`, `λ_i` the
+/// eigenvalues of `C^½ M C^½`, from [`DRAWS`] fixed draws of `z`; all three
+/// `sqrt(mean)` when the eigenvalues cannot be computed.
+fn quantiles(gram: &DMatrix<f64>, cov: &DMatrix<f64>, mean: f64) -> [f64; 3] {
+    let fallback = [mean.sqrt(); 3];
+    // C^½ from C's eigen-decomposition (C is symmetric, positive
+    // semi-definite up to rounding)
+    let ce = SymmetricEigen::new(cov.clone());
+    let half = DMatrix::from_diagonal(&ce.eigenvalues.map(|v| v.max(0.0).sqrt()));
+    let root = &ce.eigenvectors * half * ce.eigenvectors.transpose();
+    let s = &root * gram * &root;
+    let s = (&s + s.transpose()) * 0.5;
+    let lambda: Vec<f64> = SymmetricEigen::new(s)
+        .eigenvalues
+        .iter()
+        .map(|v| v.max(0.0))
+        .filter(|v| *v > 0.0)
+        .collect();
+    if lambda.is_empty() || lambda.iter().any(|v| !v.is_finite()) {
+        return fallback;
+    }
+    let mut state = 0x5EED_CA11_B4A7_E5u64;
+    let mut uniform = || {
+        // splitmix64
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut samples: Vec<f64> = (0..DRAWS)
+        .map(|_| {
+            let mut total = 0.0;
+            let mut spare: Option<f64> = None;
+            for l in &lambda {
+                // Box–Muller, both deviates used
+                let z = match spare.take() {
+                    Some(z) => z,
+                    None => {
+                        let u = uniform().max(1e-300);
+                        let v = uniform();
+                        let r = (-2.0 * u.ln()).sqrt();
+                        let (s, c) = (2.0 * std::f64::consts::PI * v).sin_cos();
+                        spare = Some(r * s);
+                        r * c
+                    }
+                };
+                total += l * z * z;
+            }
+            total
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    // the draws' mean matches tr(M C) = Σ λ only up to sampling: scaled to
+    // it, so the quantiles are exact relative to the mean
+    let drawn = samples.iter().sum::<f64>() / DRAWS as f64;
+    let k = if drawn > 0.0 { mean / drawn } else { 1.0 };
+    [0.1, 0.5, 0.9].map(|p| (k * samples[((p * DRAWS as f64) as usize).min(DRAWS - 1)]).sqrt())
 }
