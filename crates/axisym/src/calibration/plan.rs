@@ -274,6 +274,8 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
         .collect();
 
     let (chosen, exchanges) = detmax(&reduced, n, r, options.max_exchanges);
+    let (chosen, more) = integrated(&reduced, chosen, r, options.max_exchanges);
+    let exchanges = exchanges + more;
     let mut stacked = DMatrix::zeros(3 * n, r);
     for (k, &c) in chosen.iter().enumerate() {
         stacked.rows_mut(3 * k, 3).copy_from(&reduced[c]);
@@ -308,6 +310,78 @@ fn inverse(m: &DMatrix<f64>) -> DMatrix<f64> {
         .cholesky()
         .map(|c| c.inverse())
         .unwrap_or_else(|| DMatrix::identity(m.nrows(), m.ncols()))
+}
+
+/// From the D-optimal set, exchanges that lower the TCP error variance
+/// averaged over the region (I-optimality): `tr(M (Σ GᵀG)⁻¹)`, `M` the
+/// mean of `GᵀG` over every candidate (uniform over the region, so `M`
+/// weighs each parameter direction by what it does to the TCP there).
+/// D-optimality makes every direction visible but can leave one that
+/// matters over the region weak (seen: a random 4/1/1 manipulator whose
+/// coupled-arm angle difference, poorly seen, left 20–50 µm RMS on poses
+/// not used); this is the criterion the predicted accuracy measures.
+/// Each round adds the candidate that lowers it most and removes the
+/// point whose removal raises it least, until they coincide.
+fn integrated(
+    blocks: &[DMatrix<f64>],
+    mut set: Vec<usize>,
+    r: usize,
+    max_exchanges: usize,
+) -> (Vec<usize>, usize) {
+    let trace: f64 = blocks.iter().map(|b| b.norm_squared()).sum::<f64>() / blocks.len() as f64;
+    let ridge = 1e-6 * trace / r.max(1) as f64;
+    let mut m = DMatrix::<f64>::zeros(r, r);
+    for b in blocks {
+        m += b.transpose() * b;
+    }
+    m /= blocks.len() as f64;
+    // the change of tr(M Inv) by adding (s = 1) or removing (s = −1) G:
+    // −s tr((I + s G Inv Gᵀ)⁻¹ G Inv M Inv Gᵀ)
+    let change = |g: &DMatrix<f64>, inv: &DMatrix<f64>, q: &DMatrix<f64>, s: f64| -> f64 {
+        let gi = g * inv;
+        let h = &gi * g.transpose();
+        let a = Matrix3::from_fn(|i, j| if i == j { 1.0 } else { 0.0 } + s * h[(i, j)]);
+        let w = g * q * g.transpose();
+        let w = Matrix3::from_fn(|i, j| w[(i, j)]);
+        match a.try_inverse() {
+            Some(ai) => -s * (ai * w).trace(),
+            None => f64::INFINITY,
+        }
+    };
+    let mut exchanges = 0;
+    while exchanges < max_exchanges {
+        let inv = inverse(&information(blocks, &set, r, ridge));
+        let q = &inv * &m * &inv;
+        let mut add = (0.0, usize::MAX);
+        for (k, b) in blocks.iter().enumerate() {
+            if set.contains(&k) {
+                continue;
+            }
+            let d = change(b, &inv, &q, 1.0);
+            if d < add.0 {
+                add = (d, k);
+            }
+        }
+        if add.1 == usize::MAX {
+            break;
+        }
+        set.push(add.1);
+        let inv = inverse(&information(blocks, &set, r, ridge));
+        let q = &inv * &m * &inv;
+        let mut worst = (f64::INFINITY, 0);
+        for (i, &k) in set.iter().enumerate() {
+            let d = change(&blocks[k], &inv, &q, -1.0);
+            if d < worst.0 {
+                worst = (d, i);
+            }
+        }
+        let removed = set.swap_remove(worst.1);
+        if removed == add.1 {
+            break;
+        }
+        exchanges += 1;
+    }
+    (set, exchanges)
 }
 
 /// A greedy start, then DETMAX excursions of one point.
