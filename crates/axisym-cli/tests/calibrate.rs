@@ -203,7 +203,8 @@ fn bad_rows_are_named() {
     let dir = tempfile::tempdir().unwrap();
     let text = measurements(dir.path(), 30);
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
-    // row 3: a missing value; row 5: readings no assembly has
+    // line 4: a missing value; line 6: readings no assembly has (the
+    // header is line 1)
     let mut v: Vec<String> = lines[3].split(',').map(str::to_string).collect();
     v[4] = String::new();
     lines[3] = v.join(",");
@@ -225,11 +226,11 @@ fn bad_rows_are_named() {
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("row 3 skipped") && err.contains("`y` is not a finite number"),
+        err.contains("row 4 skipped") && err.contains("`y` is not a finite number"),
         "{err}"
     );
     assert!(
-        err.contains("row 5 skipped") && err.contains("cannot be assembled"),
+        err.contains("row 6 skipped") && err.contains("cannot be assembled"),
         "{err}"
     );
     // strict: exit 2 naming the first
@@ -243,7 +244,7 @@ fn bad_rows_are_named() {
         "--strict",
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("row 3: `y` is not a finite number"), "{err}");
+    assert!(err.contains("row 4: `y` is not a finite number"), "{err}");
     // too few
     let few = dir.path().join("few.csv");
     std::fs::write(
@@ -291,7 +292,72 @@ fn bad_rows_are_named() {
         "--strict",
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("row 2: the measured TCP is"), "{err}");
+    assert!(err.contains("row 3: the measured TCP is"), "{err}");
+}
+
+/// Issue 22, item 3: one way to count rows, the file's line number (the
+/// header is line 1, blank lines count), as every other command: in the
+/// warnings, the errors and the report.
+#[test]
+fn rows_are_named_by_their_line_in_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = measurements(dir.path(), 30);
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    // a blank line after the first measurement: the CSV reader skips it,
+    // the line count does not
+    lines.insert(2, String::new());
+    // line 7 (the 5th measurement): a missing value
+    let mut v: Vec<String> = lines[6].split(',').map(str::to_string).collect();
+    v[4] = String::new();
+    lines[6] = v.join(",");
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, lines.join("\n") + "\n").unwrap();
+    let cal = dir.path().join("cal.toml");
+    let report = dir.path().join("report.json");
+    let (code, _, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&bad),
+        "-o",
+        s(&cal),
+        "--report",
+        s(&report),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("row 7 skipped: row 7: `y` is not a finite number"),
+        "{err}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(json["skipped"][0]["row"], 7, "{json}");
+    let used: Vec<u64> = json["after"]["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    // lines 2, 4, 5, 6, 8, ...: not 3 (blank) nor 7 (skipped)
+    assert_eq!(&used[..5], &[2, 4, 5, 6, 8], "{json}");
+    assert_eq!(used.len(), 29);
+    assert_eq!(*used.last().unwrap(), 32);
+    // --strict: the error names the line too
+    let (code, _, err) = run(&[
+        "calibrate",
+        "--robot",
+        "tau-quadrilateral",
+        s(&bad),
+        "-o",
+        s(&cal),
+        "--strict",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("row 7: `y` is not a finite number")
+            && err.contains("named by their line in the file"),
+        "{err}"
+    );
 }
 
 /// Issue 22, item 4: radians read with `--degrees` skip every row; the

@@ -163,9 +163,11 @@ fn parse_region(text: &str, region: &mut Region) -> Result<()> {
     Ok(())
 }
 
-fn read_measurements(path: &Path, degrees: bool) -> Result<Vec<Measurement>> {
+/// The measurements, and the file's line of each (from 1, the header is
+/// line 1, as every command counts).
+fn read_measurements(path: &Path, degrees: bool) -> Result<(Vec<Measurement>, Vec<usize>)> {
     let name = csv_io::input_name(Some(path));
-    let mut reader = csv_io::reader(Some(path))?;
+    let (mut reader, lines) = csv_io::reader_with_lines(Some(path))?;
     let header = reader
         .byte_headers()
         .map_err(|e| csv_io::read_error(&name, e))?
@@ -177,6 +179,7 @@ fn read_measurements(path: &Path, degrees: bool) -> Result<Vec<Measurement>> {
         1.0
     };
     let mut out = Vec::new();
+    let mut numbers = Vec::new();
     let mut record = csv::ByteRecord::new();
     loop {
         match reader.read_byte_record(&mut record) {
@@ -184,6 +187,7 @@ fn read_measurements(path: &Path, degrees: bool) -> Result<Vec<Measurement>> {
             Ok(false) => break,
             Err(e) => return Err(csv_io::read_error(&name, e)),
         }
+        numbers.push(usize::try_from(lines.of(&record)).unwrap_or(usize::MAX));
         // a missing or non-numeric field becomes NaN: the library names the row
         let v = cols.map(|c| {
             record
@@ -196,14 +200,14 @@ fn read_measurements(path: &Path, degrees: bool) -> Result<Vec<Measurement>> {
             tcp: [v[3], v[4], v[5]],
         });
     }
-    Ok(out)
+    Ok((out, numbers))
 }
 
 fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
     let Some(input) = &args.input else {
         bail!("the measurements file is missing");
     };
-    let rows = read_measurements(input, args.degrees)?;
+    let (rows, lines) = read_measurements(input, args.degrees)?;
     let mut region = Region::of(m);
     if let Some(text) = &args.region {
         parse_region(text, &mut region)?;
@@ -232,6 +236,7 @@ fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
         noise: args.noise,
         prior,
         region: Some(region),
+        row_numbers: Some(lines),
         ..Options::default()
     };
     let cal = calibration::identify(m, &rows, &options).map_err(|e| {
@@ -241,7 +246,7 @@ fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
             _ => String::new(),
         };
         anyhow!(
-            "{}: {e} (rows count from 1 after the header){hint}",
+            "{}: {e} (rows are named by their line in the file, the header is line 1){hint}",
             input.display()
         )
     })?;
@@ -380,9 +385,9 @@ fn summary(cal: &Calibration, total: usize) -> String {
         Some(p) => {
             let _ = writeln!(
                 s,
-                "accuracy to expect on poses not measured (over the region, {} poses): RMS {:.3e} m, \
-                 worst pose {:.3e} m at ({:.3}, {:.3}, {:.3})",
-                p.poses, p.rms, p.max, p.max_at[0], p.max_at[1], p.max_at[2]
+                "accuracy to expect on poses not measured (over the region, {} poses): RMS {:.3e} m \
+                 (median; 80% between {:.3e} and {:.3e} m), worst pose {:.3e} m at ({:.3}, {:.3}, {:.3})",
+                p.poses, p.rms, p.range[0], p.range[1], p.max, p.max_at[0], p.max_at[1], p.max_at[2]
             );
         }
         None => {
@@ -442,7 +447,8 @@ fn report(cal: &Calibration) -> Result<String> {
             "noise_amplification": o.noise_amplification,
         },
         "predicted": cal.predicted.map(|p| json!({
-            "rms": p.rms, "max": p.max, "max_at": p.max_at, "poses": p.poses,
+            "rms": p.rms, "range": p.range, "mean_square_root": p.mean_square_root,
+            "max": p.max, "max_at": p.max_at, "poses": p.poses,
         })),
         "failed": cal.failed(),
         "failures": cal.failures.iter().map(|f| f.to_string()).collect::<Vec<_>>(),
@@ -496,7 +502,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, cal: &Calibration) ->
         .map_err(e)?;
     chart
         .configure_mesh()
-        .x_desc("measurement (row)")
+        .x_desc("measurement (line in the file)")
         .y_desc("|error| (micrometres)")
         .label_style(("sans-serif", 15))
         .draw()
