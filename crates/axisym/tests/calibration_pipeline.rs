@@ -133,7 +133,12 @@ struct Outcome {
     fit_rms: f64,
     held_out_rms: f64,
     held_out_used: usize,
+    /// The median of the predicted distribution of the RMS.
     predicted_rms: f64,
+    /// Its 10 % and 90 % quantiles.
+    predicted_range: [f64; 2],
+    /// The root of the expected mean square.
+    predicted_mean: f64,
     condition: f64,
     failures: Vec<String>,
 }
@@ -149,12 +154,16 @@ enum Poses {
 }
 
 fn pipeline(nominal: &Manipulator, seed: u64, candidates: usize) -> Outcome {
-    pipeline_with(
-        nominal,
-        seed,
-        Poses::Plan(candidates),
-        Some(calibration::Prior::default()),
-    )
+    let prior = if std::env::var("ORACLE").is_ok() {
+        calibration::Prior {
+            length: 1e-3,
+            angle: 0.05_f64.to_radians(),
+            offset: 0.1_f64.to_radians(),
+        }
+    } else {
+        calibration::Prior::default()
+    };
+    pipeline_with(nominal, seed, Poses::Plan(candidates), Some(prior))
 }
 
 fn around_home(nominal: &Manipulator, n: usize, rng: &mut Rng) -> Vec<Configuration> {
@@ -222,6 +231,8 @@ fn pipeline_with(
         held_out_rms,
         held_out_used,
         predicted_rms: cal.predicted.map_or(f64::NAN, |p| p.rms),
+        predicted_range: cal.predicted.map_or([f64::NAN; 2], |p| p.range),
+        predicted_mean: cal.predicted.map_or(f64::NAN, |p| p.mean_square_root),
         condition: cal.observability.condition,
         failures: cal.failures.iter().map(|f| f.to_string()).collect(),
     }
@@ -286,29 +297,38 @@ fn tau_quadrilateral_with_the_default_plan() {
 #[test]
 #[ignore = "sweep: every preset and random manipulators of every clustering; run in release"]
 fn sweep_every_preset_and_random_manipulators() {
+    // another draw of the robots as built, the noise and the check poses
+    // (the same plans): SWEEP_SEED=1, 2, ...
+    let draw: u64 = std::env::var("SWEEP_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0);
     let mut all = Vec::new();
     for (k, name) in axisym::presets::names().enumerate() {
         let m = axisym::presets::get(name).unwrap();
-        all.push(pipeline(&m, 0xA5 + k as u64, candidates()));
+        all.push(pipeline(&m, 0xA5 + k as u64 + 0x1000 * draw, candidates()));
     }
     for k in 0..9 {
         let m = random(k);
-        let mut o = pipeline(&m, 0xB5 + k as u64, candidates());
+        let mut o = pipeline(&m, 0xB5 + k as u64 + 0x1000 * draw, candidates());
         o.name = format!("random {:?} #{k}", CLUSTERINGS[k % 3]);
         all.push(o);
     }
     println!(
-        "case | measured | fit RMS (um) | other poses RMS (um) | predicted (um) | ratio | condition | failures"
+        "case | measured | fit RMS (um) | other poses RMS (um) | predicted (um) | ratio | 80% range (um) | root mean square (um) | condition | failures"
     );
     for o in &all {
         println!(
-            "{} | {} | {:.1} | {:.1} | {:.1} | {:.2} | {:.1e} | {}",
+            "{} | {} | {:.1} | {:.1} | {:.1} | {:.2} | {:.1}-{:.1} | {:.1} | {:.1e} | {}",
             o.name,
             o.measured,
             o.fit_rms * 1e6,
             o.held_out_rms * 1e6,
             o.predicted_rms * 1e6,
             o.predicted_rms / o.held_out_rms,
+            o.predicted_range[0] * 1e6,
+            o.predicted_range[1] * 1e6,
+            o.predicted_mean * 1e6,
             o.condition,
             o.failures.len()
         );
@@ -316,17 +336,60 @@ fn sweep_every_preset_and_random_manipulators() {
     for o in &all {
         check(o);
     }
-    // every run that did not say it failed is within 50 µm, and its
-    // prediction within a factor 3 (within 2 in most cases; the figures
-    // are in the calibration chapter of the guide)
+    // every run that did not say it failed is within 50 µm. Its prediction
+    // (the median of the RMS's distribution) is within a factor 2 of the
+    // RMS on the other poses in all but one run, within 3 in every one,
+    // and for each clustering the root mean square of the predictions is
+    // within a factor 2 of that of the measured RMS. (A factor 2 cannot
+    // hold in every draw: when one weakly determined direction carries
+    // the error, the RMS is |z| times its root mean square, z normal; over
+    // six draws of this sweep, 99 of 102 runs were within 2, and 80 % of
+    // the measured RMS within the predicted 80 % range, as they should.)
     let trusted: Vec<&Outcome> = all.iter().filter(|o| o.failures.is_empty()).collect();
     println!("{} of {} runs without a failure", trusted.len(), all.len());
+    let ratio = |o: &Outcome| o.predicted_rms / o.held_out_rms;
+    let within = |o: &&&Outcome, k: f64| (1.0 / k..=k).contains(&ratio(o));
+    let two = trusted.iter().filter(|o| within(o, 2.0)).count();
+    let range = trusted
+        .iter()
+        .filter(|o| (o.predicted_range[0]..=o.predicted_range[1]).contains(&o.held_out_rms))
+        .count();
+    println!(
+        "prediction within a factor 2 in {two} of {} runs; the measured RMS within the predicted 80% range in {range}",
+        trusted.len()
+    );
     for o in &trusted {
         assert!(o.held_out_rms <= 50e-6, "{o:?}");
-        let ratio = o.predicted_rms / o.held_out_rms;
-        assert!((1.0 / 3.0..=3.0).contains(&ratio), "{o:?}");
+        assert!(within(&o, 3.0), "{o:?}");
+    }
+    assert!(two + 1 >= trusted.len(), "{all:?}");
+    for clustering in ["3/2/1", "2/2/2", "4/1/1"] {
+        let runs: Vec<&&Outcome> = trusted
+            .iter()
+            .filter(|o| clustering_of(&o.name) == clustering)
+            .collect();
+        assert!(!runs.is_empty(), "{clustering}");
+        let predicted: f64 = runs.iter().map(|o| o.predicted_rms.powi(2)).sum();
+        let measured: f64 = runs.iter().map(|o| o.held_out_rms.powi(2)).sum();
+        let r = (predicted / measured).sqrt();
+        println!(
+            "{clustering}: {} runs, predicted / measured (root mean squares) {r:.2}",
+            runs.len()
+        );
+        assert!((0.5..=2.0).contains(&r), "{clustering}: {r} {runs:?}");
     }
     assert!(trusted.len() + 2 >= all.len(), "{all:?}");
+}
+
+/// The clustering of a sweep case, by its name.
+fn clustering_of(name: &str) -> &'static str {
+    if name.starts_with("tau-") || name.contains("C321") {
+        "3/2/1"
+    } else if name.starts_with("symmetric-") || name.contains("C222") {
+        "2/2/2"
+    } else {
+        "4/1/1"
+    }
 }
 
 /// Whether the prior helps, on poses not used: MAP (the default) against
