@@ -410,7 +410,9 @@ fn a_plan_is_within_the_region_and_identifies_the_model() {
         assert!(r >= region.r[0] && r <= region.r[1]);
         assert!(m.max_closure_error(c.q, c.tcp, c.phi) < 1e-9);
     }
-    // the exchanges improve on the greedy start
+    // the exchanges improve on the greedy start: the TCP error variance
+    // averaged over the region (the D-optimal exchanges before them raise
+    // O1, which the last ones may trade for it)
     let greedy = calibration::plan(
         &m,
         20,
@@ -420,7 +422,13 @@ fn a_plan_is_within_the_region_and_identifies_the_model() {
         },
     )
     .unwrap();
-    assert!(p.observability.product >= greedy.observability.product * (1.0 - 1e-12));
+    assert!(
+        p.mean_variance <= greedy.mean_variance * (1.0 + 1e-12),
+        "{} {}",
+        p.mean_variance,
+        greedy.mean_variance
+    );
+    assert!(p.mean_variance > 0.0 && p.observability.product > 0.0);
     // too few
     assert!(matches!(
         calibration::plan(&m, 7, &options),

@@ -94,6 +94,13 @@ pub struct Plan {
     pub candidates: usize,
     /// Exchanges made after the greedy start.
     pub exchanges: usize,
+    /// The TCP error variance that least squares on these configurations
+    /// leaves, averaged over the candidates (uniform over the region), per
+    /// unit variance of the measurement noise: `tr(M (JᵀJ)⁻¹)` over the
+    /// identifiable directions, `M` the mean information of a candidate.
+    /// Times σ² (per axis), the mean square of the TCP error to expect
+    /// (m²) without a prior; what the last exchanges minimise.
+    pub mean_variance: f64,
 }
 
 /// Chooses `n` configurations to measure.
@@ -274,16 +281,20 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
         .collect();
 
     let (chosen, exchanges) = detmax(&reduced, n, r, options.max_exchanges);
-    let (chosen, more) = integrated(&reduced, chosen, r, options.max_exchanges);
+    let mean = mean_information(&reduced, r);
+    let (chosen, more) = integrated(&reduced, &mean, chosen, r, options.max_exchanges);
     let exchanges = exchanges + more;
     let mut stacked = DMatrix::zeros(3 * n, r);
     for (k, &c) in chosen.iter().enumerate() {
         stacked.rows_mut(3 * k, 3).copy_from(&reduced[c]);
     }
     let sv = stacked.singular_values();
+    let inv = inverse(&information(&reduced, &chosen, r, ridge(&reduced, r)));
+    let mean_variance = (&mean * inv).trace();
     Ok(Plan {
         configurations: chosen.iter().map(|&c| configs[c]).collect(),
         observability: Observability::from_singular_values(sv.as_slice(), 3 * n),
+        mean_variance,
         candidates: configs.len(),
         exchanges,
     })
@@ -324,17 +335,12 @@ fn inverse(m: &DMatrix<f64>) -> DMatrix<f64> {
 /// point whose removal raises it least, until they coincide.
 fn integrated(
     blocks: &[DMatrix<f64>],
+    m: &DMatrix<f64>,
     mut set: Vec<usize>,
     r: usize,
     max_exchanges: usize,
 ) -> (Vec<usize>, usize) {
-    let trace: f64 = blocks.iter().map(|b| b.norm_squared()).sum::<f64>() / blocks.len() as f64;
-    let ridge = 1e-6 * trace / r.max(1) as f64;
-    let mut m = DMatrix::<f64>::zeros(r, r);
-    for b in blocks {
-        m += b.transpose() * b;
-    }
-    m /= blocks.len() as f64;
+    let ridge = ridge(blocks, r);
     // the change of tr(M Inv) by adding (s = 1) or removing (s = −1) G:
     // −s tr((I + s G Inv Gᵀ)⁻¹ G Inv M Inv Gᵀ)
     let change = |g: &DMatrix<f64>, inv: &DMatrix<f64>, q: &DMatrix<f64>, s: f64| -> f64 {
@@ -351,7 +357,7 @@ fn integrated(
     let mut exchanges = 0;
     while exchanges < max_exchanges {
         let inv = inverse(&information(blocks, &set, r, ridge));
-        let q = &inv * &m * &inv;
+        let q = &inv * m * &inv;
         let mut add = (0.0, usize::MAX);
         for (k, b) in blocks.iter().enumerate() {
             if set.contains(&k) {
@@ -367,7 +373,7 @@ fn integrated(
         }
         set.push(add.1);
         let inv = inverse(&information(blocks, &set, r, ridge));
-        let q = &inv * &m * &inv;
+        let q = &inv * m * &inv;
         let mut worst = (f64::INFINITY, 0);
         for (i, &k) in set.iter().enumerate() {
             let d = change(&blocks[k], &inv, &q, -1.0);
@@ -384,6 +390,23 @@ fn integrated(
     (set, exchanges)
 }
 
+/// The mean of `GᵀG` over the candidates.
+fn mean_information(blocks: &[DMatrix<f64>], r: usize) -> DMatrix<f64> {
+    let mut m = DMatrix::<f64>::zeros(r, r);
+    for b in blocks {
+        m += b.transpose() * b;
+    }
+    m / blocks.len().max(1) as f64
+}
+
+/// The regularisation of the information matrices: 10⁻⁶ of the mean
+/// information per direction.
+fn ridge(blocks: &[DMatrix<f64>], r: usize) -> f64 {
+    let trace: f64 =
+        blocks.iter().map(|b| b.norm_squared()).sum::<f64>() / blocks.len().max(1) as f64;
+    1e-6 * trace / r.max(1) as f64
+}
+
 /// A greedy start, then DETMAX excursions of one point.
 fn detmax(
     blocks: &[DMatrix<f64>],
@@ -391,8 +414,7 @@ fn detmax(
     r: usize,
     max_exchanges: usize,
 ) -> (Vec<usize>, usize) {
-    let trace: f64 = blocks.iter().map(|b| b.norm_squared()).sum::<f64>() / blocks.len() as f64;
-    let ridge = 1e-6 * trace / r.max(1) as f64;
+    let ridge = ridge(blocks, r);
     let mut set: Vec<usize> = Vec::with_capacity(n + 1);
     let mut inv = inverse(&information(blocks, &set, r, ridge));
     let best_addition = |set: &[usize], inv: &DMatrix<f64>| {
