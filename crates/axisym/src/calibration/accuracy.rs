@@ -151,7 +151,7 @@ fn quantiles(gram: &DMatrix<f64>, cov: &DMatrix<f64>, mean: f64) -> [f64; 3] {
     if lambda.is_empty() || lambda.iter().any(|v| !v.is_finite()) {
         return fallback;
     }
-    let mut state = 0x5EED_CA11_B4A7_E5u64;
+    let mut state = 0x5EED_CA11_B4A7_E5A1_u64;
     let mut uniform = || {
         // splitmix64
         state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
