@@ -140,10 +140,14 @@ pub struct Estimate {
     pub nominal: f64,
     /// The calibrated value.
     pub value: f64,
-    /// Its standard deviation (m or rad) from the covariance: `s² (JᵀJ)⁺`
-    /// over the identifiable directions for least squares, the posterior
-    /// `(σ⁻² JᵀJ + T⁻²)⁻¹` with a prior; `None` for a fixed parameter or
-    /// when there are no redundant measurements.
+    /// Its standard deviation (m or rad) from the covariance of the
+    /// estimate's error: `s² (JᵀJ)⁺` over the identifiable directions for
+    /// least squares; with a prior, the posterior `H⁻¹ = (σ⁻² JᵀJ + T⁻²)⁻¹`
+    /// widened or narrowed along the directions the prior holds by the
+    /// robot's spread about the drawing estimated from the fit,
+    /// `H⁻¹ + H⁻¹ (K − I) T⁻² H⁻¹` (see the calibration chapter of the
+    /// guide); `None` for a fixed parameter or when there are no redundant
+    /// measurements.
     pub std_dev: Option<f64>,
     /// Whether the fit could move it (not fixed by the user or by the
     /// offset/θ gauge, seen by the data).
