@@ -222,7 +222,8 @@ const GRID_CHUNK: usize = 48;
 const SAME_ROOT: f64 = 1e-7;
 
 /// The IK continued along `s_values` from `start` (or from the reference
-/// seed), each point from the one before, bridged where the step is not
+/// seed), four points at a time in SIMD lanes ([`points4`], each yaw
+/// predicted from the point before the four), bridged where a step is not
 /// what the derivatives predict.
 fn continue_from(
     m: &Manipulator,
@@ -233,13 +234,33 @@ fn continue_from(
     out: &mut Vec<GridPoint>,
 ) -> Result<(), MotionError> {
     let mut prev = start.copied();
-    for &s in s_values {
-        let p = point(m, path, s, max_condition, prev.as_ref())?;
+    let mut i = 0;
+    while i < s_values.len() {
+        // four at a time in SIMD lanes, each seeded from the point before
+        // the four; bridged one by one
+        if let (Some(p0), Some(four)) = (prev, s_values.get(i..i + 4)) {
+            let s4 = [four[0], four[1], four[2], four[3]];
+            if let Ok(solved) = points4(m, path, s4, max_condition, &p0) {
+                let mut last = p0;
+                for p in solved {
+                    bridge(m, path, &last, &p, max_condition, 0, out)?;
+                    out.push(p);
+                    last = p;
+                }
+                prev = Some(last);
+                i += 4;
+                continue;
+            }
+        }
+        // one at a time: the first point, the last few, and where the four
+        // failed (so an error is the one the sequential continuation meets)
+        let p = point(m, path, s_values[i], max_condition, prev.as_ref())?;
         if let Some(prev) = prev {
             bridge(m, path, &prev, &p, max_condition, 0, out)?;
         }
         out.push(p);
         prev = Some(p);
+        i += 1;
     }
     Ok(())
 }
