@@ -49,7 +49,12 @@ def test_plan_measure_calibrate_recovers_the_offsets():
     held = [p for n, p in params.items() if n.startswith("arm1.") and n.endswith(".theta") and not p["free"]]
     assert len(held) == 1 and held[0]["value"] == held[0]["nominal"]
     # the accuracy to expect, and no failure
-    assert 0.0 <= result["predicted"]["rms"] <= result["predicted"]["max"]
+    predicted = result["predicted"]
+    assert 0.0 <= predicted["rms"] <= predicted["max"]
+    # the median of the RMS over the region, inside its 10-90 % range
+    low, high = predicted["range"]
+    assert 0.0 <= low <= predicted["rms"] <= high
+    assert predicted["mean_square_root"] > 0.0
     assert result["failed"] is False and result["failures"] == []
 
 
