@@ -14,6 +14,7 @@ use crate::model::singularity::Singularity;
 use crate::model::solution::IkSolution;
 use crate::solvers::branch::{judge, Verdict};
 use crate::solvers::completion::complete_at;
+use crate::solvers::ik::lanes::CRAMER_CONDITIONED;
 
 /// A root φ of E with the coupled arm's angle and its verdict.
 pub(crate) struct Candidate {
@@ -40,7 +41,34 @@ pub(crate) fn candidate_at(
     sin_phi: f64,
 ) -> Option<Candidate> {
     let v = coupled.value(cos_phi, sin_phi);
-    let (sin_q, cos_q) = coupled.arm_angle(&v)?;
+    let (mut sin_q, mut cos_q) = coupled.arm_angle(&v)?;
+    // Where Cramer's rule is ill-conditioned (the two links' circles nearly
+    // tangent: its numerators are small against their terms), the angle
+    // carries a rounding error of about ε / that ratio; two Gauss–Newton
+    // steps on both links' equations, in q alone, bring the closure back to
+    // rounding. (The SIMD lanes leave such poses to this path, so they
+    // agree with it where they answer.)
+    let n = (v.ns * v.ns + v.nc * v.nc).sqrt();
+    let magnitude = (v.k.a * v.j.c).abs()
+        + (v.j.a * v.k.c).abs()
+        + (v.j.a * v.k.b).abs()
+        + (v.k.a * v.j.b).abs();
+    if n < CRAMER_CONDITIONED * magnitude {
+        for _ in 0..2 {
+            let (gj, gk) = (v.j.g(sin_q, cos_q), v.k.g(sin_q, cos_q));
+            let (dj, dk) = (v.j.g_q(sin_q, cos_q), v.k.g_q(sin_q, cos_q));
+            let norm = dj * dj + dk * dk;
+            if !(norm > 0.0) {
+                break;
+            }
+            let delta = -(gj * dj + gk * dk) / norm;
+            if !delta.is_finite() || delta.abs() > 1e-3 {
+                break;
+            }
+            let (sd, cd) = delta.sin_cos();
+            (sin_q, cos_q) = (sin_q * cd + cos_q * sd, cos_q * cd - sin_q * sd);
+        }
+    }
     // Both links must close: |g| = |d² − l²| ≈ 2 l |d − l|.
     let tol = 1e-9 * m.scale;
     let ej = v.j.g(sin_q, cos_q).abs() / (2.0 * m.constraints[0].l);
