@@ -18,6 +18,19 @@ pub const NEWTON_ITERATIONS: usize = 16;
 /// Largest Newton step (rad).
 pub const MAX_STEP: f64 = 0.5;
 
+/// Smallest ratio of the Cramer numerator `hypot(N_s, N_c)` of the coupled
+/// arm's angle to the sum of the magnitudes of its terms at which Cramer's
+/// rule alone is trusted (the SIMD lanes accept a pose, the scalar IK skips
+/// its Gauss–Newton polish).
+///
+/// Two nearly parallel links of the coupled arm make the elimination cancel:
+/// the arm angle then carries a rounding error of about `ε / ratio`, and
+/// such poses run on the scalar path (which is the reference there). At
+/// 1e-3 the worst lane seen in a sweep of 1.4 M poses was 3.5e-13 rad off
+/// (the coupled arm's angle); at 3e-3, 1.3e-13 rad, for 0.5% more poses on
+/// the scalar path.
+pub const CRAMER_CONDITIONED: f64 = 3e-3;
+
 /// The coupled arm's two length equations at one TCP, and the quantities of
 /// DESIGN §2 derived from them.
 ///

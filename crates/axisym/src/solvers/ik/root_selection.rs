@@ -4,7 +4,7 @@
 //! root and the valid one nearest the seed ([`nearest_valid_root`]).
 
 use crate::formulas::arm::wrap;
-use crate::formulas::coupled::{classify_abc, Coupled};
+use crate::formulas::coupled::{classify_abc, Coupled, CRAMER_CONDITIONED};
 use crate::formulas::yaw_roots;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
@@ -14,7 +14,6 @@ use crate::model::singularity::Singularity;
 use crate::model::solution::IkSolution;
 use crate::solvers::branch::{judge, Verdict};
 use crate::solvers::completion::complete_at;
-use crate::solvers::ik::lanes::CRAMER_CONDITIONED;
 
 /// A root φ of E with the coupled arm's angle and its verdict.
 pub(crate) struct Candidate {

@@ -32,15 +32,7 @@ pub const MARGIN: f64 = 1e-6;
 /// the scalar path.
 pub const CONDITIONED: f64 = 1e-2;
 
-/// Smallest ratio the lanes accept of the Cramer numerator `hypot(N_s, N_c)`
-/// of the coupled arm's angle to the sum of the magnitudes of its terms.
-/// Two nearly parallel links of the coupled arm make the elimination cancel:
-/// the arm angle then carries a rounding error of about `ε / ratio`, and
-/// such poses run on the scalar path (which is the reference there). At
-/// 1e-3 the worst lane seen in a sweep of 1.4 M poses was 3.5e-13 rad off
-/// (the coupled arm's angle); at 3e-3, 1.3e-13 rad, for 0.5% more poses on
-/// the scalar path.
-pub const CRAMER_CONDITIONED: f64 = 3e-3;
+pub use crate::formulas::coupled::CRAMER_CONDITIONED;
 
 /// Largest rounding error of φ, in units of ε (the bound `yaw_conditioned`
 /// computes), the lanes accept. Where the eliminated equation `E(φ)` is flat against
