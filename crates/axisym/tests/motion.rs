@@ -10,7 +10,9 @@
 
 mod common;
 
-use axisym::motion::{plan, MotionError, MotionLimits, Path, PlanOptions, Trajectory};
+use axisym::motion::{
+    plan, plan_with_progress, MotionError, MotionLimits, Path, PlanOptions, Progress, Trajectory,
+};
 use axisym::Manipulator;
 use common::{random_manipulator, Clustering, CLUSTERINGS};
 use proptest::prelude::*;
@@ -199,6 +201,69 @@ fn a_sharp_corner_is_taken_at_rest() {
         .min_by(|a, b| (a.s - 0.3).abs().total_cmp(&(b.s - 0.3).abs()))
         .unwrap();
     assert!(corner.sd < 0.05, "{}", corner.sd);
+}
+
+#[test]
+fn progress_reports_each_step_and_changes_nothing() {
+    let m = axisym::presets::get("tau-triangular").unwrap();
+    // a sharp corner: two stretches, timed one after the other
+    let path = Path::blended(&[[1.0, 0.0, 0.0], [1.3, 0.0, 0.0], [1.3, 0.3, 0.0]], 0.0).unwrap();
+    let limits = MotionLimits {
+        jerk: Some([400.0, 500.0, 600.0]),
+        ..limits()
+    };
+    let options = PlanOptions::default();
+    let seen = std::sync::Mutex::new(Vec::new());
+    let traj = plan_with_progress(&m, &path, &limits, &options, None, &|p| {
+        seen.lock().unwrap().push(p)
+    })
+    .unwrap();
+    let alone = plan(&m, &path, &limits, &options, None).unwrap();
+    assert_eq!(traj.samples, alone.samples);
+    let seen = seen.into_inner().unwrap();
+    let timing: Vec<f64> = seen
+        .iter()
+        .filter_map(|p| match p {
+            Progress::Timing { s, length } => {
+                assert_eq!(*length, path.length());
+                Some(*s)
+            }
+            _ => None,
+        })
+        .collect();
+    assert_eq!(timing, vec![path.stops()[0], path.length()]);
+    // the timing comes first, then the samples; every attempt reaches all
+    let first_sample = seen
+        .iter()
+        .position(|p| matches!(p, Progress::Sampling { .. }))
+        .unwrap();
+    assert_eq!(first_sample, timing.len());
+    let attempts = seen
+        .iter()
+        .filter_map(|p| match p {
+            Progress::Sampling { attempt, .. } => Some(*attempt),
+            _ => None,
+        })
+        .max()
+        .unwrap();
+    for a in 0..=attempts {
+        let done: Vec<usize> = seen
+            .iter()
+            .filter_map(|p| match p {
+                Progress::Sampling {
+                    done,
+                    total,
+                    attempt,
+                } if *attempt == a => {
+                    assert!(*done <= *total && *done > 0);
+                    Some(*done)
+                }
+                _ => None,
+            })
+            .collect();
+        assert_eq!(done.iter().max(), Some(&traj.samples.len()), "attempt {a}");
+    }
+    assert!(seen.iter().all(|p| (0.0..=1.0).contains(&p.fraction())));
 }
 
 #[test]

@@ -16,6 +16,7 @@ use plotters::prelude::*;
 use std::io::Write;
 use std::path::{Path as FsPath, PathBuf};
 use std::process::ExitCode;
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 /// The options of `axisym trajectory`.
@@ -297,6 +298,9 @@ fn feed_report(
     out
 }
 
+/// Positions of the progress bar (per mille of each step).
+const PROGRESS_STEPS: u64 = 1000;
+
 /// Times a path and writes the trajectory, the summary, report and plots.
 pub fn time_and_write(
     m: &Manipulator,
@@ -310,12 +314,34 @@ pub fn time_and_write(
         period: args.period,
         max_condition: args.max_condition,
     };
-    let spinner = ProgressBar::new_spinner().with_message("timing the path");
-    spinner.set_style(
-        ProgressStyle::with_template("{spinner} {msg} {elapsed}")
-            .unwrap_or(ProgressStyle::default_spinner()),
+    // one bar for each step: the timing along the path, then the samples
+    let bar = ProgressBar::new(PROGRESS_STEPS).with_message("timing the path");
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {percent}%, {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
     );
-    spinner.enable_steady_tick(Duration::from_millis(120));
+    bar.enable_steady_tick(Duration::from_millis(120));
+    // the step and its furthest position (chunks report from both threads)
+    let step = Mutex::new((None::<usize>, 0_u64));
+    let report = |p: motion::Progress| {
+        let position = (p.fraction() * PROGRESS_STEPS as f64) as u64;
+        let Ok(mut step) = step.lock() else { return };
+        if let motion::Progress::Sampling { total, attempt, .. } = p {
+            if step.0 != Some(attempt) {
+                *step = (Some(attempt), 0);
+                bar.set_position(0);
+                bar.set_message(match attempt {
+                    0 => format!("solving {total} samples"),
+                    _ => format!("solving {total} samples again, stretched"),
+                });
+            }
+        }
+        if position > step.1 {
+            step.1 = position;
+            bar.set_position(position);
+        }
+    };
     let started = Instant::now();
     // with a mass model: torque columns, and torque limits if given
     let dynamics = match m.spec().mass {
@@ -323,8 +349,8 @@ pub fn time_and_write(
         None => None,
     };
     let inverse = dynamics.as_ref().map(|d| d as &dyn motion::InverseDynamics);
-    let result = motion::plan(m, path, &limits, &options, inverse);
-    spinner.finish_and_clear();
+    let result = motion::plan_with_progress(m, path, &limits, &options, inverse, &report);
+    bar.finish_and_clear();
     let traj = match result {
         Ok(t) => t,
         Err(e) if e.is_path_error() => {

@@ -10,7 +10,7 @@
 //! | `lp` | the 2-variable LPs, by Fourier–Motzkin elimination |
 //! | `topp` | TOPP-RA: controllable sets backward, greedy forward |
 //! | `time_law` | `s(t)`: piecewise quadratic, smoothed, stretched |
-//! | [`plan()`] (`plan`) | the whole: timing, jerk passes, sampling, checks |
+//! | [`plan()`] (`plan`) | the whole: timing, jerk passes, sampling, checks; [`plan_with_progress()`] reports [`Progress`] (`progress`) |
 //! | [`MotionLimits`], [`PlanOptions`] (`limits`) | what must hold, and how |
 //! | [`Trajectory`] (`trajectory`) | the samples and the summary |
 //! | `torque` | the mass model's inverse dynamics ([`crate::dynamics::Dynamics`]) as the timing's [`InverseDynamics`] |
@@ -41,6 +41,7 @@ mod limits;
 mod lp;
 mod path;
 mod plan;
+mod progress;
 mod time_law;
 mod topp;
 mod torque;
@@ -50,5 +51,6 @@ pub use binding::Binding;
 pub use error::MotionError;
 pub use limits::{MotionLimits, PlanOptions, GRID_RANGE, MAX_SAMPLES};
 pub use path::{Path, PathPoint};
-pub use plan::{plan, InverseDynamics};
+pub use plan::{plan, plan_with_progress, InverseDynamics};
+pub use progress::Progress;
 pub use trajectory::{BindingRun, Peaks, Sample, Summary, Trajectory};

@@ -7,6 +7,7 @@ use super::error::MotionError;
 use super::joint_path::{grid, point, points4, turns_to, GridPoint};
 use super::limits::{MotionLimits, PlanOptions, MAX_SAMPLES};
 use super::path::Path;
+use super::progress::Progress;
 use super::time_law::{PathState, TimeLaw};
 use super::topp::{time_optimal, Scale, TorqueRows};
 use super::trajectory::{BindingRun, Peaks, Sample, Summary, Trajectory};
@@ -15,6 +16,7 @@ use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
 use alloc::vec::Vec;
+use core::sync::atomic::{AtomicUsize, Ordering};
 
 /// Inverse dynamics for the torque limits and columns: the drive torques at
 /// a closed configuration with joint rates and accelerations (N·m), `None`
@@ -288,6 +290,49 @@ pub fn plan(
     options: &PlanOptions,
     dynamics: Option<&dyn InverseDynamics>,
 ) -> Result<Trajectory, MotionError> {
+    plan_with_progress(m, path, limits, options, dynamics, &|_| {})
+}
+
+/// [`plan()`], calling `progress` as it goes: after each stretch of the
+/// path is timed, and after each chunk of samples is solved (from several
+/// threads, in no particular order; the counts only grow within a step).
+/// The result is [`plan()`]'s, whatever `progress` does.
+///
+/// ```
+/// use axisym::motion::{plan_with_progress, MotionLimits, Path, PlanOptions, Progress};
+/// use std::sync::Mutex;
+/// let m = axisym::presets::get("tau-triangular").unwrap();
+/// let path = Path::spline(&[[1.0, 0.0, 0.0], [1.3, 0.2, 0.05], [1.6, 0.0, 0.0]])?;
+/// let limits = MotionLimits {
+///     velocity: Some([2.0; 3]),
+///     acceleration: Some([20.0; 3]),
+///     ..Default::default()
+/// };
+/// let seen = Mutex::new(Vec::new());
+/// let traj = plan_with_progress(&m, &path, &limits, &PlanOptions::default(), None, &|p| {
+///     seen.lock().unwrap().push(p)
+/// })?;
+/// let seen = seen.into_inner().unwrap();
+/// assert!(seen.contains(&Progress::Timing { s: path.length(), length: path.length() }));
+/// let solved = seen.iter().filter_map(|p| match p {
+///     Progress::Sampling { done, .. } => Some(*done),
+///     _ => None,
+/// });
+/// assert_eq!(solved.max(), Some(traj.samples.len()));
+/// # Ok::<(), axisym::motion::MotionError>(())
+/// ```
+///
+/// # Errors
+///
+/// As [`plan()`].
+pub fn plan_with_progress(
+    m: &Manipulator,
+    path: &Path,
+    limits: &MotionLimits,
+    options: &PlanOptions,
+    dynamics: Option<&dyn InverseDynamics>,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Trajectory, MotionError> {
     limits.validate()?;
     options.validate()?;
     if limits.torque.is_some() && dynamics.is_none() {
@@ -358,8 +403,9 @@ pub fn plan(
             }
         }
         stretches.push(stretch);
+        progress(Progress::Timing { s: b, length });
     }
-    sample_and_check(m, path, limits, options, dynamics, stretches)
+    sample_and_check(m, path, limits, options, dynamics, stretches, progress)
 }
 
 fn sample_and_check(
@@ -369,6 +415,7 @@ fn sample_and_check(
     options: &PlanOptions,
     dynamics: Option<&dyn InverseDynamics>,
     mut stretches: Vec<Stretch>,
+    progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Trajectory, MotionError> {
     let period = options.period;
     let optimal: f64 = stretches.iter().map(|s| s.law.optimal_duration()).sum();
@@ -406,6 +453,13 @@ fn sample_and_check(
             dynamics,
             limits.torque.is_some(),
             &mut statics,
+            &|done| {
+                progress(Progress::Sampling {
+                    done,
+                    total: count as usize + 1,
+                    attempt,
+                })
+            },
         )?;
         let (p, need) = check(&samples, &statics, limits, path, period);
         peaks = p;
@@ -469,7 +523,9 @@ fn sample(
     dynamics: Option<&dyn InverseDynamics>,
     statics_wanted: bool,
     statics: &mut Vec<[f64; 3]>,
+    solved: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Sample>, MotionError> {
+    let done = AtomicUsize::new(0);
     let mut starts = Vec::with_capacity(stretches.len());
     let mut t0 = 0.0;
     for s in stretches {
@@ -564,6 +620,7 @@ fn sample(
                     i += 1;
                 }
             }
+            solved(done.fetch_add(n, Ordering::Relaxed) + n);
             Ok(())
         };
     // every slot is written by its chunk (or the whole call fails)
