@@ -237,8 +237,13 @@ pub fn read(text: &str, start: [f64; 3], origin: [f64; 3]) -> Result<Program> {
         ),
         None => anyhow!("cannot parse the G-code"),
     })?;
-    if !start.iter().chain(origin.iter()).all(|v| v.is_finite()) {
-        bail!("the start {start:?} and the origin {origin:?} must be finite numbers");
+    // (beyond 1 km, a program's millimetres vanish in the rounding of the
+    // robot frame's metres, and its arcs would be refused for a later cause)
+    let far = MAX_VALUE * 1e-3;
+    for (what, point) in [("start", start), ("origin", origin)] {
+        if !point.iter().all(|v| v.is_finite() && v.abs() <= far) {
+            bail!("the {what} {point:?} is out of range: each coordinate a finite number of at most {far} m in size");
+        }
     }
     let mut state = State::new(sub(start, origin));
     let mut moves = Vec::new();
@@ -964,6 +969,24 @@ mod tests {
         let radii: Vec<f64> = points[1..].iter().map(|q| q[0].hypot(q[1])).collect();
         assert!(radii.windows(2).all(|w| w[1] > w[0]));
         assert_relative_eq!(radii[radii.len() - 1], 0.20015, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn a_start_or_origin_out_of_range_is_named_as_itself() {
+        let arc = "G3 X0 Y20 I-10 J10\n";
+        let e = read(arc, ZERO, [1e300, 0.0, 0.0]).unwrap_err().to_string();
+        assert!(
+            e.starts_with("the origin [1e300, 0.0, 0.0] is out of range"),
+            "{e}"
+        );
+        let e = read(arc, [0.0, f64::NAN, 0.0], ZERO)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("the start [0.0, NaN, 0.0] is out of range"),
+            "{e}"
+        );
+        assert!(read("G1 X10\n", [1.2, 0.0, -0.1], [999.0, 0.0, 0.0]).is_ok());
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Issue 22 ("Hardening"), the command line's cases, one test each by name:
 //! every input bounded, one error style, cells named by line and column,
-//! columns passed through, headers in any case.
+//! columns passed through, headers in any case; and hostile inputs to every
+//! command, the motion and dynamics ones included.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use assert_cmd::Command;
@@ -283,6 +284,17 @@ fn every_command_errors_in_one_style() {
         vec!["calibrate", "--robot", "tau-triangular", "/no/such.csv"],
         vec!["rehome", "/no/such.toml"],
         vec!["verify", "--step", "0"],
+        vec!["trajectory", "--robot", "tau-triangular", "/no/such.csv"],
+        vec![
+            "trajectory",
+            "--robot",
+            "tau-triangular",
+            "--gcode",
+            "/no/such.ngc",
+        ],
+        vec!["dynamics", "--robot", "tau-triangular", "/no/such.csv"],
+        vec!["export", "--robot", "nope", "--mjcf", "-"],
+        vec!["serve", "--robot", "nope"],
     ];
     for args in cases {
         let (code, _, err) = run(&args, "");
@@ -316,6 +328,50 @@ fn a_1e300_on_arm_3_is_named_by_the_command() {
 mod hostile {
     use super::run;
     use proptest::prelude::*;
+
+    /// Exit 0, 1 (a path the robot cannot follow) or 2 (bad input), an
+    /// `error: ` message with every failure, never a panic; and a failed
+    /// run leaves no output file behind (nothing partial written as whole).
+    fn no_panic_and_no_partial_file(
+        code: i32,
+        err: &str,
+        out: &std::path::Path,
+    ) -> Result<(), TestCaseError> {
+        prop_assert!(matches!(code, 0..=2), "{code}: {err}");
+        prop_assert!(!err.contains("panicked"), "{err}");
+        if code != 0 {
+            prop_assert!(err.contains("error: "), "{code}: {err}");
+            prop_assert!(!out.exists(), "{code}: {err}");
+        } else {
+            prop_assert!(out.exists(), "{err}");
+        }
+        Ok(())
+    }
+
+    /// An option's value, or the option left out (`None`).
+    /// (Mostly left out, so that whole runs are tried too.)
+    fn value(values: &'static [&'static str]) -> impl Strategy<Value = Option<&'static str>> {
+        prop::option::weighted(0.3, prop::sample::select(values))
+    }
+
+    /// `valid` rows with the `hostile` ones mixed in.
+    fn mixed(valid: Vec<&str>, hostile: Vec<&str>) -> String {
+        let mut rows = valid;
+        for (i, h) in hostile.into_iter().enumerate() {
+            rows.insert((i * 7919) % (rows.len() + 1), h);
+        }
+        rows.concat()
+    }
+
+    /// The arguments with each option given as `--flag=value` (a value may
+    /// start with `-`).
+    fn with_options(args: &mut Vec<String>, options: &[(&str, Option<&str>)]) {
+        for (flag, v) in options {
+            if let Some(v) = v {
+                args.push(format!("{flag}={v}"));
+            }
+        }
+    }
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
@@ -352,6 +408,138 @@ mod hostile {
             std::fs::write(&path, parts.concat()).unwrap();
             let (code, _, err) = run(&["rehome", path.to_str().unwrap(), "--keep", keep], "");
             prop_assert!(code == 0 || (code == 2 && err.starts_with("error: ")), "{code}: {err}");
+        }
+
+        /// Waypoints from fragments (repeated, out of reach, not numbers,
+        /// short rows) and limits, period, grid and blend from hostile
+        /// values: `axisym trajectory` answers, or refuses with a message.
+        #[test]
+        fn trajectory_never_panics(
+            valid in prop::collection::vec(prop::sample::select(vec![
+                "1.0,0.0,0.0\n", "1.3,0.2,0.05\n", "1.6,0.0,0.0\n", "1.2,-0.3,0.1\n",
+            ]), 0..6),
+            hostile in prop::collection::vec(prop::sample::select(vec![
+                "1.6,0.0,0.0\n1.6,0.0,0.0\n", "nan,0,0\n", "1e300,0,0\n", "abc,0,0\n",
+                "9,9,9\n", "1.2,0.1\n", ",,\n", "\n", "inf,0,0\n", "1.4,0.0,0.0,7\n",
+                "0.1,0,0\n", "1.2,0,1.5\n",
+            ]), 0..2),
+            header in prop::sample::select(vec!["x,y,z\n", "x,y,z\n", "X,Y,Z\n", "", "a,b\n"]),
+            velocity in value(&["3,3,3", "0,1,1", "-1,2,2", "nan,1,1", "1e300,1e300,1e300", "1e-300,1,1", "2,2", "x"]),
+            acceleration in value(&["30,30,30", "0,30,30", "inf,30,30", "1e-300,1,1", "30"]),
+            jerk in value(&["600,600,600", "0,1,1", "nan,1,1", "1e-300,1,1"]),
+            feed in value(&["0.5", "0", "-1", "nan", "1e-300", "1e300"]),
+            period in value(&["1e-3", "0", "-1e-3", "nan", "1e-12", "1e300", "abc"]),
+            grid in value(&["0", "1", "2", "10", "100000000"]),
+            blend in value(&["0", "0.01", "-1", "nan", "1e300"]),
+            max_condition in value(&["0", "1", "nan", "1e300"]),
+            degrees in any::<bool>(),
+        ) {
+            let dir = tempfile::tempdir().unwrap();
+            let out = dir.path().join("out.csv");
+            let mut args: Vec<String> = ["trajectory", "--robot", "tau-triangular", "-o", out.to_str().unwrap()]
+                .map(String::from)
+                .to_vec();
+            // the limits the robot file lacks, unless the case gives its own
+            let velocity = velocity.or(Some("3,3,3"));
+            let acceleration = acceleration.or(Some("30,30,30"));
+            with_options(&mut args, &[
+                ("--velocity", velocity), ("--acceleration", acceleration), ("--jerk", jerk),
+                ("--feed", feed), ("--period", period), ("--grid", grid), ("--blend", blend),
+                ("--max-condition", max_condition),
+            ]);
+            if degrees {
+                args.push("--degrees".into());
+            }
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let (code, _, err) = run(&args, &format!("{header}{}", mixed(valid, hostile)));
+            no_panic_and_no_partial_file(code, &err, &out)?;
+        }
+
+        /// G-code programs from fragments (every supported word, huge and
+        /// NaN numbers, degenerate arcs, unsupported planes and words).
+        #[test]
+        fn gcode_never_panics(
+            valid in prop::collection::vec(prop::sample::select(vec![
+                "G21", "G90", "G0 X10 Y0 Z0", "G1 X100 F3000", "G1 Y-80 F600", "G2 X10 Y10 I5 J0",
+                "G3 X0 Y20 I-10 J10 Z5", "G91", "G1 X5", "(comment)", "N10 G1 Y50", "G17",
+            ]), 0..8),
+            hostile in prop::collection::vec(prop::sample::select(vec![
+                "G20", "G1 X1e300", "G3 X0 Y0 R-5", "G2 I0 J0", "G2 X20 Y0 R5", "F0", "F-100",
+                "G1 Xnan", "M3 S1000", "G18", "%", "G1 X", "garbage", "G1 Z-1e9", "G4 P1", "M2",
+            ]), 0..2),
+            velocity in value(&["3,3,3", "0,1,1", "nan,1,1"]),
+            origin in value(&["1.2,0,-0.1", "nan,0,0", "1e300,0,0", "1,2"]),
+            start in value(&["1.2,0,-0.1", "9,9,9"]),
+            blend in value(&["0", "1e-3", "-1"]),
+        ) {
+            let dir = tempfile::tempdir().unwrap();
+            let program = dir.path().join("p.ngc");
+            let lines: Vec<String> = valid.iter().map(|l| format!("{l}\n")).collect();
+            let hostile: Vec<String> = hostile.iter().map(|l| format!("{l}\n")).collect();
+            std::fs::write(
+                &program,
+                mixed(lines.iter().map(String::as_str).collect(), hostile.iter().map(String::as_str).collect()),
+            )
+            .unwrap();
+            let out = dir.path().join("out.csv");
+            let mut args: Vec<String> = [
+                "trajectory", "--robot", "tau-triangular", "--acceleration", "30,30,30",
+                "--gcode", program.to_str().unwrap(), "-o", out.to_str().unwrap(),
+            ]
+            .map(String::from)
+            .to_vec();
+            with_options(&mut args, &[
+                ("--velocity", velocity.or(Some("3,3,3"))), ("--origin", origin.or(Some("1.2,0,-0.1"))),
+                ("--start", start), ("--blend", blend),
+            ]);
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let (code, _, err) = run(&args, "");
+            no_panic_and_no_partial_file(code, &err, &out)?;
+        }
+
+        /// Timed trajectories from fragments (times out of order, NaN,
+        /// readings out of assembly, short rows) and `[mass]` tables with
+        /// hostile entries: `axisym dynamics` answers or refuses.
+        #[test]
+        fn dynamics_never_panics(
+            valid in prop::collection::vec(prop::sample::select(vec![
+                "0.0,-1.17,1.42,1.09\n", "0.001,-1.171,1.421,1.091\n", "0.002,-1.172,1.422,1.092\n",
+                "0.003,-1.173,1.423,1.093\n",
+            ]), 0..5),
+            hostile in prop::collection::vec(prop::sample::select(vec![
+                "0.001,-1.17,1.42,1.09\n", "nan,0,0,0\n", "0.003,1e300,0,0\n", "0.004,9,9,9\n",
+                "x,1,2,3\n", "0.005,1\n", "\n",
+            ]), 0..2),
+            mass in prop::collection::vec(prop::sample::select(vec![
+                "arm_inertia = [0.08, 0.05, 0.06]\n", "link_mass = [0.4]\n", "platform_mass = 1.7\n",
+                "gravity = 9.81\n",
+            ]), 0..4),
+            bad_mass in prop::collection::vec(prop::sample::select(vec![
+                "link_mass = [-1]\n", "platform_mass = nan\n", "payload = 1e300\n",
+                "platform_com = [0.03]\n", "=\n",
+            ]), 0..2),
+            payload in value(&["0", "2", "-1", "nan", "1e300"]),
+            degrees in any::<bool>(),
+            statics in any::<bool>(),
+        ) {
+            let dir = tempfile::tempdir().unwrap();
+            let (_, text, _) = run(&["presets", "tau-triangular"], "");
+            let robot = dir.path().join("r.toml");
+            std::fs::write(&robot, format!("{text}\n[mass]\n{}", mixed(mass, bad_mass))).unwrap();
+            let out = dir.path().join("out.csv");
+            let mut args: Vec<String> = ["dynamics", "--robot", robot.to_str().unwrap(), "-o", out.to_str().unwrap()]
+                .map(String::from)
+                .to_vec();
+            with_options(&mut args, &[("--payload", payload)]);
+            if degrees {
+                args.push("--degrees".into());
+            }
+            if statics {
+                args.extend(["--static", "--resolution", "8"].map(String::from));
+            }
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let (code, _, err) = run(&args, &format!("t,q1,q2,q3\n{}", mixed(valid, hostile)));
+            no_panic_and_no_partial_file(code, &err, &out)?;
         }
     }
 }
