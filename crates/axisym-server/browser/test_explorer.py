@@ -58,9 +58,10 @@ def server():
 ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox"]
 # Chromium without a GPU composites the page in software; with ANGLE's
 # SwiftShader forced it composites the whole window through SwiftShader
-# instead, which on the 2-core test machine costs about 45 ms a frame (the
-# GPU process's SwapBuffers, in a trace) whatever the page draws. The frame
-# rate is measured both ways; the target is judged on the first.
+# instead, redrawing all of it every frame (on the 2-core test machine,
+# 23-33 frames/s at 1366 x 768, more in a smaller window). The frame rate is
+# measured both ways (WebGL in SwiftShader in both); the target is judged on
+# the window composited in software.
 SOFTWARE_COMPOSITING = ["--disable-gpu-compositing"]
 
 
