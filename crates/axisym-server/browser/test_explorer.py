@@ -211,13 +211,15 @@ SYNTHETIC_DRAG = """(seconds) => new Promise((resolve) => {
     isPrimary: true, pointerType: 'mouse'}));
   ev('pointerdown', h.x, h.y);
   const f0 = st.frames, p0 = st.poses, r0 = st.renderMs, t0 = performance.now();
-  let k = 0;
+  const q1 = document.getElementById('q1');
+  let k = 0, texts = 0, last = q1.textContent;
   function step() {
     const t = performance.now() - t0;
+    if (q1.textContent !== last) { texts += 1; last = q1.textContent; }
     if (t > seconds * 1000) {
       ev('pointerup', h.x, h.y);
       resolve({frames: st.frames - f0, poses: st.poses - p0, moves: k, seconds: t / 1000,
-               renderMs: st.renderMs - r0});
+               renderMs: st.renderMs - r0, texts});
       return;
     }
     k += 1;
@@ -273,9 +275,14 @@ def measure_drag(page, label):
     lines = [
         f"{label}: frames/s {r['frames'] / r['seconds']:.1f}  poses/s {r['poses'] / r['seconds']:.1f}  "
         f"pointer moves/s {r['moves'] / r['seconds']:.1f}  "
-        f"WebGL render call {r['renderMs'] / max(1, r['frames']):.2f} ms/frame  ({r['seconds']:.2f} s)"
+        f"WebGL render call {r['renderMs'] / max(1, r['frames']):.2f} ms/frame  "
+        f"readouts changed {r['texts'] / r['seconds']:.1f}/s  ({r['seconds']:.2f} s)"
         for r in runs
     ]
+    # the numbers beside follow the drag (at most ten times a second, the
+    # view every frame), not only its end
+    for r in runs:
+        assert r["texts"] >= min(4 * r["seconds"], r["frames"] / 2), r
     best = max(runs, key=lambda r: r["frames"] / r["seconds"])
     return best["frames"] / best["seconds"], best["poses"] / best["seconds"], lines
 

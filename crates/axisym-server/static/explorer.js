@@ -28,6 +28,9 @@ const state = {
   allInflight: false,
   dirty: true,
   plotsAt: 0,
+  textAt: 0,
+  textPending: null,
+  tcpInputsPending: false,
 };
 
 // ---------------------------------------------------------------- the 3D view
@@ -284,6 +287,7 @@ canvas.addEventListener('pointermove', (ev) => {
 const endGesture = () => {
   if (gesture && gesture.kind === 'tcp') refreshExtras(true);
   gesture = null;
+  flushText();
   moving(false);
 };
 canvas.addEventListener('pointerup', endGesture);
@@ -322,7 +326,7 @@ function setReadout(id, v, digits) {
 const MAX_IN_FLIGHT = 3;
 function setTcp(tcp) {
   state.tcp = tcp;
-  ['tcp-x', 'tcp-y', 'tcp-z'].forEach((id, i) => { $(id).value = String(+tcp[i].toFixed(6)); });
+  if (!gesture) showTcpInputs(tcp); else state.tcpInputsPending = true;
   handle.position.fromArray(tcp);
   state.dirty = true;
   requestPose(tcp);
@@ -356,17 +360,59 @@ function showStatus(status, reason) {
 
 // A pose from the server: drawn and read out when ok; otherwise the status
 // and the reason are shown and the last good pose stays drawn and read out.
+// While the TCP is dragged, the numbers beside (the readouts, the status
+// and the TCP inputs) follow at most every TEXT_INTERVAL ms, and exactly on
+// release: with software rendering each change of text is rasterised and
+// composited again, which costs the 3D view frames.
+const TEXT_INTERVAL = 100;
+function textDue() {
+  const now = performance.now();
+  if (gesture && now - state.textAt < TEXT_INTERVAL) return false;
+  state.textAt = now;
+  return true;
+}
+
+// The status and reason of `pose`, the numbers of the last good pose.
+function showText(pose) {
+  state.textPending = null;
+  showStatus(pose.status, pose.reason);
+  const good = state.good;
+  if (pose.status === 'ok' && good) {
+    setReadout('q1', good.q[0]); setReadout('q2', good.q[1]); setReadout('q3', good.q[2]);
+    setReadout('phi', good.phi); setReadout('phi-p', good.phi_p, 6);
+    setReadout('condition', good.condition, 6);
+    const s = good.singularity;
+    $('singularity').textContent = s ? `${fmt(s.nearest, 4)} (inverse ${fmt(s.inverse, 3)}, direct ${fmt(s.direct, 3)})${s.kind ? ' at a ' + s.kind + ' singularity' : ''}` : '—';
+    $('method').textContent = good.method;
+  }
+}
+
+function showTcpInputs(tcp) {
+  state.tcpInputsPending = false;
+  ['tcp-x', 'tcp-y', 'tcp-z'].forEach((id, i) => { $(id).value = String(+tcp[i].toFixed(6)); });
+}
+
+// The FK panel's readings: the last good pose's.
+function showFkInputs() {
+  if (state.fkStale && state.good) {
+    state.fkStale = false;
+    ['fk-q1', 'fk-q2', 'fk-q3'].forEach((id, i) => { $(id).value = String(+state.good.q[i].toFixed(9)); });
+  }
+}
+
+// What a gesture held back, shown at its end.
+function flushText() {
+  if (state.tcpInputsPending) showTcpInputs(state.tcp);
+  if (state.textPending) showText(state.textPending);
+  showFkInputs();
+}
+
 function applyPose(pose) {
   stats.poses += 1;
-  showStatus(pose.status, pose.reason);
-  if (pose.status === 'ok' && pose.scene) {
-    state.good = pose;
-    setReadout('q1', pose.q[0]); setReadout('q2', pose.q[1]); setReadout('q3', pose.q[2]);
-    setReadout('phi', pose.phi); setReadout('phi-p', pose.phi_p, 6);
-    setReadout('condition', pose.condition, 6);
-    const s = pose.singularity;
-    $('singularity').textContent = s ? `${fmt(s.nearest, 4)} (inverse ${fmt(s.inverse, 3)}, direct ${fmt(s.direct, 3)})${s.kind ? ' at a ' + s.kind + ' singularity' : ''}` : '—';
-    $('method').textContent = pose.method;
+  const ok = pose.status === 'ok' && pose.scene;
+  if (ok) state.good = pose;
+  if (textDue()) showText(pose); else state.textPending = pose;
+  if (ok) {
     live.update(pose.scene, state.info.scale);
     handle.material.color.set(0xffc000);
     state.fkStale = true;
@@ -381,10 +427,7 @@ function applyPose(pose) {
   const now = performance.now();
   if (!gesture || now - state.plotsAt > 200) {
     state.plotsAt = now;
-    if (state.fkStale && state.good) {
-      state.fkStale = false;
-      ['fk-q1', 'fk-q2', 'fk-q3'].forEach((id, i) => { $(id).value = String(+state.good.q[i].toFixed(9)); });
-    }
+    showFkInputs();
     drawMap();
     refreshExtras(!gesture);
   }
