@@ -59,7 +59,6 @@ pub struct Scene {
 /// assert_eq!(s.arms.iter().map(Vec::len).sum::<usize>(), 6);
 /// ```
 pub fn scene(m: &Manipulator, q: [f64; 3], tcp: [f64; 3], phi: f64) -> Scene {
-    let (s, c) = phi.sin_cos();
     let mut joints = Vec::new();
     let mut smallest_a = f64::INFINITY;
     let (mut low, mut high) = (f64::INFINITY, -f64::INFINITY);
@@ -71,14 +70,8 @@ pub fn scene(m: &Manipulator, q: [f64; 3], tcp: [f64; 3], phi: f64) -> Scene {
             arm.links
                 .iter()
                 .map(|link| {
-                    let psi = q + link.theta;
-                    let elbow = [link.a * psi.cos(), link.a * psi.sin(), link.h];
-                    let [mx, my, mz] = link.p;
-                    let platform = [
-                        tcp[0] + c * mx - s * my,
-                        tcp[1] + s * mx + c * my,
-                        tcp[2] + mz,
-                    ];
+                    let elbow = link.upper_joint(q);
+                    let platform = link.platform_joint(tcp, phi);
                     joints.push(platform);
                     smallest_a = smallest_a.min(link.a);
                     low = low.min(link.h);

@@ -635,15 +635,7 @@ impl Picture for LayoutPlot {
 
 /// `U_ij` and `P_ij` in F.
 fn joints(link: &axisym::Link, q: f64, tcp: [f64; 3], phi: f64) -> ([f64; 3], [f64; 3]) {
-    let (s, c) = phi.sin_cos();
-    let [mx, my, mz] = link.p;
-    let p = [
-        tcp[0] + c * mx - s * my,
-        tcp[1] + s * mx + c * my,
-        tcp[2] + mz,
-    ];
-    let (sq, cq) = (q + link.theta).sin_cos();
-    ([link.a * cq, link.a * sq, link.h], p)
+    (link.upper_joint(q), link.platform_joint(tcp, phi))
 }
 
 /// Writes `DIR/NAME-design-yaw` and `DIR/NAME-design-layout` (PNG, SVG).

@@ -140,20 +140,13 @@ const ARM_COLORS: [RGBColor; 3] = [
 
 /// The scene of a configuration.
 fn scene(m: &Manipulator, q: [f64; 3], tcp: [f64; 3], phi: f64) -> (Vec<Item>, [f64; 3]) {
-    let (s, c) = phi.sin_cos();
     let mut items = Vec::new();
     let mut platform = Vec::new();
     let mut heights = Vec::new();
     for (i, arm) in m.arms().iter().enumerate() {
         for link in &arm.links {
-            let psi = q[i] + link.theta;
-            let u = [link.a * psi.cos(), link.a * psi.sin(), link.h];
-            let [mx, my, mz] = link.p;
-            let p = [
-                tcp[0] + c * mx - s * my,
-                tcp[1] + s * mx + c * my,
-                tcp[2] + mz,
-            ];
+            let u = link.upper_joint(q[i]);
+            let p = link.platform_joint(tcp, phi);
             items.push(Item::Segment {
                 a: [0.0, 0.0, link.h],
                 b: u,
@@ -174,7 +167,7 @@ fn scene(m: &Manipulator, q: [f64; 3], tcp: [f64; 3], phi: f64) -> (Vec<Item>, [
                 at: p,
                 color: RGBColor(60, 60, 60),
             });
-            platform.push((my.atan2(mx), p));
+            platform.push((link.p[1].atan2(link.p[0]), p));
             heights.push(link.h);
             heights.push(p[2]);
         }

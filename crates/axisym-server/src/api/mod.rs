@@ -44,6 +44,22 @@ fn params(query: Option<String>) -> Result<Params, ApiError> {
     Params::parse(query.as_deref())
 }
 
+/// A request whose answer takes longer than a pose: `solve` on the current
+/// robot, on the blocking pool (bounded as [`Explorer::heavy`]), as JSON.
+async fn on_blocking_pool<T>(
+    ex: &Explorer,
+    query: Option<String>,
+    solve: fn(&Robot, &Params) -> Result<T, ApiError>,
+) -> Result<Response, ApiError>
+where
+    T: Serialize + Send + 'static,
+{
+    let p = params(query)?;
+    let robot = ex.robot();
+    let answer = ex.heavy(move || solve(&robot, &p)).await??;
+    Ok(Json(answer).into_response())
+}
+
 /// `GET /api/ik`.
 pub async fn ik(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response, ApiError> {
     let p = params(q)?;
@@ -58,18 +74,12 @@ pub async fn fk(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response, Ap
 
 /// `GET /api/ik/all`.
 pub async fn ik_all(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response, ApiError> {
-    let p = params(q)?;
-    let robot = ex.robot();
-    let answer = ex.heavy(move || solutions::ik_all(&robot, &p)).await??;
-    Ok(Json(answer).into_response())
+    on_blocking_pool(&ex, q, solutions::ik_all).await
 }
 
 /// `GET /api/fk/all`.
 pub async fn fk_all(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response, ApiError> {
-    let p = params(q)?;
-    let robot = ex.robot();
-    let answer = ex.heavy(move || solutions::fk_all(&robot, &p)).await??;
-    Ok(Json(answer).into_response())
+    on_blocking_pool(&ex, q, solutions::fk_all).await
 }
 
 /// `GET /api/map`: scanned on the blocking pool, the answer cached per
@@ -95,18 +105,12 @@ fn json_bytes(json: Bytes) -> Response {
 
 /// `GET /api/sweep`.
 pub async fn sweep(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response, ApiError> {
-    let p = params(q)?;
-    let robot = ex.robot();
-    let answer = ex.heavy(move || sweep::sweep(&robot, &p)).await??;
-    Ok(Json(answer).into_response())
+    on_blocking_pool(&ex, q, sweep::sweep).await
 }
 
 /// `POST /api/design`: on the blocking pool, bounded by its evaluations.
 pub async fn design(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response, ApiError> {
-    let p = params(q)?;
-    let robot = ex.robot();
-    let answer = ex.heavy(move || design::design(&robot, &p)).await??;
-    Ok(Json(answer).into_response())
+    on_blocking_pool(&ex, q, design::design).await
 }
 
 /// What the page needs of the robot: its description (the file's values),

@@ -39,6 +39,28 @@ pub struct Solutions {
     pub solutions: Vec<Solution>,
 }
 
+impl Solutions {
+    /// `ok` with the solutions, or `unreachable` for `none` when there are
+    /// none.
+    fn found(solutions: Vec<Solution>, none: &str) -> Self {
+        let empty = solutions.is_empty();
+        Solutions {
+            status: if empty { "unreachable" } else { "ok" },
+            reason: empty.then(|| none.to_owned()),
+            solutions,
+        }
+    }
+
+    /// No solutions, with the solver's status keyword and message.
+    fn failed(status: &'static str, reason: String) -> Self {
+        Solutions {
+            status,
+            reason: Some(reason),
+            solutions: Vec::new(),
+        }
+    }
+}
+
 /// `GET /api/ik/all`.
 ///
 /// # Errors
@@ -60,23 +82,9 @@ pub fn ik_all(robot: &Robot, params: &Params) -> Result<Solutions, ApiError> {
                     scene: scene(m, s.q, tcp, s.phi),
                 })
                 .collect();
-            Solutions {
-                status: if solutions.is_empty() {
-                    "unreachable"
-                } else {
-                    "ok"
-                },
-                reason: solutions
-                    .is_empty()
-                    .then(|| "no solution in any working mode".to_owned()),
-                solutions,
-            }
+            Solutions::found(solutions, "no solution in any working mode")
         }
-        Err(e) => Solutions {
-            status: e.status(),
-            reason: Some(e.to_string()),
-            solutions: Vec::new(),
-        },
+        Err(e) => Solutions::failed(e.status(), e.to_string()),
     })
 }
 
@@ -101,22 +109,8 @@ pub fn fk_all(robot: &Robot, params: &Params) -> Result<Solutions, ApiError> {
                     scene: scene(m, q, s.tcp, s.phi),
                 })
                 .collect();
-            Solutions {
-                status: if solutions.is_empty() {
-                    "unreachable"
-                } else {
-                    "ok"
-                },
-                reason: solutions
-                    .is_empty()
-                    .then(|| "no assembly exists for these joint angles".to_owned()),
-                solutions,
-            }
+            Solutions::found(solutions, "no assembly exists for these joint angles")
         }
-        Err(e) => Solutions {
-            status: e.status(),
-            reason: Some(e.to_string()),
-            solutions: Vec::new(),
-        },
+        Err(e) => Solutions::failed(e.status(), e.to_string()),
     })
 }
