@@ -7,6 +7,11 @@ the exact derivatives, TOPP-RA, the sampling with an IK per sample);
 toppra's counts its part only (the spline of the joint path through
 axisym's IK solutions, TOPP-RA on 1,000 gridpoints, the sampling).
 
+The two are called alternately, so that a slow spell of the machine (another
+process, the host of a virtual machine) slows both alike. The speed-up is
+the ratio of their medians; "paired" is the median of the ratio within each
+pair.
+
     python crates/axisym-py/python/bench_motion.py [--repeat 30]
 """
 
@@ -39,13 +44,23 @@ def tasks():
     return [("curved sweep", sweep), ("pick and place", pick)]
 
 
-def median_ms(f, repeat):
-    times = []
+def timed(f):
+    t0 = time.perf_counter()
+    f()
+    return time.perf_counter() - t0
+
+
+def paired_ms(ours, theirs, repeat):
+    """The two functions called alternately, `repeat` times each: a machine
+    that slows down for a while (another process, the host of a virtual
+    machine) slows both alike. Their medians (ms), and the median of the
+    ratio within each pair."""
+    a, b = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t0)
-    return 1e3 * statistics.median(times)
+        a.append(timed(ours))
+        b.append(timed(theirs))
+    pairs = statistics.median(y / x for x, y in zip(a, b))
+    return 1e3 * statistics.median(a), 1e3 * statistics.median(b), pairs
 
 
 def main() -> None:
@@ -55,17 +70,23 @@ def main() -> None:
     import toppra
 
     toppra.setup_logging("WARNING")
-    print(f"{'robot':<20} {'task':<16} {'axisym ms':>10} {'toppra ms':>10} {'speed-up':>9} {'duration ratio':>15}")
+    print(
+        f"{'robot':<20} {'task':<16} {'axisym ms':>10} {'toppra ms':>10} {'speed-up':>9}"
+        f" {'paired':>8} {'duration ratio':>15}"
+    )
     for name in ["tau-triangular", "symmetric-parallel"]:
         m = axisym.Manipulator.preset(name)
         for task, w in tasks():
             ours = axisym.trajectory(m, w, velocity=VELOCITY, acceleration=ACCELERATION)
             ss, qs = joint_samples(m, w)
             theirs = toppra_part(ss, qs, VELOCITY, ACCELERATION)
-            a = median_ms(lambda: axisym.trajectory(m, w, velocity=VELOCITY, acceleration=ACCELERATION), args.repeat)
-            b = median_ms(lambda: toppra_part(ss, qs, VELOCITY, ACCELERATION), args.repeat)
+            a, b, pairs = paired_ms(
+                lambda: axisym.trajectory(m, w, velocity=VELOCITY, acceleration=ACCELERATION),
+                lambda: toppra_part(ss, qs, VELOCITY, ACCELERATION),
+                args.repeat,
+            )
             ratio = ours["summary"]["duration"] / theirs[0]
-            print(f"{name:<20} {task:<16} {a:>10.2f} {b:>10.2f} {b / a:>8.1f}x {ratio:>15.5f}")
+            print(f"{name:<20} {task:<16} {a:>10.2f} {b:>10.2f} {b / a:>8.1f}x {pairs:>7.1f}x {ratio:>15.5f}")
 
 
 if __name__ == "__main__":

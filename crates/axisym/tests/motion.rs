@@ -128,6 +128,46 @@ fn the_radial_sweep_is_timed_within_the_limits_on_every_preset() {
     }
 }
 
+/// A long trajectory runs its grid and its samples on all cores (a short
+/// one on the calling thread): the same samples, bit for bit, on one thread
+/// and on two, and within every limit.
+#[test]
+fn a_long_trajectory_is_the_same_on_one_thread_and_on_two() {
+    let m = axisym::presets::get("tau-triangular").unwrap();
+    let waypoints: Vec<[f64; 3]> = (0..14)
+        .map(|i| {
+            let u = i as f64 / 13.0;
+            [0.6 + 1.3 * u, 0.2 * (3.0 * u).sin(), 0.05 * (2.0 * u).cos()]
+        })
+        .collect();
+    let path = Path::spline(&waypoints).unwrap();
+    let options = PlanOptions {
+        grid: Some(1500),
+        period: 1e-4,
+        ..PlanOptions::default()
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| plan(&m, &path, &limits(), &options, None).unwrap())
+    };
+    let (one, two) = (run(1), run(2));
+    assert!(one.summary.grid_points >= 1500 && one.samples.len() > 5000);
+    assert_eq!(one.samples.len(), two.samples.len());
+    for (a, b) in one.samples.iter().zip(&two.samples) {
+        let bits = |s: &axisym::motion::Sample| {
+            let mut v = vec![s.t, s.s, s.phi];
+            v.extend(s.q.iter().chain(&s.qd).chain(&s.qdd).chain(&s.tcp));
+            v.into_iter().map(f64::to_bits).collect::<Vec<_>>()
+        };
+        assert_eq!(bits(a), bits(b), "at t = {}", a.t);
+    }
+    let worst = check(&m, &path, &one, &limits(), options.period);
+    assert!(worst[0] <= 1.001 && worst[1] <= 1.001, "{worst:?}");
+}
+
 #[test]
 fn jerk_limits_hold_on_the_samples_and_cost_time() {
     let m = axisym::presets::get("tau-quadrilateral").unwrap();

@@ -36,7 +36,8 @@ use super::jacobian::ik_from;
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
-use nalgebra::{Matrix3, Matrix4, Matrix4x3, Vector3, Vector4};
+use crate::model::solution::PoseTrig;
+use nalgebra::{Matrix3, Matrix4, Vector4};
 
 /// `q`, `φ` and their first two derivatives along a path, at one point.
 ///
@@ -121,12 +122,13 @@ pub fn path_derivatives(
     dp: [f64; 3],
     ddp: [f64; 3],
 ) -> Result<PathDerivatives, AnalysisError> {
-    along(m, c, dp, ddp, true)
+    along(m, c, None, dp, ddp, true)
 }
 
-/// Solves `C·u = r` for `C = [B | A_φ]`. Its rows are the coupled arm's two
-/// links, then one link of each other arm, and each row's `B` entry is in its
-/// own arm's column. So the first two rows are a 2×2 system in
+/// Solves `C·u = r` for `C = [B | A_φ]`, given by its rows: `b[row]`, the
+/// row's one `B` entry (in its link's arm's column), and `f[row]`, its
+/// `A_φ` entry. The rows are the coupled arm's two links, then one link of
+/// each other arm, so the first two rows are a 2×2 system in
 /// `(u_coupled, φ)`, and each of the other two rows then gives its arm's `u`.
 /// Where the rows are not in that order, LU.
 enum Solver {
@@ -142,25 +144,30 @@ enum Solver {
 }
 
 impl Solver {
-    fn new(m: &Manipulator, c: &Matrix4<f64>) -> Solver {
+    fn new(m: &Manipulator, b: &[f64; 4], f: &[f64; 4]) -> Solver {
         let k = &m.constraints;
         let arms = [k[0].arm, k[2].arm, k[3].arm];
         if k[1].arm == arms[0] && arms[0] != arms[1] && arms[0] != arms[2] && arms[1] != arms[2] {
-            let (b0, f0, b1, f1) = (c[(0, arms[0])], c[(0, 3)], c[(1, arms[0])], c[(1, 3)]);
             Solver::Structured {
                 arms,
-                coupled: [b0, f0, b1, f1],
-                inv_det: 1.0 / (b0 * f1 - b1 * f0),
-                single: [(c[(2, arms[1])], c[(2, 3)]), (c[(3, arms[2])], c[(3, 3)])],
+                coupled: [b[0], f[0], b[1], f[1]],
+                inv_det: 1.0 / (b[0] * f[1] - b[1] * f[0]),
+                single: [(b[2], f[2]), (b[3], f[3])],
             }
         } else {
+            let mut c = Matrix4::zeros();
+            for (row, link) in k.iter().enumerate() {
+                c[(row, link.arm)] = b[row];
+                c[(row, 3)] = f[row];
+            }
             Solver::Lu(c.lu())
         }
     }
 
     /// `u` (arms in the robot file's order, then φ), or `None` where `C` is
     /// singular.
-    fn solve(&self, r: &Vector4<f64>) -> Option<Vector4<f64>> {
+    #[inline]
+    fn solve(&self, r: [f64; 4]) -> Option<[f64; 4]> {
         let u = match self {
             Solver::Structured {
                 arms,
@@ -170,26 +177,40 @@ impl Solver {
             } => {
                 let coupled = (r[0] * f1 - r[1] * f0) * inv_det;
                 let phi = (b0 * r[1] - b1 * r[0]) * inv_det;
-                let mut u = Vector4::zeros();
+                let mut u = [0.0; 4];
                 u[arms[0]] = coupled;
                 u[arms[1]] = (r[2] - single[0].1 * phi) / single[0].0;
                 u[arms[2]] = (r[3] - single[1].1 * phi) / single[1].0;
                 u[3] = phi;
                 u
             }
-            Solver::Lu(lu) => lu.solve(r)?,
+            Solver::Lu(lu) => {
+                let u = lu.solve(&Vector4::from(r))?;
+                [u[0], u[1], u[2], u[3]]
+            }
         };
         u.iter().all(|v| v.is_finite()).then_some(u)
     }
 }
 
+/// `−A_xyz·v`, row by row.
+#[inline]
+fn minus_a_xyz(a_xyz: &[[f64; 3]; 4], v: [f64; 3]) -> [f64; 4] {
+    core::array::from_fn(|row| {
+        let a = &a_xyz[row];
+        -(a[0] * v[0] + a[1] * v[1] + a[2] * v[2])
+    })
+}
+
 /// [`path_derivatives`], with the IK Jacobian `dq_dx` only when asked for
 /// (zero otherwise: the motion planner's samples need no condition bound).
 /// One pass over the links gives `C`, `A_xyz` and what (P2) needs of each
-/// link, each sine and cosine computed once.
+/// link, each sine and cosine computed once, or taken from `trig` (the
+/// solver's own, for the pose `c`).
 pub(crate) fn along(
     m: &Manipulator,
     c: &Configuration,
+    trig: Option<&PoseTrig>,
     dp: [f64; 3],
     ddp: [f64; 3],
     with_jacobian: bool,
@@ -208,37 +229,42 @@ pub(crate) fn along(
             what: "path derivative",
         },
     };
-    let (s, co) = c.phi.sin_cos();
-    // per link: r = Rz(φ)·m (x, y), a sin ψ, a cos ψ, d = P − U
-    let mut link = [[0.0_f64; 7]; 4];
-    let mut cmat = Matrix4::zeros();
-    let mut a_xyz = Matrix4x3::zeros();
+    let (s, co) = match trig {
+        Some(t) => (t.phi[1], t.phi[0]),
+        None => c.phi.sin_cos(),
+    };
+    // per link: r = Rz(φ)·m (x, y), a sin ψ, a cos ψ, d = P − U; its rows
+    // of A_xyz, of A_φ (`f`) and of B (`b`)
+    let mut link = [[0.0_f64; 6]; 4];
+    let mut a_xyz = [[0.0_f64; 3]; 4];
+    let mut f = [0.0_f64; 4];
+    let mut b = [0.0_f64; 4];
     for (row, k) in m.constraints.iter().enumerate() {
         let [mx, my, _] = k.m;
         let rx = co * mx - s * my;
         let ry = s * mx + co * my;
-        let (sp, cp) = (c.q[k.arm] + k.theta).sin_cos();
+        let (sp, cp) = match trig {
+            Some(t) => (t.psi[row][1], t.psi[row][0]),
+            None => (c.q[k.arm] + k.theta).sin_cos(),
+        };
         let (asp, acp) = (k.a * sp, k.a * cp);
         let d = [c.tcp[0] + rx - acp, c.tcp[1] + ry - asp, c.tcp[2] + k.dz];
         let l = k.l;
-        a_xyz[(row, 0)] = d[0] / l;
-        a_xyz[(row, 1)] = d[1] / l;
-        a_xyz[(row, 2)] = d[2] / l;
+        a_xyz[row] = [d[0] / l, d[1] / l, d[2] / l];
         // ∂r/∂φ = d·[−r_y, r_x, 0]/l, ∂r/∂ψ = d·[a sin ψ, −a cos ψ, 0]/l
-        cmat[(row, 3)] = (d[0] * -ry + d[1] * rx) / l;
-        cmat[(row, k.arm)] = (d[0] * asp - d[1] * acp) / l;
-        link[row] = [rx, ry, asp, acp, d[0], d[1], d[2]];
+        f[row] = (d[0] * -ry + d[1] * rx) / l;
+        b[row] = (d[0] * asp - d[1] * acp) / l;
+        link[row] = [rx, ry, asp, acp, d[0], d[1]];
     }
-    let solver = Solver::new(m, &cmat);
-    let first = -(a_xyz * Vector3::from(dp));
-    let u1 = solver.solve(&first).ok_or_else(singular)?;
+    let solver = Solver::new(m, &b, &f);
+    let u1 = solver.solve(minus_a_xyz(&a_xyz, dp)).ok_or_else(singular)?;
     let dq = [u1[0], u1[1], u1[2]];
     let dphi = u1[3];
     let dq_dx = if with_jacobian {
         let mut j = Matrix3::zeros();
         for col in 0..3 {
-            let rhs: Vector4<f64> = -a_xyz.column(col);
-            let u = solver.solve(&rhs).ok_or_else(singular)?;
+            let rhs = core::array::from_fn(|row| -a_xyz[row][col]);
+            let u = solver.solve(rhs).ok_or_else(singular)?;
             for row in 0..3 {
                 j[(row, col)] = u[row];
             }
@@ -247,24 +273,23 @@ pub(crate) fn along(
     } else {
         Matrix3::zeros()
     };
-    // w of (P2), link by link
-    let mut w = Vector4::zeros();
+    // −A_xyz·p'' − w of (P2), w link by link
+    let mut second = minus_a_xyz(&a_xyz, ddp);
+    let phi2 = dphi * dphi;
     for (row, k) in m.constraints.iter().enumerate() {
-        let [rx, ry, asp, acp, d0, d1, _] = link[row];
+        let [rx, ry, asp, acp, d0, d1] = link[row];
         let qi = dq[k.arm];
         let v = [
             dp[0] - ry * dphi + asp * qi,
             dp[1] + rx * dphi - acp * qi,
             dp[2],
         ];
-        let phi2 = dphi * dphi;
         let q2 = qi * qi;
         let dd = [-rx * phi2 + acp * q2, -ry * phi2 + asp * q2];
         let norm2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-        w[row] = (norm2 + d0 * dd[0] + d1 * dd[1]) / k.l;
+        second[row] -= (norm2 + d0 * dd[0] + d1 * dd[1]) / k.l;
     }
-    let second = -(a_xyz * Vector3::from(ddp)) - w;
-    let u2 = solver.solve(&second).ok_or_else(singular)?;
+    let u2 = solver.solve(second).ok_or_else(singular)?;
     let out = PathDerivatives {
         dq,
         dphi,
@@ -272,21 +297,47 @@ pub(crate) fn along(
         ddphi: u2[3],
         dq_dx,
     };
-    if out.dq.iter().chain(out.ddq.iter()).all(|v| v.is_finite())
-        && out.dphi.is_finite()
-        && out.ddphi.is_finite()
-        && out.dq_dx.iter().all(|v| v.is_finite())
-    {
-        Ok(out)
-    } else {
-        Err(singular())
-    }
+    // the solves' results are finite (or they failed); the Jacobian's too
+    Ok(out)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::test_support::Uniform;
+
+    /// With the solver's sines and cosines (the SIMD lanes'), the
+    /// derivatives are those computed from the angles, to rounding.
+    #[test]
+    fn derivatives_from_the_solvers_trig_match() {
+        let mut checked = 0;
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let h = m.home();
+            let tcps = [h.tcp; 4];
+            let dp = [0.6, -0.7, 0.2];
+            let ddp = [1.5, 0.4, -2.0];
+            for (sol, trig) in crate::ik::lanes::try4_near_with_trig(&m, &tcps, &[h.phi; 4])
+                .iter()
+                .flatten()
+            {
+                let c = Configuration::new(h.tcp, *sol);
+                let with = along(&m, &c, Some(trig), dp, ddp, true).unwrap();
+                let without = along(&m, &c, None, dp, ddp, true).unwrap();
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-11 * (1.0 + b.abs());
+                for i in 0..3 {
+                    assert!(close(with.dq[i], without.dq[i]), "{name}");
+                    assert!(close(with.ddq[i], without.ddq[i]), "{name}");
+                }
+                assert!(close(with.dphi, without.dphi) && close(with.ddphi, without.ddphi));
+                assert!(
+                    (with.dq_dx - without.dq_dx).norm() <= 1e-11 * (1.0 + without.dq_dx.norm())
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked >= 4 * crate::presets::names().count(), "{checked}");
+    }
 
     /// On every preset, along random smooth paths through the workspace box
     /// near home: the derivatives match central differences of the IK.

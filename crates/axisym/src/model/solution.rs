@@ -9,6 +9,19 @@ pub struct IkSolution {
     pub phi: f64,
 }
 
+/// The sines and cosines of a solved pose's angles as the solver computed
+/// them: `(cos φ, sin φ)`, and for each of the four constraint links (in
+/// the manipulator's constraint order) `(cos ψ, sin ψ)` of its arm's
+/// direction `ψ = q_arm + θ` (eq. 1). The analysis of the pose (its path
+/// derivatives) takes them instead of computing five `sin_cos` again.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PoseTrig {
+    /// `(cos φ, sin φ)`.
+    pub phi: [f64; 2],
+    /// `(cos ψ_k, sin ψ_k)` of each constraint link.
+    pub psi: [[f64; 2]; 4],
+}
+
 /// Where the yaw search starts.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum YawSeed {

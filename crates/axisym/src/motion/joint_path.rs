@@ -11,6 +11,7 @@ use crate::ik::{lanes, semi_numerical, IkSolution, YawSeed};
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
+use crate::model::solution::PoseTrig;
 use alloc::vec::Vec;
 
 /// One gridpoint of the joint path.
@@ -68,7 +69,7 @@ pub(crate) fn point(
         tcp: at.p,
         reason,
     })?;
-    completed(m, path, s, &at, sol, max_condition, near)
+    completed(m, path, s, &at, sol, None, max_condition, near)
 }
 
 /// Four points of the path at once, each as [`point`] with `near`: the IK
@@ -83,39 +84,53 @@ pub(crate) fn points4(
 ) -> Result<[GridPoint; 4], MotionError> {
     let at = s.map(|s| path.at(s));
     let seeds = s.map(|s| near.phi + near.dphi * (s - near.s));
-    let lanes = lanes::try4_near(m, &at.map(|a| a.p), &seeds);
+    let lanes = lanes::try4_near_with_trig(m, &at.map(|a| a.p), &seeds);
     let mut out = [*near; 4];
     for j in 0..4 {
-        let sol =
-            match lanes[j] {
-                Some(sol) => sol,
-                None => semi_numerical::solve(m, at[j].p, YawSeed::Near(seeds[j])).map_err(
-                    |reason| MotionError::Unreachable {
+        let (sol, trig) = match lanes[j] {
+            Some((sol, trig)) => (sol, Some(trig)),
+            None => (
+                semi_numerical::solve(m, at[j].p, YawSeed::Near(seeds[j])).map_err(|reason| {
+                    MotionError::Unreachable {
                         s: s[j],
                         tcp: at[j].p,
                         reason,
-                    },
-                )?,
-            };
-        out[j] = completed(m, path, s[j], &at[j], sol, max_condition, Some(near))?;
+                    }
+                })?,
+                None,
+            ),
+        };
+        out[j] = completed(
+            m,
+            path,
+            s[j],
+            &at[j],
+            sol,
+            trig.as_ref(),
+            max_condition,
+            Some(near),
+        )?;
     }
     Ok(out)
 }
 
-/// A point from its IK solution: the angles continued from `near`'s, the
+/// A point from its IK solution (and the solver's sines and cosines of
+/// it, where it gave them): the angles continued from `near`'s, the
 /// derivatives, the singularity bound.
+#[allow(clippy::too_many_arguments)]
 fn completed(
     m: &Manipulator,
     path: &Path,
     s: f64,
     at: &PathPoint,
     sol: IkSolution,
+    trig: Option<&PoseTrig>,
     max_condition: f64,
     near: Option<&GridPoint>,
 ) -> Result<GridPoint, MotionError> {
     // the derivatives do not depend on the turn the angles are counted in
     let c = Configuration::new(at.p, sol);
-    let d = along(m, &c, at.dp, at.ddp, max_condition.is_finite())
+    let d = along(m, &c, trig, at.dp, at.ddp, max_condition.is_finite())
         .map_err(|reason| MotionError::NoDerivative { s, reason })?;
     let condition = if max_condition.is_finite() {
         d.condition_bound()
@@ -265,6 +280,29 @@ fn continue_from(
     Ok(())
 }
 
+/// Gridpoints below which the continuation runs on the calling thread:
+/// handing pieces to the thread pool costs a wake-up of its threads (tens
+/// of microseconds, and on a busy or virtual machine far more, and unevenly)
+/// that a short path does not win back. About 1.5 ms of work on one core.
+const PARALLEL_GRID: usize = 1200;
+
+/// The continuation along `s_values`: on the calling thread for fewer than
+/// [`PARALLEL_GRID`] points, else in parallel pieces
+/// ([`continued_in_pieces`]); the same points either way (to rounding).
+fn continued(
+    m: &Manipulator,
+    path: &Path,
+    s_values: &[f64],
+    max_condition: f64,
+) -> Result<Vec<GridPoint>, MotionError> {
+    if cfg!(feature = "std") && s_values.len() >= PARALLEL_GRID {
+        return continued_in_pieces(m, path, s_values, max_condition);
+    }
+    let mut points = Vec::with_capacity(s_values.len() + 16);
+    continue_from(m, path, s_values, max_condition, None, &mut points)?;
+    Ok(points)
+}
+
 /// The continuation along `s_values`, in pieces of [`GRID_CHUNK`] run in
 /// parallel. Every piece but the first starts from the reference seed; at
 /// each join the piece's first point is solved again from the last point
@@ -272,7 +310,7 @@ fn continue_from(
 /// counted in the same turn), else the piece is continued again from there.
 /// So the result is the sequential continuation's (to rounding), whatever
 /// the thread count.
-fn continued(
+fn continued_in_pieces(
     m: &Manipulator,
     path: &Path,
     s_values: &[f64],
@@ -443,7 +481,7 @@ mod tests {
                 .collect();
             let mut sequential = Vec::new();
             continue_from(&m, &path, &s_values, 1e3, None, &mut sequential).unwrap();
-            let pieces = continued(&m, &path, &s_values, 1e3).unwrap();
+            let pieces = continued_in_pieces(&m, &path, &s_values, 1e3).unwrap();
             assert_eq!(pieces.len(), sequential.len(), "{name}");
             for (a, b) in pieces.iter().zip(&sequential) {
                 assert_eq!(a.s.to_bits(), b.s.to_bits());

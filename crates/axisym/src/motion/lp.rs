@@ -114,14 +114,24 @@ pub(crate) fn project_x(
 ) -> Option<Interval> {
     let mut lo = x_lo;
     let mut hi = x_hi;
-    // `κ x ≤ ρ`, without branches (the signs of κ are data): a bound above
-    // for κ > 0, below for κ < 0, infeasible for κ = 0 and ρ < 0
+    // `κ x ≤ ρ`: a bound above for κ > 0, below for κ < 0, infeasible for
+    // κ = 0 and ρ < 0. The quotient only where it moves the bound (`ρ < hi κ`
+    // for κ > 0, `ρ < lo κ` for κ < 0: the test without the division, which
+    // most pairs fail), and then the bound is the min (max) with it: never
+    // looser than the quotient, at most an ulp from the test by quotients
     let mut empty = false;
     let mut bound = |kappa: f64, rho: f64| {
-        let r = rho / kappa;
-        hi = if kappa > 0.0 && r < hi { r } else { hi };
-        lo = if kappa < 0.0 && r > lo { r } else { lo };
-        empty |= kappa == 0.0 && rho < 0.0;
+        if kappa > 0.0 {
+            if rho < hi * kappa {
+                hi = hi.min(rho / kappa);
+            }
+        } else if kappa < 0.0 {
+            if rho < lo * kappa {
+                lo = lo.max(rho / kappa);
+            }
+        } else if kappa == 0.0 {
+            empty |= rho < 0.0;
+        }
     };
     for &(beta, gamma) in on_x {
         bound(beta, gamma);

@@ -48,6 +48,11 @@ const HOLD: f64 = 1e-6;
 const HOLD_DIFFERENCES: f64 = 2e-4;
 /// Samples a chunk of the (parallel) sampling.
 const SAMPLE_CHUNK: usize = 64;
+/// Samples below which they are solved on the calling thread: handing
+/// chunks to the thread pool costs a wake-up of its threads (tens of
+/// microseconds, far more and unevenly on a busy or virtual machine) that
+/// a short trajectory does not win back. About 1.5 ms of work on one core.
+const PARALLEL_SAMPLES: usize = 2048;
 /// Jerk passes at most before the uniform stretch takes what is left.
 const JERK_PASSES: usize = 12;
 
@@ -641,24 +646,28 @@ fn sample(
     let mut out = alloc::vec![blank; count + 1];
     statics.clear();
     statics.resize(count + 1, [0.0; 3]);
+    // the same chunks on one thread or on all: the same samples
     #[cfg(feature = "std")]
-    let results: Vec<Result<(), MotionError>> = {
+    if out.len() >= PARALLEL_SAMPLES {
         use rayon::prelude::*;
-        out.par_chunks_mut(SAMPLE_CHUNK)
+        let results: Vec<Result<(), MotionError>> = out
+            .par_chunks_mut(SAMPLE_CHUNK)
             .zip(statics.par_chunks_mut(SAMPLE_CHUNK))
             .enumerate()
             .map(|(c, (slots, rests))| chunk(c, slots, rests))
-            .collect()
-    };
-    #[cfg(not(feature = "std"))]
-    let results: Vec<Result<(), MotionError>> = out
-        .chunks_mut(SAMPLE_CHUNK)
-        .zip(statics.chunks_mut(SAMPLE_CHUNK))
-        .enumerate()
-        .map(|(c, (slots, rests))| chunk(c, slots, rests))
-        .collect();
-    // the first failure along the path
-    results.into_iter().collect::<Result<(), MotionError>>()?;
+            .collect();
+        // the first failure along the path
+        results.into_iter().collect::<Result<(), MotionError>>()?;
+    }
+    if !cfg!(feature = "std") || out.len() < PARALLEL_SAMPLES {
+        for (c, (slots, rests)) in out
+            .chunks_mut(SAMPLE_CHUNK)
+            .zip(statics.chunks_mut(SAMPLE_CHUNK))
+            .enumerate()
+        {
+            chunk(c, slots, rests)?;
+        }
+    }
     if dynamics.is_none() {
         statics.clear();
     }

@@ -15,7 +15,7 @@ use crate::manipulator::Manipulator;
 use crate::model::error::IkError;
 use crate::model::link::WorkingMode;
 use crate::model::singularity::{ARM_LINK_SINGULAR, DIRECT_SINGULAR, YAW_MERGE_SINGULAR};
-use crate::model::solution::{IkSolution, YawSeed};
+use crate::model::solution::{IkSolution, PoseTrig, YawSeed};
 
 /// Number of lanes.
 pub const LANES: usize = 4;
@@ -377,6 +377,10 @@ pub(super) struct LaneSolutions {
     pub(super) ok: u32,
     pub(super) phi: [f64; LANES],
     pub(super) q: [[f64; LANES]; 3],
+    /// `cos φ`, `sin φ` of each lane.
+    pub(super) phi_trig: [[f64; LANES]; 2],
+    /// `cos ψ`, `sin ψ` of each constraint link (row), each lane.
+    pub(super) psi_trig: [[[f64; LANES]; 2]; 4],
 }
 
 /// Four TCPs after steps 1–2, and their Newton iteration (step 3).
@@ -397,6 +401,8 @@ const NONE: LaneSolutions = LaneSolutions {
     ok: 0,
     phi: [0.0; LANES],
     q: [[0.0; LANES]; 3],
+    phi_trig: [[0.0; LANES]; 2],
+    psi_trig: [[[0.0; LANES]; 2]; 4],
 };
 
 /// Steps 1–2 on four TCPs: `None` when no lane passes the TCP checks. The
@@ -577,6 +583,7 @@ fn finish<V: Lane>(m: &Manipulator, g: &Group<V>) -> LaneSolutions {
     let tcp = [x, y, z];
     let mut rows = [[V::splat(0.0); 4]; 4];
     let mut q = [V::splat(0.0); 3];
+    let mut psi_trig = [[[0.0; LANES]; 2]; 4];
     for (row, k) in m.constraints.iter().enumerate() {
         let [mx, my, mz] = k.m;
         let p = [
@@ -594,6 +601,7 @@ fn finish<V: Lane>(m: &Manipulator, g: &Group<V>) -> LaneSolutions {
             q[k.arm] = wrap((sp * ct - cp * st).atan2(cp * ct + sp * st));
             (cp, sp)
         };
+        psi_trig[row] = [cp.to_array(), sp.to_array()];
         let d = [
             p[0] - V::splat(k.a) * cp,
             p[1] - V::splat(k.a) * sp,
@@ -620,6 +628,8 @@ fn finish<V: Lane>(m: &Manipulator, g: &Group<V>) -> LaneSolutions {
         ok: bits(ok),
         phi: wrap(phi).to_array(),
         q: [q[0].to_array(), q[1].to_array(), q[2].to_array()],
+        phi_trig: [cos_phi.to_array(), sin_phi.to_array()],
+        psi_trig,
     }
 }
 
@@ -631,6 +641,23 @@ impl LaneSolutions {
             (self.ok & (1 << lane) != 0).then(|| IkSolution {
                 q: [self.q[0][lane], self.q[1][lane], self.q[2][lane]],
                 phi: self.phi[lane],
+            })
+        })
+    }
+
+    /// [`Self::solutions`] with each one's sines and cosines.
+    #[inline(always)]
+    pub(super) fn solutions_with_trig(&self) -> [Option<(IkSolution, PoseTrig)>; LANES] {
+        let solutions = self.solutions();
+        core::array::from_fn(|lane| {
+            solutions[lane].map(|sol| {
+                let trig = PoseTrig {
+                    phi: [self.phi_trig[0][lane], self.phi_trig[1][lane]],
+                    psi: core::array::from_fn(|row| {
+                        [self.psi_trig[row][0][lane], self.psi_trig[row][1][lane]]
+                    }),
+                };
+                (sol, trig)
             })
         })
     }

@@ -82,9 +82,9 @@ mod avx2;
 use super::semi_numerical;
 use crate::manipulator::Manipulator;
 use crate::model::error::IkError;
-use crate::model::solution::IkSolution;
 #[cfg(doc)]
 use crate::model::solution::YawSeed;
+use crate::model::solution::{IkSolution, PoseTrig};
 
 pub use kernel::{CONDITIONED, CRAMER_CONDITIONED, LANES, MARGIN, YAW_NOISE};
 
@@ -244,6 +244,26 @@ pub fn try4_near_on(
     tcps: &[[f64; 3]; LANES],
     near: &[f64; LANES],
 ) -> [Option<IkSolution>; LANES] {
+    lanes_near_on(backend, m, tcps, near).solutions()
+}
+
+/// [`try4_near`] with each solution's sines and cosines, as the lanes
+/// computed them (for the path derivatives of the motion planner).
+pub(crate) fn try4_near_with_trig(
+    m: &Manipulator,
+    tcps: &[[f64; 3]; LANES],
+    near: &[f64; LANES],
+) -> [Option<(IkSolution, PoseTrig)>; LANES] {
+    lanes_near_on(Backend::detect(), m, tcps, near).solutions_with_trig()
+}
+
+#[inline]
+fn lanes_near_on(
+    backend: Backend,
+    m: &Manipulator,
+    tcps: &[[f64; 3]; LANES],
+    near: &[f64; LANES],
+) -> kernel::LaneSolutions {
     // a lane without a finite seed is the scalar path's (it falls back to
     // the reference seed there)
     let mut tcps = *tcps;
@@ -256,11 +276,11 @@ pub fn try4_near_on(
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     if backend == Backend::Avx2Fma {
         if let Some(s) = avx2::lanes_near(m, &tcps, &near) {
-            return s.solutions();
+            return s;
         }
     }
     let _ = backend;
-    kernel::lanes_near::<wide::f64x4>(m, &tcps, &near).solutions()
+    kernel::lanes_near::<wide::f64x4>(m, &tcps, &near)
 }
 
 /// Solves four independent poses, each from the reference seed: the lanes
@@ -341,4 +361,39 @@ pub fn solve_slice_on(
     }
     let _ = backend;
     kernel::solve_slice::<wide::f64x4>(m, tcps, out);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sines and cosines the lanes give with a solution are those of
+    /// its angles (to rounding), on every backend and preset.
+    #[test]
+    fn the_lanes_trig_is_that_of_their_angles() {
+        let mut checked = 0;
+        for name in crate::presets::names() {
+            let m = crate::presets::get(name).unwrap();
+            let h = m.home();
+            let tcps: [[f64; 3]; LANES] = core::array::from_fn(|i| {
+                let d = 0.01 * i as f64;
+                [h.tcp[0] + d, h.tcp[1] - 0.5 * d, h.tcp[2] + 0.3 * d]
+            });
+            for backend in Backend::ALL {
+                let out = lanes_near_on(backend, &m, &tcps, &[h.phi; LANES]).solutions_with_trig();
+                for (sol, trig) in out.iter().flatten() {
+                    let (sin, cos) = sol.phi.sin_cos();
+                    assert!((trig.phi[0] - cos).abs() < 1e-14, "{name}");
+                    assert!((trig.phi[1] - sin).abs() < 1e-14, "{name}");
+                    for (row, k) in m.constraints.iter().enumerate() {
+                        let (sin, cos) = (sol.q[k.arm] + k.theta).sin_cos();
+                        assert!((trig.psi[row][0] - cos).abs() < 1e-13, "{name} link {row}");
+                        assert!((trig.psi[row][1] - sin).abs() < 1e-13, "{name} link {row}");
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked >= 4 * crate::presets::names().count(), "{checked}");
+    }
 }
