@@ -137,7 +137,7 @@ enum Solver {
         /// `[b0, f0, b1, f1]` of the coupled rows and `1/det`.
         coupled: [f64; 4],
         inv_det: f64,
-        /// `(b, f)` of rows 2 and 3.
+        /// `(1/b, f)` of rows 2 and 3.
         single: [(f64, f64); 2],
     },
     Lu(nalgebra::LU<f64, nalgebra::U4, nalgebra::U4>),
@@ -152,7 +152,7 @@ impl Solver {
                 arms,
                 coupled: [b[0], f[0], b[1], f[1]],
                 inv_det: 1.0 / (b[0] * f[1] - b[1] * f[0]),
-                single: [(b[2], f[2]), (b[3], f[3])],
+                single: [(1.0 / b[2], f[2]), (1.0 / b[3], f[3])],
             }
         } else {
             let mut c = Matrix4::zeros();
@@ -179,8 +179,8 @@ impl Solver {
                 let phi = (b0 * r[1] - b1 * r[0]) * inv_det;
                 let mut u = [0.0; 4];
                 u[arms[0]] = coupled;
-                u[arms[1]] = (r[2] - single[0].1 * phi) / single[0].0;
-                u[arms[2]] = (r[3] - single[1].1 * phi) / single[1].0;
+                u[arms[1]] = (r[2] - single[0].1 * phi) * single[0].0;
+                u[arms[2]] = (r[3] - single[1].1 * phi) * single[1].0;
                 u[3] = phi;
                 u
             }
@@ -239,6 +239,7 @@ pub(crate) fn along(
     let mut a_xyz = [[0.0_f64; 3]; 4];
     let mut f = [0.0_f64; 4];
     let mut b = [0.0_f64; 4];
+    let mut inv_ls = [0.0_f64; 4];
     for (row, k) in m.constraints.iter().enumerate() {
         let [mx, my, _] = k.m;
         let rx = co * mx - s * my;
@@ -249,11 +250,12 @@ pub(crate) fn along(
         };
         let (asp, acp) = (k.a * sp, k.a * cp);
         let d = [c.tcp[0] + rx - acp, c.tcp[1] + ry - asp, c.tcp[2] + k.dz];
-        let l = k.l;
-        a_xyz[row] = [d[0] / l, d[1] / l, d[2] / l];
+        let inv_l = 1.0 / k.l;
+        a_xyz[row] = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l];
         // ∂r/∂φ = d·[−r_y, r_x, 0]/l, ∂r/∂ψ = d·[a sin ψ, −a cos ψ, 0]/l
-        f[row] = (d[0] * -ry + d[1] * rx) / l;
-        b[row] = (d[0] * asp - d[1] * acp) / l;
+        f[row] = (d[0] * -ry + d[1] * rx) * inv_l;
+        b[row] = (d[0] * asp - d[1] * acp) * inv_l;
+        inv_ls[row] = inv_l;
         link[row] = [rx, ry, asp, acp, d[0], d[1]];
     }
     let solver = Solver::new(m, &b, &f);
@@ -287,7 +289,7 @@ pub(crate) fn along(
         let q2 = qi * qi;
         let dd = [-rx * phi2 + acp * q2, -ry * phi2 + asp * q2];
         let norm2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-        second[row] -= (norm2 + d0 * dd[0] + d1 * dd[1]) / k.l;
+        second[row] -= (norm2 + d0 * dd[0] + d1 * dd[1]) * inv_ls[row];
     }
     let u2 = solver.solve(second).ok_or_else(singular)?;
     let out = PathDerivatives {
