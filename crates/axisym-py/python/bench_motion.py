@@ -20,8 +20,8 @@ from __future__ import annotations
 import os
 
 # BLAS on one thread: toppra's matrices are tiny (its time is the same
-# either way), and idle OpenBLAS worker threads spin on the cores that
-# axisym's two threads use. Set before NumPy loads OpenBLAS.
+# either way), and idle OpenBLAS worker threads would spin on the cores
+# that the other calls use. Set before NumPy loads OpenBLAS.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse

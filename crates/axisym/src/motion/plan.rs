@@ -20,8 +20,8 @@ use core::sync::atomic::{AtomicUsize, Ordering};
 
 /// Inverse dynamics for the torque limits and columns: the drive torques at
 /// a closed configuration with joint rates and accelerations (N·m), `None`
-/// where they cannot be computed (a singular pose). `Sync`: the samples are
-/// computed on all cores.
+/// where they cannot be computed (a singular pose). `Sync`: a long
+/// trajectory's samples are computed on all cores.
 pub trait InverseDynamics: Sync {
     /// `τ(q, q̇, q̈)` at the configuration `c`.
     fn torque(
@@ -299,8 +299,9 @@ pub fn plan(
 }
 
 /// [`plan()`], calling `progress` as it goes: after each stretch of the
-/// path is timed, and after each chunk of samples is solved (from several
-/// threads, in no particular order; the counts only grow within a step).
+/// path is timed, and after each chunk of samples is solved (for a long
+/// trajectory from several threads, in no particular order; the counts only
+/// grow within a step).
 /// The result is [`plan()`]'s, whatever `progress` does.
 ///
 /// ```

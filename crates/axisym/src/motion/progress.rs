@@ -5,7 +5,8 @@
 /// step runs, and how much of it is done.
 ///
 /// The timing (the grid's IK, TOPP-RA and the jerk passes) goes stretch by
-/// stretch along the path; the samples are solved in chunks on every core,
+/// stretch along the path; the samples are solved in chunks (on every core
+/// for a long trajectory, so the reports may come from several threads),
 /// and are solved again if a uniform stretch was needed (`attempt` counts
 /// from 0). Both counts only grow within a step.
 ///
