@@ -215,3 +215,36 @@ proptest! {
         }
     }
 }
+
+/// Two roots of the coupled arm valid by the branch rule (its working
+/// modes, home's yaw branch) can complete on opposite sides of a direct
+/// singularity. On this random 3/2/1 near one, Newton from the reference
+/// seed and from home's yaw settles on the root in another assembly; the IK
+/// goes on to the one in home's, which is the pose FK found from home's
+/// (found by `ik_near_home_returns_generating_configuration`).
+#[test]
+fn a_root_in_another_assembly_gives_way_to_home_s() {
+    let g = random_manipulator(16_494_893_145_891_121_014, Clustering::C321, 1.0).unwrap();
+    let m = &g.manipulator;
+    let q = [
+        g.q[0] + 0.032_319_476_949_147_066,
+        g.q[1] + 0.043_964_904_619_915_2,
+        g.q[2] + 0.008_793_804_916_489_22,
+    ];
+    let pose = fk::solve(m, q, FkSeed::Home).unwrap();
+    // the other valid root is there: same working modes, another assembly
+    let all = ik::polynomial::solve_all(m, pose.tcp).unwrap();
+    let home = all.iter().find(|s| s.home_branch).unwrap();
+    assert!(all
+        .iter()
+        .any(|s| !s.home_branch && s.modes == home.modes && (s.phi - home.phi).abs() > 1.0));
+    for seed in [YawSeed::Reference, YawSeed::Near(g.phi)] {
+        for method in [ik::Method::SemiNumerical, ik::Method::Polynomial] {
+            let sol = ik::solve_with(m, pose.tcp, method, seed).unwrap();
+            assert!(
+                config_diff(sol.q, sol.phi, q, pose.phi) < 1e-9,
+                "{method:?} {seed:?}: {sol:?}"
+            );
+        }
+    }
+}

@@ -304,9 +304,11 @@ pub enum IkError {
         /// The coupled arm (from 1).
         arm: usize,
     },
-    /// The solution in the working modes lies across a direct singularity
-    /// from home: it belongs to another assembly mode, which the robot cannot
-    /// reach without losing control of the platform.
+    /// Every solution in the working modes on home's yaw branch lies across
+    /// a direct singularity from home: it belongs to another assembly mode,
+    /// which the robot cannot reach without losing control of the platform.
+    /// (Where two such roots complete on opposite sides of one, the solvers
+    /// return the one in home's assembly, nearest the seed.)
     #[error("the solution lies across a direct singularity from home (another assembly mode)")]
     OtherAssembly,
     /// The pose is at (or within the solver's resolution of) a singularity.

@@ -3,7 +3,7 @@
 //! keeps the valid one and completes the other arms. Below the methods and
 //! the dispatcher.
 
-use super::root_selection::candidate_at;
+use super::root_selection::{candidate_at, complete_nearest, ValidRoot};
 use crate::formulas::coupled::{classify_abc, newton_at, Coupled};
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
@@ -11,7 +11,6 @@ use crate::math::Float as _;
 use crate::model::error::IkError;
 use crate::model::solution::{IkSolution, YawSeed};
 use crate::solvers::branch::{judge, Verdict};
-use crate::solvers::completion::complete_at;
 
 /// A candidate solution of the coupled arm: `(cos φ, sin φ)` and
 /// `(cos q, sin q)`, closing both of its links. The analytical methods
@@ -24,9 +23,13 @@ pub(crate) struct Candidate {
     pub sin_q: f64,
 }
 
+/// The most candidates a closed form gives (the triangular method's four).
+const MAX_CANDIDATES: usize = 4;
+
 /// The end of every analytical method: of the candidates, the ones in the
 /// arm's working mode on home's branch (`ik::judge`), the nearest to the
-/// seed; then the other arms ([`complete_at`]).
+/// seed first, with the other arms ([`complete_nearest`]: a candidate that
+/// completes in another assembly gives way to the next).
 ///
 /// A closed form is exact in exact arithmetic, but near a tangency (a circle
 /// intersection or a triangle at its limit) rounding in the square root
@@ -41,9 +44,8 @@ pub(crate) fn select(
     seed: YawSeed,
 ) -> Result<IkSolution, IkError> {
     let coupled = Coupled::new(&m.constraints, tcp);
-    // the seed's (sin, cos), computed only when two candidates are valid
-    let mut seed_dir: Option<(f64, f64)> = None;
-    let mut best: Option<Candidate> = None;
+    let mut valid = [ValidRoot::default(); MAX_CANDIDATES];
+    let mut count = 0;
     let mut singular = None;
     for &cand in candidates {
         let j = coupled.j.at(cand.cos_phi, cand.sin_phi);
@@ -79,25 +81,32 @@ pub(crate) fn select(
             )
         };
         match judge(m, &root) {
-            Verdict::Valid => match best {
-                None => best = Some(cand),
-                Some(b) => {
-                    // the nearer to the seed has the larger cos(φ − φ0)
-                    let (s0, c0) = *seed_dir.get_or_insert_with(|| m.seed_yaw(seed, tcp).sin_cos());
-                    if cand.cos_phi * c0 + cand.sin_phi * s0 > b.cos_phi * c0 + b.sin_phi * s0 {
-                        best = Some(cand);
-                    }
-                }
-            },
+            Verdict::Valid if count < MAX_CANDIDATES => {
+                valid[count] = ValidRoot {
+                    distance: 0.0,
+                    phi: cand.sin_phi.atan2(cand.cos_phi),
+                    cos_phi: cand.cos_phi,
+                    sin_phi: cand.sin_phi,
+                    cos_q: cand.cos_q,
+                    sin_q: cand.sin_q,
+                };
+                count += 1;
+            }
+            Verdict::Valid => {}
             Verdict::Singular(s) => singular = singular.or(Some(s)),
             Verdict::Other => {}
         }
     }
-    match (best, singular) {
-        (Some(c), _) => {
-            let phi = c.sin_phi.atan2(c.cos_phi);
-            complete_at(m, tcp, phi, c.cos_phi, c.sin_phi, c.cos_q, c.sin_q)
+    if count > 1 {
+        // the nearer to the seed has the larger cos(φ − φ0) (the seed is
+        // needed only when two candidates are valid)
+        let (s0, c0) = m.seed_yaw(seed, tcp).sin_cos();
+        for r in &mut valid[..count] {
+            r.distance = -(r.cos_phi * c0 + r.sin_phi * s0);
         }
+    }
+    match (complete_nearest(m, tcp, &mut valid[..count]), singular) {
+        (Some(result), _) => result,
         (None, Some(s)) => Err(IkError::Singular(s)),
         (None, None) => Err(IkError::NoYaw {
             arm: m.constraints[0].arm + 1,

@@ -1,11 +1,12 @@
 //! From a root φ of the coupled arm's eliminated equation to a solution:
 //! the arm angle, the closure of both links and the verdict of home's branch
-//! ([`candidate`]); and the fallback of the iterative methods, every real
-//! root and the valid one nearest the seed ([`nearest_valid_root`]).
+//! ([`candidate`]); the completion of the valid roots nearest the seed first
+//! ([`complete_nearest`]); and the fallback of the iterative methods, every
+//! real root and the valid one nearest the seed ([`nearest_valid_root`]).
 
 use crate::formulas::arm::wrap;
 use crate::formulas::coupled::{classify_abc, Coupled, CRAMER_CONDITIONED};
-use crate::formulas::yaw_roots;
+use crate::formulas::yaw_roots::{self, MAX_ROOTS};
 use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
@@ -23,6 +24,20 @@ pub(crate) struct Candidate {
     pub sin_phi: f64,
     pub cos_q: f64,
     pub sin_q: f64,
+}
+
+impl Candidate {
+    /// The candidate as a valid root at `distance` from the seed.
+    pub(crate) fn valid_root(&self, distance: f64) -> ValidRoot {
+        ValidRoot {
+            distance,
+            phi: self.phi,
+            cos_phi: self.cos_phi,
+            sin_phi: self.sin_phi,
+            cos_q: self.cos_q,
+            sin_q: self.sin_q,
+        }
+    }
 }
 
 /// Tests a root φ of E: its arm angle, closure and verdict.
@@ -84,6 +99,44 @@ pub(crate) fn candidate_at(
         cos_q,
         sin_q,
     })
+}
+
+/// A valid root of the coupled arm, ready for [`complete_at`], with its
+/// distance from the seed.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct ValidRoot {
+    pub distance: f64,
+    pub phi: f64,
+    pub cos_phi: f64,
+    pub sin_phi: f64,
+    pub cos_q: f64,
+    pub sin_q: f64,
+}
+
+/// Completes the valid roots nearest the seed first and returns the first
+/// on home's assembly. Two valid roots (in the working modes, on home's yaw
+/// branch) can complete on opposite sides of a direct singularity; the
+/// nearer one completing in another assembly
+/// ([`IkError::OtherAssembly`]) gives way to the next ones, and that error
+/// means that no valid root completes on home's assembly. Any other error
+/// of the nearest completion (out of reach, singular) is the answer, as
+/// with one root. `None` for no valid root.
+pub(crate) fn complete_nearest(
+    m: &Manipulator,
+    tcp: [f64; 3],
+    roots: &mut [ValidRoot],
+) -> Option<Result<IkSolution, IkError>> {
+    roots.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance));
+    let mut other_assembly = false;
+    for r in roots.iter() {
+        match complete_at(m, tcp, r.phi, r.cos_phi, r.sin_phi, r.cos_q, r.sin_q) {
+            Ok(solution) => return Some(Ok(solution)),
+            Err(IkError::OtherAssembly) => other_assembly = true,
+            Err(e) if !other_assembly => return Some(Err(e)),
+            Err(_) => {}
+        }
+    }
+    other_assembly.then_some(Err(IkError::OtherAssembly))
 }
 
 /// Below this |sin q_d| or |df/dφ| at a root, [`no_valid_root`] does not
@@ -161,7 +214,8 @@ fn nearest_valid_root_with(
         });
     }
     let roots = yaw_roots::find(coupled);
-    let mut best: Option<(f64, Candidate)> = None;
+    let mut valid = [ValidRoot::default(); MAX_ROOTS];
+    let mut count = 0;
     let mut singular: Option<Singularity> = None;
     for &phi in roots.as_slice() {
         let Some(c) = candidate(m, coupled, phi) else {
@@ -169,17 +223,15 @@ fn nearest_valid_root_with(
         };
         match c.verdict {
             Verdict::Valid => {
-                let distance = wrap(phi - phi0).abs();
-                if best.as_ref().is_none_or(|(d, _)| distance < *d) {
-                    best = Some((distance, c));
-                }
+                valid[count] = c.valid_root(wrap(phi - phi0).abs());
+                count += 1;
             }
             Verdict::Singular(s) => singular = singular.or(Some(s)),
             Verdict::Other => {}
         }
     }
-    match (best, singular) {
-        (Some((_, c)), _) => complete_at(m, tcp, c.phi, c.cos_phi, c.sin_phi, c.cos_q, c.sin_q),
+    match (complete_nearest(m, tcp, &mut valid[..count]), singular) {
+        (Some(result), _) => result,
         (None, Some(s)) => Err(IkError::Singular(s)),
         (None, None) => Err(IkError::NoYaw {
             arm: m.constraints[0].arm + 1,

@@ -55,7 +55,12 @@ pub fn solve(m: &Manipulator, tcp: [f64; 3], seed: YawSeed) -> Result<IkSolution
     if let Some((phi, cos_phi, sin_phi)) = newton_at(&coupled, phi0) {
         if let Some(c) = candidate_at(m, &coupled, phi, cos_phi, sin_phi) {
             if let Verdict::Valid = c.verdict {
-                return complete_at(m, tcp, phi, c.cos_phi, c.sin_phi, c.cos_q, c.sin_q);
+                // a root that completes in another assembly: another valid
+                // root may complete in home's (the fallback tries them all)
+                match complete_at(m, tcp, phi, c.cos_phi, c.sin_phi, c.cos_q, c.sin_q) {
+                    Err(IkError::OtherAssembly) => {}
+                    result => return result,
+                }
             }
         }
     }
