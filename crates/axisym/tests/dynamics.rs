@@ -156,7 +156,11 @@ fn energy_balance(m: &Manipulator, d: &Dynamics, traj: &Trajectory, samples: usi
             let (kinetic, potential) = d.energy(m, &c, traj.qd(t)).unwrap();
             [kinetic + potential]
         };
-        let rate = d1(total, 1e-3)[0];
+        // the five-point rate at h and h/2, extrapolated (Richardson): its
+        // error is O(h⁶), where that of one five-point rate, O(h⁴), came
+        // near the bound on a random manipulator of larger scale
+        let (coarse, fine) = (d1(total, 1e-3)[0], d1(total, 0.5e-3)[0]);
+        let rate = fine + (fine - coarse) / 15.0;
         worst = worst.max((power - rate).abs());
         scale = scale.max((0..3).map(|k| (tau[k] * qd[k]).abs()).sum());
     }
@@ -171,7 +175,7 @@ fn energy_balance_on_every_preset() {
         let d = Dynamics::with_mass(&m, &full_mass()).unwrap();
         let traj = Trajectory::random(&mut rng, &m, 0.1);
         let error = energy_balance(&m, &d, &traj, 6);
-        assert!(error < 1e-6, "{name}: relative error {error:e}");
+        assert!(error < 1e-8, "{name}: relative error {error:e}");
     }
 }
 
@@ -531,7 +535,7 @@ proptest! {
             return Ok(());
         }
         let error = energy_balance(&m, &d, &traj, 3);
-        prop_assert!(error < 1e-6, "relative error {:e}", error);
+        prop_assert!(error < 1e-8, "relative error {:e}", error);
     }
 }
 
