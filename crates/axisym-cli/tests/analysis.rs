@@ -1,29 +1,16 @@
 //! End-to-end tests of `axisym analyze`, `axisym workspace` and `axisym draw`.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use assert_cmd::Command;
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_axisym");
+use common::run;
+
 const RADIAL: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../examples/radial-sweep.csv"
 );
 const ANALYZE_HEADER: &str = "x,y,z,q1,q2,q3,phi,phi_p,j11,j12,j13,j21,j22,j23,j31,j32,j33,\
                               dphi_dx,dphi_dy,dphi_dz,cond,sv1,sv2,sv3,singularity,status";
-
-/// Runs the command; returns (exit code, stdout, stderr).
-fn run(args: &[&str], stdin: &[u8]) -> (i32, String, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .write_stdin(stdin)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 fn rows(stdout: &str) -> Vec<Vec<String>> {
     stdout

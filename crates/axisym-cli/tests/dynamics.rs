@@ -4,11 +4,12 @@
 //! bad input exits 2 naming the file, line and field.
 #![allow(clippy::unwrap_used, clippy::float_cmp)] // a failed unwrap is a failed test
 
-use assert_cmd::Command;
+mod common;
+
+use common::run;
+
 use axisym::analysis::Configuration;
 use axisym::dynamics::Dynamics;
-
-const BIN: &str = env!("CARGO_BIN_EXE_axisym");
 
 const MASS: &str = "
 [drives]
@@ -23,20 +24,6 @@ platform_com = [0.03, -0.02, 0.05]
 platform_inertia_z = 0.02
 payload = 0.8
 ";
-
-/// Runs the command; returns (exit code, stdout, stderr).
-fn run(args: &[&str], stdin: &[u8]) -> (i32, String, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .write_stdin(stdin)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 /// A robot file: the preset with `extra` appended.
 fn robot(dir: &std::path::Path, preset: &str, extra: &str) -> String {

@@ -4,22 +4,9 @@
 //! command, the motion and dynamics ones included.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use assert_cmd::Command;
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_axisym");
-
-fn run(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .write_stdin(stdin)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+use common::run;
 
 #[test]
 fn workspace_resolution_100000_is_a_clear_error() {
@@ -179,7 +166,7 @@ fn a_non_numeric_cell_is_named_with_line_and_column() {
         &["analyze", "--robot", "tau-triangular"],
     ] {
         let header = if args[0] == "fk" { "q1,q2,q3" } else { "x,y,z" };
-        let (code, _, err) = run(args, &format!("{header}\n0.1,zz,0.2\n"));
+        let (code, _, err) = run(args, format!("{header}\n0.1,zz,0.2\n"));
         assert_eq!(code, 1, "{args:?}");
         assert!(
             err.starts_with("error: <stdin>, line 2, column 2 ("),
@@ -451,7 +438,7 @@ mod hostile {
                 args.push("--degrees".into());
             }
             let args: Vec<&str> = args.iter().map(String::as_str).collect();
-            let (code, _, err) = run(&args, &format!("{header}{}", mixed(valid, hostile)));
+            let (code, _, err) = run(&args, format!("{header}{}", mixed(valid, hostile)));
             no_panic_and_no_partial_file(code, &err, &out)?;
         }
 
@@ -538,7 +525,7 @@ mod hostile {
                 args.extend(["--static", "--resolution", "8"].map(String::from));
             }
             let args: Vec<&str> = args.iter().map(String::as_str).collect();
-            let (code, _, err) = run(&args, &format!("t,q1,q2,q3\n{}", mixed(valid, hostile)));
+            let (code, _, err) = run(&args, format!("t,q1,q2,q3\n{}", mixed(valid, hostile)));
             no_panic_and_no_partial_file(code, &err, &out)?;
         }
     }

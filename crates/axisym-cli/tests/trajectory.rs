@@ -6,10 +6,10 @@
 //! differenced along the line, and the degrees as the radians converted.
 #![allow(clippy::unwrap_used, clippy::float_cmp)] // a failed unwrap is a failed test
 
-use assert_cmd::Command;
-use std::path::Path;
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_axisym");
+use common::run;
+use std::path::Path;
 
 /// Per-arm limits, different for each arm so that a mix-up shows.
 const VELOCITY: [f64; 3] = [2.2, 2.8, 3.4];
@@ -17,18 +17,19 @@ const ACCELERATION: [f64; 3] = [20.0, 27.0, 34.0];
 const JERK: [f64; 3] = [450.0, 600.0, 750.0];
 const PERIOD: f64 = 1e-3;
 
-/// Runs the command; returns (exit code, stdout, stderr).
-fn run(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .write_stdin(stdin)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+/// `axisym trajectory --robot ROBOT ARGS` on `stdin`, with the limits
+/// [`VELOCITY`] and [`ACCELERATION`] where `args` gives none of its own.
+fn trajectory(robot: &str, args: &[&str], stdin: &str) -> (i32, String, String) {
+    let (velocity, acceleration) = (triple(VELOCITY), triple(ACCELERATION));
+    let mut all = vec!["trajectory", "--robot", robot];
+    if !args.contains(&"--velocity") {
+        all.extend(["--velocity", &velocity]);
+    }
+    if !args.contains(&"--acceleration") {
+        all.extend(["--acceleration", &acceleration]);
+    }
+    all.extend_from_slice(args);
+    run(&all, stdin)
 }
 
 fn triple(v: [f64; 3]) -> String {
@@ -215,16 +216,16 @@ fn peak(rows: &[Vec<f64>], limit: [f64; 3], value: impl Fn(usize, usize) -> f64)
 
 /// Velocity and acceleration limits held on the written samples, both in
 /// the rate columns and in the finite differences of `q` at the period.
-fn assert_limits_hold(rows: &[Vec<f64>]) {
+fn assert_limits_hold(rows: &[Vec<f64>], velocity: [f64; 3], acceleration: [f64; 3]) {
     let n = rows.len();
     let q = |i: usize, k: usize| Row(&rows[i]).q()[k];
-    assert!(peak(rows, VELOCITY, |i, k| Row(&rows[i]).qd()[k]) <= 1.001);
-    assert!(peak(rows, ACCELERATION, |i, k| Row(&rows[i]).qdd()[k]) <= 1.001);
+    assert!(peak(rows, velocity, |i, k| Row(&rows[i]).qd()[k]) <= 1.001);
+    assert!(peak(rows, acceleration, |i, k| Row(&rows[i]).qdd()[k]) <= 1.001);
     let inner = &rows[1..n - 1];
-    let fd_v = peak(inner, VELOCITY, |i, k| {
+    let fd_v = peak(inner, velocity, |i, k| {
         (q(i + 2, k) - q(i, k)) / (2.0 * PERIOD)
     });
-    let fd_a = peak(inner, ACCELERATION, |i, k| {
+    let fd_a = peak(inner, acceleration, |i, k| {
         (q(i + 2, k) - 2.0 * q(i + 1, k) + q(i, k)) / (PERIOD * PERIOD)
     });
     assert!(fd_v <= 1.001, "velocity from the q columns: {fd_v}");
@@ -240,15 +241,9 @@ fn the_written_samples_lie_on_the_spline_hold_the_limits_and_close() {
     let report = dir.path().join("report.json");
     let points = waypoints();
     for robot in ["tau-quadrilateral", "symmetric-parallel"] {
-        let (code, stdout, err) = run(
+        let (code, stdout, err) = trajectory(
+            robot,
             &[
-                "trajectory",
-                "--robot",
-                robot,
-                "--velocity",
-                &triple(VELOCITY),
-                "--acceleration",
-                &triple(ACCELERATION),
                 "-o",
                 out.to_str().unwrap(),
                 "--report",
@@ -296,7 +291,7 @@ fn the_written_samples_lie_on_the_spline_hold_the_limits_and_close() {
             let e = m.max_closure_error(Row(r).q(), Row(r).tcp(), Row(r).phi());
             assert!(e < 1e-11, "{robot}: closure {e} m at t = {}", Row(r).t());
         }
-        assert_limits_hold(&rows);
+        assert_limits_hold(&rows, VELOCITY, ACCELERATION);
         // the report says what the file holds
         let json: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
@@ -326,27 +321,16 @@ fn degrees_are_the_radians_converted() {
     let radians = dir.path().join("rad.csv");
     let degrees = dir.path().join("deg.csv");
     let to_deg = |v: [f64; 3]| triple(v.map(f64::to_degrees));
-    let (code, _, err) = run(
-        &[
-            "trajectory",
-            "--robot",
-            "tau-triangular",
-            "--velocity",
-            &triple(VELOCITY),
-            "--acceleration",
-            &triple(ACCELERATION),
-            "-o",
-            radians.to_str().unwrap(),
-        ],
+    let (code, _, err) = trajectory(
+        "tau-triangular",
+        &["-o", radians.to_str().unwrap()],
         &waypoints,
     );
     assert_eq!(code, 0, "{err}");
     // the limits in degrees too
-    let (code, _, err) = run(
+    let (code, _, err) = trajectory(
+        "tau-triangular",
         &[
-            "trajectory",
-            "--robot",
-            "tau-triangular",
             "--degrees",
             "--velocity",
             &to_deg(VELOCITY),
@@ -381,15 +365,9 @@ fn jerk_limits_hold_on_the_written_samples_and_their_cost_is_reported() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("timed.csv");
     let report = dir.path().join("report.json");
-    let (code, _, err) = run(
+    let (code, _, err) = trajectory(
+        "tau-quadrilateral",
         &[
-            "trajectory",
-            "--robot",
-            "tau-quadrilateral",
-            "--velocity",
-            &triple(VELOCITY),
-            "--acceleration",
-            &triple(ACCELERATION),
             "--jerk",
             &triple(JERK),
             "-o",
@@ -401,7 +379,7 @@ fn jerk_limits_hold_on_the_written_samples_and_their_cost_is_reported() {
     );
     assert_eq!(code, 0, "{err}");
     let (_, rows) = read_csv(&out);
-    assert_limits_hold(&rows);
+    assert_limits_hold(&rows, VELOCITY, ACCELERATION);
     let n = rows.len();
     let qdd = |i: usize, k: usize| Row(&rows[i]).qdd()[k];
     let q = |i: usize, k: usize| Row(&rows[i]).q()[k];
@@ -448,11 +426,9 @@ fn a_gcode_line_reports_the_feed_the_joints_allow_and_the_feeds_hold() {
     let out = dir.path().join("timed.csv");
     let report = dir.path().join("report.json");
     let velocity = [0.25, 0.3, 0.35];
-    let (code, _, err) = run(
+    let (code, _, err) = trajectory(
+        "tau-triangular",
         &[
-            "trajectory",
-            "--robot",
-            "tau-triangular",
             "--gcode",
             program.to_str().unwrap(),
             "--origin",
@@ -461,8 +437,6 @@ fn a_gcode_line_reports_the_feed_the_joints_allow_and_the_feeds_hold() {
             &triple(origin),
             "--velocity",
             &triple(velocity),
-            "--acceleration",
-            &triple(ACCELERATION),
             "-o",
             out.to_str().unwrap(),
             "--report",
@@ -525,7 +499,7 @@ fn a_gcode_line_reports_the_feed_the_joints_allow_and_the_feeds_hold() {
     // the joint velocity limits hold, and so does the second line's feed:
     // the TCP speed from the xyz columns where the samples lie on it
     let (_, rows) = read_csv(&out);
-    assert_limits_hold_velocity_only(&rows, velocity);
+    assert_limits_hold(&rows, velocity, ACCELERATION);
     let end = [to[0] - 0.12, to[1] - 0.3, to[2]];
     let mut fastest = 0.0_f64;
     for w in rows.windows(3) {
@@ -553,29 +527,13 @@ fn on_segment(p: [f64; 3], a: [f64; 3], b: [f64; 3], margin: f64) -> bool {
     along > margin && along < length - margin && off < 1e-9
 }
 
-fn assert_limits_hold_velocity_only(rows: &[Vec<f64>], velocity: [f64; 3]) {
-    let n = rows.len();
-    let q = |i: usize, k: usize| Row(&rows[i]).q()[k];
-    assert!(peak(rows, velocity, |i, k| Row(&rows[i]).qd()[k]) <= 1.001);
-    let fd = peak(&rows[1..n - 1], velocity, |i, k| {
-        (q(i + 2, k) - q(i, k)) / (2.0 * PERIOD)
-    });
-    assert!(fd <= 1.001, "{fd}");
-}
-
 #[test]
 fn plots_are_written_as_png_and_svg() {
     let dir = tempfile::tempdir().unwrap();
     let plots = dir.path().join("plots");
-    let (code, _, err) = run(
+    let (code, _, err) = trajectory(
+        "tau-triangular",
         &[
-            "trajectory",
-            "--robot",
-            "tau-triangular",
-            "--velocity",
-            &triple(VELOCITY),
-            "--acceleration",
-            &triple(ACCELERATION),
             "--jerk",
             &triple(JERK),
             "-o",
@@ -603,18 +561,9 @@ fn a_path_the_robot_cannot_follow_exits_1_and_writes_nothing() {
     let out = dir.path().join("timed.csv");
     let mut points = waypoints();
     points.push([2.6, 0.0, -0.1]);
-    let (code, _, err) = run(
-        &[
-            "trajectory",
-            "--robot",
-            "tau-triangular",
-            "--velocity",
-            &triple(VELOCITY),
-            "--acceleration",
-            &triple(ACCELERATION),
-            "-o",
-            out.to_str().unwrap(),
-        ],
+    let (code, _, err) = trajectory(
+        "tau-triangular",
+        &["-o", out.to_str().unwrap()],
         &waypoint_csv(&points),
     );
     assert_eq!(code, 1, "{err}");

@@ -1,28 +1,16 @@
 //! `axisym verify` and `axisym ik --method` end to end.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use assert_cmd::Command;
+mod common;
+
+use common::run;
+
 use axisym::ik::Method;
 
-const BIN: &str = env!("CARGO_BIN_EXE_axisym");
 const RADIAL: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../examples/radial-sweep.csv"
 );
-
-/// Runs the command; returns (exit code, stdout, stderr).
-fn run(args: &[&str], stdin: &[u8]) -> (i32, String, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .write_stdin(stdin)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 /// The `q1,q2,q3,phi` fields (radians) of every ok row.
 fn angles(stdout: &str) -> Vec<[f64; 4]> {
