@@ -648,8 +648,9 @@ fn sample(
     statics.clear();
     statics.resize(count + 1, [0.0; 3]);
     // the same chunks on one thread or on all: the same samples
+    let parallel = cfg!(feature = "std") && out.len() >= PARALLEL_SAMPLES;
     #[cfg(feature = "std")]
-    if out.len() >= PARALLEL_SAMPLES {
+    if parallel {
         use rayon::prelude::*;
         let results: Vec<Result<(), MotionError>> = out
             .par_chunks_mut(SAMPLE_CHUNK)
@@ -660,7 +661,7 @@ fn sample(
         // the first failure along the path
         results.into_iter().collect::<Result<(), MotionError>>()?;
     }
-    if !cfg!(feature = "std") || out.len() < PARALLEL_SAMPLES {
+    if !parallel {
         for (c, (slots, rests)) in out
             .chunks_mut(SAMPLE_CHUNK)
             .zip(statics.chunks_mut(SAMPLE_CHUNK))
