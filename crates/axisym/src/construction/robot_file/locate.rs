@@ -1,0 +1,142 @@
+//! Where in a robot file a model error points: the span of the value and
+//! the field's TOML path (`arm[1].link[2].l`).
+
+use super::document::FileDoc;
+use crate::model::error::{LinkField, ModelError};
+use core::ops::Range;
+use toml::Spanned;
+
+/// Where in the file a model error points, and the field's path.
+pub(super) fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String) {
+    let link_span = |arm: usize, link: usize, field: Option<LinkField>| {
+        let Some(a) = doc.arm.get(arm.wrapping_sub(1)) else {
+            return (0..0, String::new());
+        };
+        let Some(l) = a.get_ref().link.get(link.wrapping_sub(1)) else {
+            return (a.span(), format!("arm[{arm}]"));
+        };
+        let path = format!("arm[{arm}].link[{link}]");
+        let d = l.get_ref();
+        match field {
+            Some(LinkField::A) => (d.a.span(), format!("{path}.a")),
+            Some(LinkField::H) => (d.h.span(), format!("{path}.h")),
+            Some(LinkField::L) => (d.l.span(), format!("{path}.l")),
+            Some(LinkField::P) => (d.p.span(), format!("{path}.p")),
+            Some(LinkField::Theta) => (
+                d.theta.as_ref().map_or(l.span(), |t| t.span()),
+                format!("{path}.theta"),
+            ),
+            None => (l.span(), path),
+        }
+    };
+    let arm_span = |arm: usize| match doc.arm.get(arm.wrapping_sub(1)) {
+        Some(a) => (a.span(), format!("arm[{arm}]")),
+        None => (0..0, String::new()),
+    };
+    let home = doc.home.get_ref();
+    let home_q = || {
+        (
+            home.q.as_ref().map_or(doc.home.span(), Spanned::span),
+            "home.q".to_string(),
+        )
+    };
+    match error {
+        ModelError::NonFinite { arm, link, field }
+        | ModelError::NonPositive {
+            arm, link, field, ..
+        } => link_span(*arm, *link, Some(*field)),
+        ModelError::DuplicateLink { arm, second, .. }
+        | ModelError::NotAParallelogram { arm, second, .. } => link_span(*arm, *second, None),
+        ModelError::HomeDoesNotClose { arm, link, .. }
+        | ModelError::HomeModeMismatch { arm, link, .. } => link_span(*arm, *link, None),
+        ModelError::EmptyArm { arm } => arm_span(*arm),
+        ModelError::NonFiniteOffset { arm } => match doc.arm.get(arm.wrapping_sub(1)) {
+            Some(a) => (
+                a.get_ref().offset.as_ref().map_or(a.span(), |o| o.span()),
+                format!("arm[{arm}].offset"),
+            ),
+            None => (0..0, String::new()),
+        },
+        ModelError::ParallelParallelograms { second_arm, .. } => arm_span(*second_arm),
+        ModelError::NonFiniteHome { field } if *field == "yaw" => (
+            home.yaw.as_ref().map_or(doc.home.span(), Spanned::span),
+            "home.yaw".into(),
+        ),
+        ModelError::NonFiniteHome { field } if *field == "q" => home_q(),
+        ModelError::NonFiniteHome { .. } => (
+            home.tcp.as_ref().map_or(doc.home.span(), Spanned::span),
+            "home.tcp".into(),
+        ),
+        ModelError::HomeReadingsDoNotAssemble { .. } | ModelError::HomeAmbiguous { .. } => home_q(),
+        ModelError::OutOfRange {
+            arm, link, field, ..
+        } => link_span(*arm, *link, Some(*field)),
+        ModelError::HomeSingular { .. } => (doc.home.span(), "home".into()),
+        ModelError::InvalidLimit { field, .. } => {
+            let table = doc.limits.as_ref();
+            let value = table.and_then(|t| match *field {
+                "column_radius" => t.get_ref().column_radius.as_ref(),
+                _ => t.get_ref().joint_cone.as_ref(),
+            });
+            let span = value
+                .map(Spanned::span)
+                .or_else(|| table.map(Spanned::span))
+                .unwrap_or(0..0);
+            (span, format!("limits.{field}"))
+        }
+        ModelError::InvalidDrive { field, .. } => {
+            let table = doc.drives.as_ref();
+            let value = table.and_then(|t| {
+                let t = t.get_ref();
+                match *field {
+                    "velocity" => t.velocity.as_ref(),
+                    "acceleration" => t.acceleration.as_ref(),
+                    "jerk" => t.jerk.as_ref(),
+                    _ => t.torque.as_ref(),
+                }
+            });
+            let span = value
+                .map(Spanned::span)
+                .or_else(|| table.map(Spanned::span))
+                .unwrap_or(0..0);
+            (span, format!("drives.{field}"))
+        }
+        ModelError::InvalidMass { field, index, .. } => {
+            let table = doc.mass.as_ref();
+            let span = table.and_then(|t| {
+                let t = t.get_ref();
+                let scalar = |v: &Option<Spanned<f64>>| v.as_ref().map(Spanned::span);
+                let array = |v: &Option<Spanned<[f64; 3]>>| v.as_ref().map(Spanned::span);
+                match *field {
+                    "gravity" => scalar(&t.gravity),
+                    "platform_mass" => scalar(&t.platform_mass),
+                    "platform_inertia_z" => scalar(&t.platform_inertia_z),
+                    "payload" => scalar(&t.payload),
+                    "arm_inertia" => array(&t.arm_inertia),
+                    "platform_com" => array(&t.platform_com),
+                    _ => t.link_mass.as_ref().map(Spanned::span),
+                }
+                .or(Some(table?.span()))
+            });
+            let path = match index {
+                Some(i) => format!("mass.{field}[{i}]"),
+                None => format!("mass.{field}"),
+            };
+            (span.unwrap_or(0..0), path)
+        }
+        ModelError::LinkMassCount { .. } => {
+            let table = doc.mass.as_ref();
+            let span = table
+                .and_then(|t| t.get_ref().link_mass.as_ref().map(Spanned::span))
+                .or_else(|| table.map(Spanned::span))
+                .unwrap_or(0..0);
+            (span, "mass.link_mass".into())
+        }
+        ModelError::ArmCount { .. }
+        | ModelError::ConstraintCount { .. }
+        | ModelError::TooFewParallelograms { .. } => match doc.arm.first() {
+            Some(a) => (a.span(), "arm".into()),
+            None => (doc.name.span(), "arm".into()),
+        },
+    }
+}
