@@ -7,7 +7,6 @@
 mod bounds;
 mod commands;
 mod csv_io;
-mod gcode;
 mod robot;
 mod stream;
 

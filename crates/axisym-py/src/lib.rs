@@ -783,6 +783,7 @@ fn _axisym(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyManipulator>()?;
     m.add_function(wrap_pyfunction!(design::design, m)?)?;
     m.add_function(wrap_pyfunction!(motion::trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(motion::trajectory_gcode, m)?)?;
     m.add("STATUS", PyTuple::new(m.py(), STATUS_NAMES)?)?;
     m.add("METHODS", PyTuple::new(m.py(), batch::method_names())?)?;
     m.add("CHUNK", batch::CHUNK)?;

@@ -2,11 +2,13 @@
 //! call, NumPy in and out.
 
 use crate::PyManipulator;
+use axisym::motion::gcode::{self, GcodePath};
 use axisym::motion::{plan, MotionLimits, Path, PlanOptions};
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use pyo3::types::PyList;
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -67,7 +69,6 @@ pub fn trajectory<'py>(
             )))
         }
     };
-    let m = &robot.inner;
     let limits = MotionLimits {
         velocity,
         acceleration,
@@ -75,19 +76,35 @@ pub fn trajectory<'py>(
         torque,
         feed,
         tcp_acceleration,
-    }
-    .or(&MotionLimits::from_drives(&m.spec().drives));
+        position: None,
+    };
     let options = PlanOptions {
         grid,
         period,
         max_condition,
     };
+    let path = match blend {
+        None => Path::spline(&points),
+        Some(tolerance) => Path::blended(&points, tolerance),
+    }
+    .map_err(value_error)?;
+    timed(py, robot, &path, limits, options)
+}
+
+/// Times `path` under `limits` (those not given from the robot file's
+/// `[drives]`) and returns the samples and the summary as a dict (the
+/// GIL released while it plans).
+fn timed<'py>(
+    py: Python<'py>,
+    robot: &PyManipulator,
+    path: &Path,
+    limits: MotionLimits,
+    options: PlanOptions,
+) -> PyResult<Bound<'py, PyDict>> {
+    let m = &robot.inner;
+    let limits = limits.or(&MotionLimits::from_drives(&m.spec().drives));
     let traj = py
         .detach(|| {
-            let path = match blend {
-                None => Path::spline(&points),
-                Some(tolerance) => Path::blended(&points, tolerance),
-            }?;
             // the robot's [mass] was validated with the robot file
             let dynamics = m
                 .spec()
@@ -97,7 +114,7 @@ pub fn trajectory<'py>(
             let inverse = dynamics
                 .as_ref()
                 .map(|d| d as &dyn axisym::motion::InverseDynamics);
-            plan(m, &path, &limits, &options, inverse)
+            plan(m, path, &limits, &options, inverse)
         })
         .map_err(value_error)?;
     let s = &traj.samples;
@@ -148,5 +165,81 @@ pub fn trajectory<'py>(
         .collect();
     summary.set_item("binding", binding)?;
     d.set_item("summary", summary)?;
+    Ok(d)
+}
+
+/// Times a G-code program (LinuxCNC dialect, read by the library's
+/// ``motion::gcode``, as ``axisym trajectory --gcode`` does): its
+/// programmed feeds are TCP speed limits on their lines, corners are
+/// blended within ``blend`` (m, default 0.5 mm, or the program's G64 P).
+/// ``start`` is where the robot is when it begins (m, default home),
+/// ``origin`` where the program's zero is in the robot's frame (m). The
+/// limits are those of :func:`trajectory`.
+///
+/// Returns the dict of :func:`trajectory` (the same samples, bit for bit,
+/// as the command line writes), with ``gcode``: a list, per line, of dicts
+/// ``line``, ``code``, ``programmed_feed``, ``allowed_feed`` (m/s, the
+/// largest TCP speed the joints' velocity limits allow all along the line),
+/// ``limited_by_arm``, ``from`` and ``to`` (m of ``s``). Raises
+/// ``ValueError`` naming the line for a program it cannot read or time.
+#[pyfunction]
+#[pyo3(signature = (robot, program, *, start = None, origin = None, velocity = None, acceleration = None, jerk = None, torque = None, feed = None, tcp_acceleration = None, period = 1e-3, blend = None, grid = None, max_condition = 1e3))]
+#[allow(clippy::too_many_arguments)]
+pub fn trajectory_gcode<'py>(
+    py: Python<'py>,
+    robot: &PyManipulator,
+    program: &str,
+    start: Option<[f64; 3]>,
+    origin: Option<[f64; 3]>,
+    velocity: Option<[f64; 3]>,
+    acceleration: Option<[f64; 3]>,
+    jerk: Option<[f64; 3]>,
+    torque: Option<[f64; 3]>,
+    feed: Option<f64>,
+    tcp_acceleration: Option<f64>,
+    period: f64,
+    blend: Option<f64>,
+    grid: Option<usize>,
+    max_condition: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let m = &robot.inner;
+    let text = gcode::read(
+        program,
+        start.unwrap_or(m.home().tcp),
+        origin.unwrap_or([0.0; 3]),
+    )
+    .map_err(value_error)?;
+    let path = GcodePath::new(&text, blend.unwrap_or(gcode::DEFAULT_BLEND)).map_err(value_error)?;
+    let limits = MotionLimits {
+        velocity,
+        acceleration,
+        jerk,
+        torque,
+        feed,
+        tcp_acceleration,
+        position: None,
+    };
+    let options = PlanOptions {
+        grid,
+        period,
+        max_condition,
+    };
+    let d = timed(py, robot, &path.path, limits, options)?;
+    let velocity = limits
+        .or(&MotionLimits::from_drives(&m.spec().drives))
+        .velocity;
+    let lines = PyList::empty(py);
+    for f in path.line_feeds(m, &text, velocity) {
+        let line = PyDict::new(py);
+        line.set_item("line", f.line)?;
+        line.set_item("code", f.code)?;
+        line.set_item("programmed_feed", f.programmed)?;
+        line.set_item("allowed_feed", f.allowed)?;
+        line.set_item("limited_by_arm", f.limiting_arm)?;
+        line.set_item("from", f.from)?;
+        line.set_item("to", f.to)?;
+        lines.append(line)?;
+    }
+    d.set_item("gcode", lines)?;
     Ok(d)
 }

@@ -8,6 +8,7 @@
 use super::draw::{plot_error, render, Picture};
 use crate::csv_io;
 use anyhow::{anyhow, bail, Context, Result};
+use axisym::motion::gcode::{self, GcodePath};
 use axisym::motion::{self, MotionError, MotionLimits, Path, PlanOptions, Trajectory};
 use axisym::Manipulator;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -41,10 +42,10 @@ pub struct Args {
     #[arg(long, value_name = "PROGRAM.ngc")]
     pub gcode: Option<PathBuf>,
     /// With --gcode: where the program's zero is in the robot's frame (m).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_triple, allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_triple, allow_hyphen_values = true, requires = "gcode")]
     pub origin: Option<[f64; 3]>,
     /// With --gcode: where the robot starts (m, robot frame; default home).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_triple, allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_triple, allow_hyphen_values = true, requires = "gcode")]
     pub start: Option<[f64; 3]>,
     /// A polyline through the waypoints with every corner rounded by a blend
     /// that passes within this distance of it (m); 0 stops at each corner.
@@ -53,16 +54,16 @@ pub struct Args {
     #[arg(long, value_name = "M")]
     pub blend: Option<f64>,
     /// Joint velocity limits v1,v2,v3 (rad/s, or deg/s with --degrees).
-    #[arg(long, value_name = "V1,V2,V3", value_parser = parse_triple)]
+    #[arg(long, value_name = "V1,V2,V3", value_parser = parse_triple, allow_negative_numbers = true)]
     pub velocity: Option<[f64; 3]>,
     /// Joint acceleration limits (rad/s², or deg/s² with --degrees).
-    #[arg(long, value_name = "A1,A2,A3", value_parser = parse_triple)]
+    #[arg(long, value_name = "A1,A2,A3", value_parser = parse_triple, allow_negative_numbers = true)]
     pub acceleration: Option<[f64; 3]>,
     /// Joint jerk limits (rad/s³, or deg/s³ with --degrees).
-    #[arg(long, value_name = "J1,J2,J3", value_parser = parse_triple)]
+    #[arg(long, value_name = "J1,J2,J3", value_parser = parse_triple, allow_negative_numbers = true)]
     pub jerk: Option<[f64; 3]>,
     /// Drive torque limits (N·m; needs the robot file's [mass]).
-    #[arg(long, value_name = "T1,T2,T3", value_parser = parse_triple)]
+    #[arg(long, value_name = "T1,T2,T3", value_parser = parse_triple, allow_negative_numbers = true)]
     pub torque: Option<[f64; 3]>,
     /// TCP speed limit (m/s).
     #[arg(long, value_name = "M/S")]
@@ -71,7 +72,12 @@ pub struct Args {
     #[arg(long, value_name = "M/S2")]
     pub tcp_acceleration: Option<f64>,
     /// The servo period (s).
-    #[arg(long, value_name = "S", default_value_t = 1e-3)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1e-3,
+        allow_negative_numbers = true
+    )]
     pub period: f64,
     /// Gridpoints of the timing over the whole path (default: chosen from
     /// the path's and the joint path's curvature).
@@ -161,6 +167,7 @@ fn limits(m: &Manipulator, args: &Args) -> MotionLimits {
         torque: args.torque,
         feed: args.feed,
         tcp_acceleration: args.tcp_acceleration,
+        position: None,
     };
     flags.or(&MotionLimits::from_drives(&m.spec().drives))
 }
@@ -181,101 +188,48 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     time_and_write(&m, &path, args, None)
 }
 
-/// The default corner blend of a G-code program (m).
-const GCODE_BLEND: f64 = 0.5e-3;
-
-/// `--gcode`: the program as a polyline (arcs as chords within a tenth of
-/// the blend), corners blended, each segment's feed its line's F (rapids:
-/// the joints alone).
+/// `--gcode`: the program read and turned into a path by the library
+/// (`axisym::motion::gcode`), each segment's feed its line's F (rapids: the
+/// joints alone); a report per line of the feed the joints allow.
 fn run_gcode(m: &Manipulator, program: &FsPath, args: &Args) -> Result<ExitCode> {
     let name = program.display().to_string();
     let text = std::fs::read_to_string(program)
         .with_context(|| format!("cannot read G-code program `{name}`"))?;
     let start = args.start.unwrap_or(m.home().tcp);
-    let prog = crate::gcode::read(&text, start, args.origin.unwrap_or([0.0; 3]))
-        .map_err(|e| anyhow!("{name}, {e:#}"))?;
-    let blend = args.blend.unwrap_or(GCODE_BLEND);
-    let (points, owners) = prog.polyline((0.1 * blend).max(1e-6));
-    let feeds: Vec<f64> = owners
-        .iter()
-        .map(|&i| prog.moves[i].feed.unwrap_or(f64::INFINITY))
-        .collect();
-    let path = Path::blended(&points, blend)
-        .and_then(|p| p.with_feeds(feeds))
+    let prog = gcode::read(&text, start, args.origin.unwrap_or([0.0; 3]))
+        .map_err(|e| anyhow!("{name}, {e}"))?;
+    let path = GcodePath::new(&prog, args.blend.unwrap_or(gcode::DEFAULT_BLEND))
         .map_err(|e| anyhow!("{name}: {e}"))?;
-    let lines = feed_report(m, &path, &prog, &owners, args);
+    let lines = feed_report(m, &path, &prog, args);
     let report = serde_json::json!({ "gcode": lines });
-    let code = time_and_write(m, &path, args, Some(report))?;
-    Ok(code)
+    time_and_write(m, &path.path, args, Some(report))
 }
 
 /// Per G-code line: the programmed feed and the largest TCP speed the
-/// joints' velocity limits allow anywhere on its path (the smallest over the
-/// line, sampled), and which arm sets it; printed for the lines the joints
-/// slow down.
+/// joints' velocity limits allow anywhere on its path, and which arm sets
+/// it ([`GcodePath::line_feeds`]); printed for the lines the joints slow
+/// down.
 fn feed_report(
     m: &Manipulator,
-    path: &Path,
-    prog: &crate::gcode::Program,
-    owners: &[usize],
+    path: &GcodePath,
+    prog: &gcode::Program,
     args: &Args,
 ) -> Vec<serde_json::Value> {
-    let velocity = limits(m, args).velocity;
-    let mut out = Vec::new();
+    let feeds = path.line_feeds(m, prog, limits(m, args).velocity);
     let mut slowed = Vec::new();
-    let bounds = path.waypoint_s();
-    let mut ik = axisym::ik::PathIk::new(m);
-    for (index, mv) in prog.moves.iter().enumerate() {
-        let segments: Vec<usize> = (0..owners.len()).filter(|&i| owners[i] == index).collect();
-        let (Some(&first), Some(&last)) = (segments.first(), segments.last()) else {
-            continue;
-        };
-        let (from, to) = (bounds[first], bounds[last + 1]);
-        let mut allowed = f64::INFINITY;
-        let mut arm = None;
-        if let Some(v) = velocity {
-            for j in 0..=32 {
-                let s = from + (to - from) * j as f64 / 32.0;
-                let p = path.at(s);
-                let Ok(sol) = ik.solve(p.p) else { continue };
-                let c = axisym::analysis::Configuration::new(p.p, sol);
-                let Ok(d) = axisym::analysis::path_derivatives(m, &c, p.dp, p.ddp) else {
-                    continue;
-                };
-                let speed = (p.dp[0] * p.dp[0] + p.dp[1] * p.dp[1] + p.dp[2] * p.dp[2]).sqrt();
-                for (k, (limit, dq)) in v.iter().zip(d.dq).enumerate() {
-                    let bound = limit / dq.abs() * speed;
-                    if bound < allowed {
-                        allowed = bound;
-                        arm = Some(k + 1);
-                    }
-                }
-            }
-        }
-        let programmed = mv
-            .feed
-            .filter(|_| !matches!(mv.kind, crate::gcode::MoveKind::Rapid));
-        if let (Some(f), true) = (programmed, allowed.is_finite()) {
-            if allowed < f {
+    for f in &feeds {
+        if let (Some(programmed), Some(allowed)) = (f.programmed, f.allowed) {
+            if allowed < programmed {
                 slowed.push(format!(
                     "  line {}: {} programmed {:.0} mm/min, the joints allow {:.0} (arm {})",
-                    mv.line,
-                    mv.kind.code(),
-                    f * 60e3,
+                    f.line,
+                    f.code,
+                    programmed * 60e3,
                     allowed * 60e3,
-                    arm.unwrap_or(0)
+                    f.limiting_arm.unwrap_or(0)
                 ));
             }
         }
-        out.push(serde_json::json!({
-            "line": mv.line,
-            "code": mv.kind.code(),
-            "programmed_feed": programmed,
-            "allowed_feed": allowed.is_finite().then_some(allowed),
-            "limited_by_arm": arm,
-            "from": from,
-            "to": to,
-        }));
     }
     let mut text = format!(
         "gcode: {} moves, {:.4} m of path\n",
@@ -295,7 +249,20 @@ fn feed_report(
         }
     }
     let _ = std::io::stderr().write_all(text.as_bytes());
-    out
+    feeds
+        .iter()
+        .map(|f| {
+            serde_json::json!({
+                "line": f.line,
+                "code": f.code,
+                "programmed_feed": f.programmed,
+                "allowed_feed": f.allowed,
+                "limited_by_arm": f.limiting_arm,
+                "from": f.from,
+                "to": f.to,
+            })
+        })
+        .collect()
 }
 
 /// Positions of the progress bar (per mille of each step).

@@ -213,8 +213,23 @@ fn check_drives(drives: &Drives) -> Result<(), ModelError> {
             }
         }
     }
+    for (k, [min, max]) in drives.position.iter().flatten().enumerate() {
+        let finite = |v: f64| v.is_finite() && v.abs() <= MAX_READING;
+        if !(finite(*min) && finite(*max) && min < max) {
+            return Err(ModelError::InvalidPositionRange {
+                arm: k + 1,
+                min: *min,
+                max: *max,
+                max_size: MAX_READING,
+            });
+        }
+    }
     Ok(())
 }
+
+/// The largest size of a joint reading a robot file may give (rad), as the
+/// solvers take (`|q| ≤ 1e6`).
+const MAX_READING: f64 = 1e6;
 
 /// Every mass-model value is finite and not negative; `link_mass` has one
 /// value or one per link.

@@ -254,6 +254,19 @@ pub enum ModelError {
         /// The value given.
         value: f64,
     },
+    /// A drive's position range (`[drives] position`) is not an interval of
+    /// finite readings, min below max.
+    #[error("drives: `position` of arm {arm} must be [min, max] with finite min < max (rad, at most {max_size:e} in size), it is [{min}, {max}]")]
+    InvalidPositionRange {
+        /// The arm (from 1).
+        arm: usize,
+        /// The lower end given (rad).
+        min: f64,
+        /// The upper end given (rad).
+        max: f64,
+        /// The largest size of a reading taken (rad).
+        max_size: f64,
+    },
     /// A mass-model value (`[mass]`) is negative or not finite.
     #[error("mass: `{field}`{at} must be a finite number ≥ 0, it is {value}", at = match index { Some(i) => alloc::format!("[{i}]"), None => String::new() })]
     InvalidMass {

@@ -119,6 +119,24 @@ pub enum MotionError {
         /// The most allowed.
         max: usize,
     },
+    /// The path takes an arm beyond its range of travel
+    /// ([`super::MotionLimits::position`]).
+    #[error("the path takes arm {arm} to {q:.6} rad at s = {s:.6} m (TCP [{:.6}, {:.6}, {:.6}]), beyond its range [{:.6}, {:.6}] rad", tcp[0], tcp[1], tcp[2], range[0], range[1])]
+    PositionLimit {
+        /// Where along the path (m).
+        s: f64,
+        /// The TCP there (m).
+        tcp: [f64; 3],
+        /// The arm (from 1).
+        arm: usize,
+        /// Its reading there (rad).
+        q: f64,
+        /// Its range (rad).
+        range: [f64; 2],
+    },
+    /// A G-code program that cannot be timed as written.
+    #[error(transparent)]
+    Gcode(#[from] super::gcode::GcodeError),
     /// No timing satisfies the limits there, not even at rest (a torque
     /// limit below the gravity torque, for example).
     #[error("no motion satisfies the limits at s = {s:.6} m (not even at rest there)")]
@@ -145,6 +163,7 @@ impl MotionError {
                 | MotionError::NoDerivative { .. }
                 | MotionError::BranchChange { .. }
                 | MotionError::Infeasible { .. }
+                | MotionError::PositionLimit { .. }
         )
     }
 }

@@ -30,6 +30,10 @@ pub struct MotionLimits {
     pub feed: Option<f64>,
     /// TCP acceleration `|p̈| ≤ tcp_acceleration` (m/s²).
     pub tcp_acceleration: Option<f64>,
+    /// `position[k][0] ≤ q_k ≤ position[k][1]` (rad): the arms' ranges of
+    /// travel; a path that leaves them is refused
+    /// ([`MotionError::PositionLimit`]).
+    pub position: Option<[[f64; 2]; 3]>,
 }
 
 impl MotionLimits {
@@ -42,6 +46,7 @@ impl MotionLimits {
             torque: drives.torque,
             feed: None,
             tcp_acceleration: None,
+            position: drives.position,
         }
     }
 
@@ -63,6 +68,7 @@ impl MotionLimits {
             torque: self.torque.or(fallback.torque),
             feed: self.feed.or(fallback.feed),
             tcp_acceleration: self.tcp_acceleration.or(fallback.tcp_acceleration),
+            position: self.position.or(fallback.position),
         }
     }
 
@@ -111,6 +117,15 @@ impl MotionLimits {
                         value,
                     });
                 }
+            }
+        }
+        for (k, [min, max]) in self.position.iter().flatten().enumerate() {
+            if !(min.is_finite() && max.is_finite() && min < max) {
+                return Err(MotionError::InvalidLimit {
+                    field: "position",
+                    arm: Some(k + 1),
+                    value: if min.is_finite() { *max } else { *min },
+                });
             }
         }
         if self.velocity.is_none() && self.feed.is_none() {

@@ -13,6 +13,8 @@
 //! | [`plan()`] (`plan`) | the whole: timing, jerk passes, sampling, checks; [`plan_with_progress()`] reports [`Progress`] (`progress`) |
 //! | [`MotionLimits`], [`PlanOptions`] (`limits`) | what must hold, and how |
 //! | [`Trajectory`] (`trajectory`) | the samples and the summary |
+//! | `position` | the arms' ranges of travel, checked on the grid and on the samples |
+//! | [`gcode`] | G-code programs: the reader, and a program as the path the timing takes |
 //! | `torque` | the mass model's inverse dynamics ([`crate::dynamics::Dynamics`]) as the timing's [`InverseDynamics`] |
 //!
 //! ```
@@ -36,11 +38,13 @@
 
 mod binding;
 mod error;
+pub mod gcode;
 mod joint_path;
 mod limits;
 mod lp;
 mod path;
 mod plan;
+mod position;
 mod progress;
 mod time_law;
 mod topp;

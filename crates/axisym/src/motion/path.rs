@@ -221,11 +221,39 @@ impl Path {
     /// As [`Path::spline`], and [`MotionError::InvalidOption`] for a negative
     /// or non-finite tolerance.
     pub fn blended(waypoints: &[[f64; 3]], tolerance: f64) -> Result<Path, MotionError> {
-        if !(tolerance.is_finite() && tolerance >= 0.0) {
+        Self::blended_each(waypoints, &alloc::vec![tolerance; waypoints.len()])
+    }
+
+    /// [`Path::blended`] with a tolerance for each corner: `tolerances[i]`
+    /// for waypoint `i` (one per waypoint; the first and the last are not
+    /// corners and are ignored). A G-code program's G64 P… and G61, for
+    /// example.
+    ///
+    /// ```
+    /// use axisym::motion::Path;
+    /// let w = [[1.0, 0.0, 0.0], [1.2, 0.0, 0.0], [1.2, 0.2, 0.0], [1.0, 0.2, 0.0]];
+    /// let path = Path::blended_each(&w, &[0.0, 0.0, 5e-3, 0.0])?;
+    /// assert_eq!(path.stops().len(), 1); // the sharp corner at waypoint 1
+    /// # Ok::<(), axisym::motion::MotionError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// As [`Path::blended`], and [`MotionError::InvalidOption`] for a count
+    /// that is not one per waypoint.
+    pub fn blended_each(waypoints: &[[f64; 3]], tolerances: &[f64]) -> Result<Path, MotionError> {
+        if let Some(&tolerance) = tolerances.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
             return Err(MotionError::InvalidOption {
                 option: "blend",
                 value: tolerance,
                 rule: "a finite distance ≥ 0 m",
+            });
+        }
+        if tolerances.len() != waypoints.len() {
+            return Err(MotionError::InvalidOption {
+                option: "blend tolerances",
+                value: tolerances.len() as f64,
+                rule: "one per waypoint",
             });
         }
         let chords = check_waypoints(waypoints)?;
@@ -242,6 +270,7 @@ impl Path {
         for i in 1..n - 1 {
             let (e1, e2) = (dirs[i - 1], dirs[i]);
             let cos = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
+            let tolerance = tolerances[i];
             if tolerance == 0.0 || !(-1.0 + 1e-9..=1.0 - 1e-12).contains(&cos) {
                 // no blend asked for, no corner, or the path turns back on
                 // itself: the robot stops there and reverses

@@ -364,6 +364,7 @@ pub fn plan_with_progress(
             options.max_condition,
             max_points / bounds.len(),
         )?;
+        super::position::check(limits.position, points.iter().map(|p| (p.s, p.tcp, p.q)))?;
         let torque = match dynamics {
             Some(d) if limits.torque.is_some() => Some(torque_rows(m, &points, d)?),
             _ => None,
@@ -467,6 +468,7 @@ fn sample_and_check(
                 })
             },
         )?;
+        super::position::check(limits.position, samples.iter().map(|x| (x.s, x.tcp, x.q)))?;
         let (p, need) = check(&samples, &statics, limits, path, period);
         peaks = p;
         if need <= 1.0 || attempt == 5 {

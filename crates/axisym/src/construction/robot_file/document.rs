@@ -37,6 +37,8 @@ pub(super) struct DrivesDoc {
     pub(super) jerk: Option<Spanned<[f64; 3]>>,
     #[serde(default)]
     pub(super) torque: Option<Spanned<[f64; 3]>>,
+    #[serde(default)]
+    pub(super) position: Option<Spanned<[[f64; 2]; 3]>>,
 }
 
 /// `link_mass`: one number for all links, or an array of one per link.
@@ -156,6 +158,7 @@ pub(super) fn to_spec(doc: &FileDoc) -> ManipulatorSpec {
                 acceleration: get(&d.acceleration),
                 jerk: get(&d.jerk),
                 torque: get(&d.torque),
+                position: d.position.as_ref().map(|v| *v.get_ref()),
             }
         }),
         mass: doc.mass.as_ref().map(|m| {

@@ -101,6 +101,14 @@ pub(super) fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String
                 .unwrap_or(0..0);
             (span, format!("drives.{field}"))
         }
+        ModelError::InvalidPositionRange { arm, .. } => {
+            let table = doc.drives.as_ref();
+            let span = table
+                .and_then(|t| t.get_ref().position.as_ref().map(Spanned::span))
+                .or_else(|| table.map(Spanned::span))
+                .unwrap_or(0..0);
+            (span, format!("drives.position[{arm}]"))
+        }
         ModelError::InvalidMass { field, index, .. } => {
             let table = doc.mass.as_ref();
             let span = table.and_then(|t| {

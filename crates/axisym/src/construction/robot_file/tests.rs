@@ -95,6 +95,7 @@ fn drives_and_mass_round_trip_and_bad_entries_point_at_the_field() {
         acceleration: Some([30.0, 30.0, 30.0]),
         jerk: None,
         torque: Some([40.0, 40.0, 40.0]),
+        position: Some([[-1.0, 1.0], [-2.0, 0.5], [-3.0, 3.0]]),
     };
     spec.mass = Some(MassModel {
         arm_inertia: [0.1, 0.2, 0.3],
@@ -126,6 +127,23 @@ fn drives_and_mass_round_trip_and_bad_entries_point_at_the_field() {
     assert_eq!(parse(&bad).unwrap_err().field, "drives.velocity");
     let bad = text.replace("velocity = [3.0, 3.5, 4.0]", "velocity = [3.0, 3.5]");
     assert!(parse(&bad).is_err());
+    assert!(
+        text.contains("position = [[-1.0, 1.0], [-2.0, 0.5], [-3.0, 3.0]]\n"),
+        "{text}"
+    );
+    for (range, arm) in [("[0.5, -2.0]", 2), ("[-2.0, nan]", 2), ("[-2.0, 1e9]", 2)] {
+        let bad = text.replace("[-2.0, 0.5]", range);
+        let err = parse(&bad).unwrap_err();
+        assert_eq!(
+            err.field,
+            format!("drives.position[{arm}]"),
+            "{range}: {err}"
+        );
+        assert_eq!(err.line, line_of(&bad, "position"));
+        assert!(err.message.contains("min < max"), "{err}");
+    }
+    let bad = text.replace("[-2.0, 0.5]", "[-2.0]");
+    assert!(parse(&bad).is_err(), "a range of one number");
 
     let bad = text.replace("payload = 0.5", "payload = -0.5");
     let err = parse(&bad).unwrap_err();

@@ -49,6 +49,10 @@ pub fn to_toml(spec: &ManipulatorSpec) -> String {
                 let _ = writeln!(out, "{field} = {}", v3(v));
             }
         }
+        if let Some(p) = spec.drives.position {
+            let r = |k: usize| format!("[{}, {}]", f(p[k][0]), f(p[k][1]));
+            let _ = writeln!(out, "position = [{}, {}, {}]", r(0), r(1), r(2));
+        }
     }
     if let Some(mass) = &spec.mass {
         let _ = writeln!(out, "\n[mass]\ngravity = {}", f(mass.gravity));
