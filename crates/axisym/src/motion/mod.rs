@@ -14,6 +14,7 @@
 //! | [`MotionLimits`], [`PlanOptions`] (`limits`) | what must hold, and how |
 //! | [`Trajectory`] (`trajectory`) | the samples and the summary |
 //! | `position` | the arms' ranges of travel, checked on the grid and on the samples |
+//! | [`controller`] | for a Cartesian planner (LinuxCNC): TCP limits that keep the joints within theirs over a work volume, and the G-code post-processor |
 //! | [`gcode`] | G-code programs: the reader, and a program as the path the timing takes |
 //! | `torque` | the mass model's inverse dynamics ([`crate::dynamics::Dynamics`]) as the timing's [`InverseDynamics`] |
 //!
@@ -37,6 +38,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod binding;
+pub mod controller;
 mod error;
 pub mod gcode;
 mod joint_path;

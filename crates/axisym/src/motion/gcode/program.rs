@@ -161,6 +161,32 @@ impl Move {
         ]
     }
 
+    /// The unit tangent at the fraction `t` of the move, in the direction of
+    /// travel (`[0, 0, 0]` for a move of no length).
+    pub fn tangent_at(&self, t: f64) -> [f64; 3] {
+        let d = match self.kind {
+            MoveKind::Arc { center, turns, .. } => {
+                let (r0, r1) = self.radii(center);
+                let a0 = (self.start[1] - center[1]).atan2(self.start[0] - center[0]);
+                let (sin, cos) = (a0 + turns * t).sin_cos();
+                let radius = r0 + (r1 - r0) * t;
+                let dr = r1 - r0;
+                [
+                    dr * cos - radius * sin * turns,
+                    dr * sin + radius * cos * turns,
+                    self.end[2] - self.start[2],
+                ]
+            }
+            _ => sub(self.end, self.start),
+        };
+        let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if n > 0.0 {
+            [d[0] / n, d[1] / n, d[2] / n]
+        } else {
+            [0.0; 3]
+        }
+    }
+
     /// The XY distances of the start and the end from `center`.
     fn radii(&self, center: [f64; 3]) -> (f64, f64) {
         let r0 = (self.start[0] - center[0]).hypot(self.start[1] - center[1]);
