@@ -11,16 +11,20 @@
     through its cubic interpolator, so joint.N.pos-cmd[i] is compared with
     (ik[i-3] + 4 ik[i-2] + ik[i-1]) / 6; the plain delays ik[i-d], d = 0..3,
     are reported too, to show that this alignment is the one that fits.
-(b) gaps in halsampler's sample numbers (and `overrun` lines);
+(b) lost samples: gaps in the servo-cycle counter column
+    (axisym-run-cycles.out), the sampler's overrun count (run's trailer
+    `# overruns N`), gaps in halsampler's numbers and `overrun` lines
+    (halsampler numbers only the samples that reached its FIFO, so its
+    numbers alone never show a loss);
 (c) per joint: peak |vel-cmd| / [JOINT_n] MAX_VELOCITY, and peak
     acceleration (a 5-sample moving average of the vel-cmd differences over
     the servo period) / MAX_ACCELERATION; the joint's range against
     MIN_LIMIT/MAX_LIMIT;
 (d) the motion's duration: first to last sample where a joint moves.
 
-Checks cover the program's samples (from the `# program_start_sample` and
-`# program_end_sample` trailer that run writes; without it, every sample
-whose pose the IK solves, after the last one it does not). Everything about
+Checks cover the program's samples: those whose axisym-run.phase column
+(set by run's driver) is 1 (running) or 2 (ended); in a log without it,
+every sample after the last one whose pose the IK does not solve. Everything about
 the machine comes from the INI: the joints' count and limits
 ([KINS] JOINTS, [JOINT_n]), the servo period ([EMCMOT] SERVO_PERIOD), the
 units ([KINS] KINEMATICS units=, else [TRAJ] LINEAR_UNITS).
@@ -53,15 +57,16 @@ class Bad(Exception):
 
 
 def read_samples(path):
-    """(header columns, meta {key: int}, sample numbers, data rows, overrun lines)."""
-    columns, meta, rows, overruns = None, {}, [], 0
+    """(header columns, sample numbers, data rows, overrun lines, trailer
+    {key: int}: `# overruns N`, the samples the full FIFO lost)."""
+    columns, rows, overruns, meta = None, [], 0, {}
     with open(path) as f:
         for line in f:
             if line.startswith("#"):
                 words = line[1:].split()
                 if words and words[0] == "sample":
                     columns = words
-                elif len(words) == 2:
+                elif len(words) == 2 and words[1].lstrip("-").isdigit():
                     meta[words[0]] = int(words[1])
                 continue
             if line.strip() == "overrun":
@@ -76,7 +81,7 @@ def read_samples(path):
     if not rows:
         raise Bad(f"{path}: no samples")
     data = np.array(rows, dtype=float)
-    return columns, meta, data[:, 0].astype(np.int64), data, overruns
+    return columns, data[:, 0].astype(np.int64), data, overruns, meta
 
 
 def column(columns, data, name):
@@ -134,40 +139,56 @@ def moving_average(x, k):
 
 def check(args):
     n, units, joints, T = machine(args.ini, args.units)
-    columns, meta, num, data, overruns = read_samples(args.samples)
+    columns, num, data, overruns, meta = read_samples(args.samples)
     q = np.stack([column(columns, data, f"joint.{j}.pos-cmd") for j in range(n)], axis=1)
     v = np.stack([column(columns, data, f"joint.{j}.vel-cmd") for j in range(n)], axis=1)
     xyz = np.stack([column(columns, data, f"axis.{a}.pos-cmd") for a in "xyz"], axis=1)
     report = {"samples": args.samples, "robot": args.robot, "ini": args.ini, "units": units,
               "servo_period_s": T, "count": int(len(num))}
 
-    # (b) gaps
+    # (b) gaps: halsampler numbers only the samples that reached its FIFO, so
+    # its numbers cannot show a loss; the servo-cycle counter column can,
+    # and run's trailer gives the sampler's overrun count
     steps = np.diff(num)
     gaps = [[int(num[i]), int(num[i + 1])] for i in np.nonzero(steps != 1)[0]]
+    cycle_gaps, lost = [], None
+    cycles = np.arange(len(num), dtype=np.int64)  # consecutive, without the counter
+    if "axisym-run-cycles.out" in columns:
+        cycles = np.rint(column(columns, data, "axisym-run-cycles.out")).astype(np.int64)
+        for i in np.nonzero(np.diff(cycles) != 1)[0]:
+            cycle_gaps.append([int(num[i]), int(num[i + 1]), int(cycles[i + 1] - cycles[i] - 1)])
+        lost = int(sum(g[2] for g in cycle_gaps))
+    fifo_overruns = meta.get("overruns")
     report["gaps"] = {"first_sample": int(num[0]), "last_sample": int(num[-1]),
-                      "gaps": gaps, "overrun_lines": overruns}
-    gaps_ok = not gaps and overruns == 0
+                      "gaps": gaps, "overrun_lines": overruns,
+                      "servo_cycle_gaps": cycle_gaps, "servo_cycles_lost": lost,
+                      "sampler_overruns": fifo_overruns}
+    gaps_ok = (not gaps and overruns == 0 and not cycle_gaps
+               and (fifo_overruns or 0) == 0)
 
     # the program's samples
     ik, ok = run_ik(args.axisym, args.robot, xyz * METRES_PER_UNIT[units])
-    if "program_start_sample" in meta:
-        lo = int(np.searchsorted(num, meta["program_start_sample"]))
-        hi = len(num)
+    if "axisym-run.phase" in columns:
+        running = np.nonzero(column(columns, data, "axisym-run.phase") >= 1)[0]
+        if not len(running):
+            raise Bad("the program never started (no sample has axisym-run.phase >= 1)")
+        lo, hi, origin = int(running[0]), int(running[-1]) + 1, "axisym-run.phase >= 1"
     else:
         bad = np.nonzero(~ok)[0]
-        lo = int(bad[-1] + 1) if len(bad) else 0
-        hi = len(num)
+        lo, hi, origin = (int(bad[-1] + 1) if len(bad) else 0), len(num), "first solvable pose"
     if hi - lo < 10:
         raise Bad("fewer than 10 samples in the program's window")
     report["window"] = {"first_sample": int(num[lo]), "last_sample": int(num[hi - 1]),
-                        "from": "program_start_sample" if "program_start_sample" in meta
-                        else "first solvable pose"}
+                        "from": origin}
 
     # (a) IK, aligned; rows i in [lo+3, hi) whose three IK poses solve
     idx = np.arange(max(lo, 3), hi)
     solved = ok[idx - 1] & ok[idx - 2] & ok[idx - 3]
     unsolved = int((~solved).sum())
-    idx = idx[solved]
+    # rows whose three poses are the three cycles before (no loss between)
+    whole = cycles[idx] - cycles[idx - 3] == 3
+    across = int((solved & ~whole).sum())
+    idx = idx[solved & whole]
     fits = {}
     cubic = (ik[idx - 3] + 4 * ik[idx - 2] + ik[idx - 1]) / 6
     fits["cubic, 2-cycle delay: (ik[i-3] + 4 ik[i-2] + ik[i-1]) / 6"] = float(np.max(np.abs(q[idx] - cubic)))
@@ -177,6 +198,7 @@ def check(args):
     per_joint = np.max(np.abs(q[idx] - cubic), axis=0)
     report["ik"] = {"max_abs_deg": ik_err, "per_joint_deg": per_joint.tolist(),
                     "compared": int(len(idx)), "unsolved_poses_skipped": unsolved,
+                    "skipped_across_lost_samples": across,
                     "alignments_deg": fits, "tolerance_deg": args.ik_tolerance,
                     "best": min(fits, key=fits.get)}
     ik_ok = len(idx) > 0 and ik_err <= args.ik_tolerance
@@ -187,10 +209,17 @@ def check(args):
     if len(moving):
         m0, m1 = lo + int(moving[0]), lo + int(moving[-1]) + 1
         report["motion"] = {"first_sample": int(num[m0]), "last_sample": int(num[m1]),
-                            "seconds": float((num[m1] - num[m0]) * T)}
+                            "seconds": float((cycles[m1] - cycles[m0]) * T)}
     else:
         report["motion"] = {"first_sample": None, "last_sample": None, "seconds": 0.0}
-    acc = moving_average(np.diff(v[w], axis=0), 5) / T if hi - lo > 6 else np.zeros((1, n))
+    # acceleration: vel-cmd differences of consecutive cycles only
+    dv = np.diff(v[w], axis=0)
+    consecutive = np.diff(cycles[w]) == 1
+    mean = moving_average(dv, 5) if len(dv) >= 5 else np.zeros((1, n))
+    whole5 = moving_average(consecutive[:, None].astype(float), 5)[:, 0] == 1 if len(dv) >= 5 else [True]
+    acc = mean[np.asarray(whole5, dtype=bool)] / T
+    if not len(acc):
+        acc = np.zeros((1, n))
     jr = []
     for j, lim in enumerate(joints):
         peak_v = float(np.max(np.abs(v[w, j])))
@@ -213,8 +242,10 @@ def check(args):
                  + " ".join(f"{e:.1e}" for e in per_joint)
                  + f") over {len(idx)} samples, cubic 2-cycle alignment; plain delays: {alt}"
                  + f"  [{flag(ik_ok)} <= {args.ik_tolerance:g}]")
-    lines.append(f"gaps    {len(gaps)} gaps, {overruns} overruns in samples {num[0]}..{num[-1]}"
-                 + f"  [{flag(gaps_ok)}]")
+    counted = ("no servo-cycle counter column" if lost is None else
+               f"{len(cycle_gaps)} gaps in the servo-cycle counter ({lost} cycles lost)")
+    lines.append(f"gaps    {counted}, sampler overruns {fifo_overruns}, {len(gaps)} gaps in "
+                 f"halsampler's numbers {num[0]}..{num[-1]}  [{flag(gaps_ok)}]")
     expect_ok = True
     for r in jr:
         j = r["joint"]

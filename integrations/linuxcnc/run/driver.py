@@ -11,6 +11,9 @@ It reads its job from the environment (set by `run`):
   AXISYM_RUN_OUT       the output folder: samples.txt, result.json
   AXISYM_RUN_TIMEOUT   seconds the program may take (default 300)
   AXISYM_RUN_DEPTH     the sampler FIFO's depth in samples (default 60000)
+  AXISYM_RUN_STALL     a self-test of the gap check: halsampler is stopped
+                       (SIGSTOP) for this many seconds, 0.5 s into the
+                       program; with a shallow FIFO, samples are lost
 
 and does:
 1. loads HAL's `sampler` on the servo thread, logging every servo cycle the
@@ -26,11 +29,12 @@ and does:
      messages         every error-channel message, [kind, text]
      program_seconds  wall time from AUTO_RUN to the interpreter idle
      program_start_sample, program_end_sample
-                      sampler's sample number at AUTO_RUN and at idle
+                      the first and last sample of the program (phase 1)
      motion_start_sample, motion_end_sample
-                      first and last logged sample where a joint's pos-cmd
-                      differs from the previous sample's
-     samples, overruns, columns, sampler_depth, servo_period_ns, ...
+                      the first and last sample from the program's start on
+                      where a joint's pos-cmd differs from the previous one
+     overruns         samples lost to a full FIFO (sampler.0.overruns)
+     samples, columns, sampler_depth, timeline (epoch seconds), ...
 """
 
 import json
@@ -40,7 +44,11 @@ import subprocess
 import sys
 import time
 
+import hal
 import linuxcnc
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lcncini import Ini  # noqa: E402
 
 # Every column of samples.txt after the sample number, in order; (pin, type).
 COLUMNS = (
@@ -48,7 +56,14 @@ COLUMNS = (
     + [(f"axis.{a}.pos-cmd", "f") for a in "xyz"]
     + [(f"joint.{n}.vel-cmd", "f") for n in range(3)]
     + [("motion.program-line", "s"), ("motion.motion-type", "s")]
+    + [("axisym-run.phase", "s"), ("axisym-run-cycles.out", "f")]
 )
+# axisym-run-cycles.out counts the servo thread's cycles (HAL's integ, run
+# just before the sampler, adds 1 each cycle): halsampler's own sample
+# numbers count only the samples that reached the FIFO, so they cannot show
+# samples lost to a full FIFO; this column can.
+# axisym-run.phase, set by this driver: 0 before AUTO_RUN, 1 from AUTO_RUN to
+# the interpreter idle, 2 after (the samples of the program: phase >= 1)
 
 ERROR_KINDS = {linuxcnc.NML_ERROR: "error", linuxcnc.OPERATOR_ERROR: "error",
                linuxcnc.NML_TEXT: "text", linuxcnc.OPERATOR_TEXT: "text",
@@ -66,19 +81,32 @@ def halcmd(*args):
     return out.stdout
 
 
-def signal_of(pin):
-    """The signal a pin is linked to, or None (`halcmd -s show pin`)."""
-    for line in halcmd("show", "pin", pin).splitlines():
+def halcmd_file(lines):
+    """Runs HAL commands in one halcmd (one process for them all)."""
+    out = subprocess.run(["halcmd", "-s", "-f"], input="\n".join(lines) + "\n",
+                         capture_output=True, text=True)
+    if out.returncode != 0:
+        raise RuntimeError(f"halcmd: {out.stderr.strip() or out.stdout.strip()}")
+
+
+def signals_of(pins):
+    """{pin: the signal it is linked to, or None} (one `halcmd -s show pin`)."""
+    found = {}
+    for line in halcmd("show", "pin").splitlines():
         words = line.split()
         # owner type dir value name [<==|==>|<=> signal]
-        if len(words) >= 5 and words[4] == pin:
-            return words[6] if len(words) >= 7 else None
-    raise RuntimeError(f"HAL has no pin {pin}")
+        if len(words) >= 5 and words[4] in pins:
+            found[words[4]] = words[6] if len(words) >= 7 else None
+    missing = [p for p in pins if p not in found]
+    if missing:
+        raise RuntimeError(f"HAL has no pin {', '.join(missing)}")
+    return found
 
 
 class Run:
     def __init__(self, ini, program, out, timeout, depth):
         self.ini_path = ini
+        self.ini = Ini.read(ini)
         self.program = program
         self.out = out
         self.timeout = timeout
@@ -87,6 +115,7 @@ class Run:
         self.notes = []
         self.result = {"program": program, "completed": False, "errors": [], "messages": []}
         self.sampler = None
+        self.staller = None
         self.stat = linuxcnc.stat()
         self.cmd = linuxcnc.command()
         self.err = linuxcnc.error_channel()
@@ -122,21 +151,29 @@ class Run:
 
     # -- sampler ------------------------------------------------------------
     def start_sampler(self):
+        self.comp = hal.component("axisym-run")
+        self.comp.newpin("phase", hal.HAL_S32, hal.HAL_OUT)
+        self.comp.ready()
+        period_ns = float(self.ini.require("EMCMOT", "SERVO_PERIOD"))
+        ours = ("axisym-run.", "axisym-run-cycles.")
+        sigs = signals_of([p for p, _ in COLUMNS if not p.startswith(ours)])
         cfg = "".join(t for _, t in COLUMNS)
-        halcmd("loadrt", "sampler", f"depth={self.depth}", f"cfg={cfg}")
-        halcmd("addf", "sampler.0", "servo-thread")
-        for m, (pin, _) in enumerate(COLUMNS):
-            sig = signal_of(pin) or f"axisym-run.{pin}"
-            halcmd("net", sig, pin, f"sampler.0.pin.{m}")
+        halcmd_file(["loadrt integ names=axisym-run-cycles",
+                     f"setp axisym-run-cycles.in {1e9 / period_ns!r}",
+                     f"loadrt sampler depth={self.depth} cfg={cfg}"]
+                    + [f"net {sigs.get(pin) or 'run-' + pin} {pin} sampler.0.pin.{m}"
+                       for m, (pin, _) in enumerate(COLUMNS)])
         with open(self.samples_path, "w") as f:
             f.write("# sample " + " ".join(p for p, _ in COLUMNS) + "\n")
         self.samples_file = open(self.samples_path, "a")
         self.sampler = subprocess.Popen(["halsampler", "-t", "-c", "0"], stdout=self.samples_file)
-
-    def sample_num(self):
-        return int(halcmd("getp", "sampler.0.sample-num").split()[0])
+        # sampling starts once every pin is linked and halsampler reads; the
+        # counter runs first, so each sample holds its own cycle's count
+        halcmd_file(["addf axisym-run-cycles servo-thread", "addf sampler.0 servo-thread"])
 
     def stop_sampler(self):
+        if self.staller is not None:
+            self.staller.wait()
         if self.sampler is None:
             return
         try:
@@ -158,6 +195,11 @@ class Run:
                 self.sampler.wait()
             self.samples_file.close()
             self.sampler = None
+            self.comp.exit()
+            if "overruns" in self.result:
+                # a trailer for check.py: samples the full FIFO lost
+                with open(self.samples_path, "a") as f:
+                    f.write(f"# overruns {self.result['overruns']}\n")
 
     # -- the run ------------------------------------------------------------
     def go(self):
@@ -188,16 +230,26 @@ class Run:
         if any(k == "error" for k, _ in self.messages):
             self.notes.append("program_open failed")
             return
-        self.result["program_start_sample"] = self.sample_num()
+        self.comp["phase"] = 1
         self.mark("program_started")
         t0 = time.monotonic()
         c.auto(linuxcnc.AUTO_RUN, 0)
-        c.wait_complete()
+        serial = c.serial
+        stall = float(os.environ.get("AXISYM_RUN_STALL", "0"))
+        if stall > 0:
+            # a process of its own: the linuxcnc module may hold the GIL
+            self.result["sampler_stalled_seconds"] = stall
+            pid = self.sampler.pid
+            self.staller = subprocess.Popen(
+                ["sh", "-c", f"sleep 0.5; kill -STOP {pid}; sleep {stall}; kill -CONT {pid}"])
+        # (not wait_complete: for AUTO_RUN it blocks, holding the GIL, until
+        # the program ends or 5 s pass, and the error channel waits meanwhile)
+        self.wait("task to take AUTO_RUN", lambda s: s.echo_serial_number >= serial, 10)
         idle = self.wait("the interpreter to go idle",
                          lambda s: s.interp_state == linuxcnc.INTERP_IDLE, self.timeout)
         self.result["program_seconds"] = round(time.monotonic() - t0, 3)
+        self.comp["phase"] = 2
         self.mark("program_ended")
-        self.result["program_end_sample"] = self.sample_num()
         if not idle:
             c.abort()
             c.wait_complete()
@@ -220,15 +272,7 @@ class Run:
             self.stop_sampler()
         except Exception as e:  # noqa: BLE001
             self.notes.append(f"stopping the sampler: {e}")
-        if os.path.exists(self.samples_path):
-            # a trailer for check.py: where the program ran
-            with open(self.samples_path, "a") as f:
-                for key in ("program_start_sample", "program_end_sample"):
-                    if self.result.get(key) is not None:
-                        f.write(f"# {key} {self.result[key]}\n")
-        self.result.update(motion_span(self.samples_path,
-                                       self.result.get("program_start_sample"),
-                                       self.result.get("program_end_sample")))
+        self.result.update(motion_span(self.samples_path))
         self.result["columns"] = ["sample"] + [p for p, _ in COLUMNS]
         self.result["sampler_depth"] = self.depth
         self.result["messages"] = self.messages
@@ -243,37 +287,34 @@ class Run:
             f.write("\n")
 
 
-def motion_span(path, start, end):
-    """Samples logged, gaps in their numbers, and the first/last sample from
-    `start` to `end` (the program's) where a joint's pos-cmd changes."""
-    n = 0
-    first = last = None
-    prev = None
-    gaps = 0
-    prev_num = None
+def motion_span(path):
+    """Samples logged, servo cycles lost between them (the cycle counter),
+    the program's first/last sample (phase 1), and the first/last sample from
+    its start where a joint's pos-cmd changes."""
+    n = lost = 0
+    first = last = start = end = prev = prev_cycle = None
     try:
         with open(path) as f:
             for line in f:
-                if line.startswith("#"):
-                    continue
                 w = line.split()
-                if len(w) != 1 + len(COLUMNS):
+                if line.startswith("#") or len(w) != 1 + len(COLUMNS):
                     continue
                 n += 1
-                num = int(w[0])
-                if prev_num is not None and num != prev_num + 1:
-                    gaps += 1
-                prev_num = num
-                q = w[1:4]
-                inside = start is not None and end is not None and start < num <= end
-                if prev is not None and q != prev and inside:
-                    if first is None:
-                        first = num - 1
+                num, q, phase, cycle = int(w[0]), w[1:4], int(w[-2]), round(float(w[-1]))
+                if prev_cycle is not None and cycle != prev_cycle + 1:
+                    lost += cycle - prev_cycle - 1
+                prev_cycle = cycle
+                if phase == 1:
+                    start = num if start is None else start
+                    end = num
+                if phase >= 1 and prev is not None and q != prev:
+                    first = num - 1 if first is None else first
                     last = num
                 prev = q
     except FileNotFoundError:
         pass
-    return {"samples": n, "sample_gaps": gaps,
+    return {"samples": n, "servo_cycles_lost": lost,
+            "program_start_sample": start, "program_end_sample": end,
             "motion_start_sample": first, "motion_end_sample": last}
 
 
