@@ -131,7 +131,7 @@ class Run:
             e = self.err.poll()
             if not e:
                 return
-            kind, text = e
+            kind, text = e[0], e[1].strip()
             name = ERROR_KINDS.get(kind, str(kind))
             log(f"{name}: {text}")
             self.messages.append([name, text])
