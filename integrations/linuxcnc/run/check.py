@@ -44,7 +44,11 @@ import os
 import subprocess
 import sys
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError:
+    print("check: needs numpy (apt-get install python3-numpy, or pip install numpy)", file=sys.stderr)
+    sys.exit(2)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from lcncini import Ini, IniError, kinematics_args  # noqa: E402
