@@ -242,8 +242,8 @@ class Run:
             pid = self.sampler.pid
             self.staller = subprocess.Popen(
                 ["sh", "-c", f"sleep 0.5; kill -STOP {pid}; sleep {stall}; kill -CONT {pid}"])
-        # (not wait_complete: for AUTO_RUN it blocks, holding the GIL, until
-        # the program ends or 5 s pass, and the error channel waits meanwhile)
+        # (not wait_complete: after AUTO_RUN it blocked, holding the GIL, for
+        # about the whole program, and the error channel waited meanwhile)
         self.wait("task to take AUTO_RUN", lambda s: s.echo_serial_number >= serial, 10)
         idle = self.wait("the interpreter to go idle",
                          lambda s: s.interp_state == linuxcnc.INTERP_IDLE, self.timeout)
