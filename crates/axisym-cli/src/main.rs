@@ -106,6 +106,14 @@ enum Command {
     /// jerk-limited with --jerk) and writes its samples at the servo period:
     /// t,x,y,z,phi,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3.
     Trajectory(Box<commands::trajectory::Args>),
+    /// LinuxCNC: a configuration for a robot file (`config`), and the
+    /// G-code post-processor that keeps every joint within its limits under
+    /// it (`post`).
+    Linuxcnc {
+        /// What to do.
+        #[command(subcommand)]
+        command: commands::linuxcnc::Command,
+    },
     /// Solves an edited robot file's home again (keeping the TCP, or the
     /// arms' readings) and writes the file closed.
     Rehome(commands::rehome::Args),
@@ -198,6 +206,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Design(args) => commands::design::run(&args),
         Command::Trajectory(args) => commands::trajectory::run(&args),
         Command::Rehome(args) => commands::rehome::run(&args),
+        Command::Linuxcnc { command } => commands::linuxcnc::run(&command),
         Command::Dynamics(args) => commands::dynamics::run(&args),
         Command::Export(args) => commands::export::run(&args),
         Command::Serve(args) => commands::serve::run(&args),

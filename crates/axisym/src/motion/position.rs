@@ -48,7 +48,7 @@ mod tests {
         ];
         let err = check(ranges, points).unwrap_err();
         assert!(
-            matches!(err, MotionError::PositionLimit { s, arm: 3, range: [0.0, 2.0], .. } if s == 0.1),
+            matches!(err, MotionError::PositionLimit { s, arm: 3, range: [0.0, 2.0], .. } if (s - 0.1).abs() < 1e-15),
             "{err:?}"
         );
         assert!(check(None, points).is_ok());

@@ -72,6 +72,16 @@ pub enum ControllerError {
         /// Why the IK failed.
         reason: IkError,
     },
+    /// A move that leaves the work volume the limits were derived for.
+    #[error("line {line}: the move leaves the work volume at TCP [{:.4}, {:.4}, {:.4}] m (the configuration's axis limits, [{:.4}, {:.4}] × [{:.4}, {:.4}] × [{:.4}, {:.4}] m)", tcp[0], tcp[1], tcp[2], volume.min[0], volume.max[0], volume.min[1], volume.max[1], volume.min[2], volume.max[2])]
+    OutsideVolume {
+        /// The source line.
+        line: usize,
+        /// Where (m).
+        tcp: [f64; 3],
+        /// The volume.
+        volume: super::volume::WorkVolume,
+    },
     /// A move through a singularity: the joints' rates are unbounded there.
     #[error("line {line}: the move meets a singularity at TCP [{:.4}, {:.4}, {:.4}] m", tcp[0], tcp[1], tcp[2])]
     Singular {
@@ -97,7 +107,7 @@ pub enum ControllerError {
     /// A move through a point where the given TCP acceleration leaves a
     /// joint no room for the velocity-product term (outside the volume the
     /// limits were derived for).
-    #[error("line {line}: at TCP [{:.4}, {:.4}, {:.4}] m the TCP acceleration {acceleration:.4} m/s² alone takes arm {arm}'s acceleration limit: the configuration's limits were not derived for this point", tcp[0], tcp[1], tcp[2])]
+    #[error("line {line}: at TCP [{:.4}, {:.4}, {:.4}] m the axes' acceleration limit {acceleration:.4} m/s² alone takes arm {arm}'s acceleration limit: the configuration's limits were not derived for this point", tcp[0], tcp[1], tcp[2])]
     NoRoom {
         /// The source line.
         line: usize,
@@ -105,7 +115,26 @@ pub enum ControllerError {
         tcp: [f64; 3],
         /// The arm (from 1).
         arm: usize,
-        /// The TCP acceleration given (m/s²).
+        /// The axes' acceleration limit given (m/s²).
         acceleration: f64,
     },
+}
+
+impl ControllerError {
+    /// Whether this is a program (or volume) the robot cannot run: a move
+    /// out of reach, through a singularity, beyond a joint's range or the
+    /// work volume (exit 1 on the command line), rather than bad input.
+    pub fn is_path_error(&self) -> bool {
+        matches!(
+            self,
+            Self::Unreachable { .. }
+                | Self::Singular { .. }
+                | Self::PositionLimit { .. }
+                | Self::OutsideVolume { .. }
+                | Self::NoRoom { .. }
+                | Self::VolumeUnreachable { .. }
+                | Self::VolumeOutsideRange { .. }
+                | Self::VolumeSingular { .. }
+        )
+    }
 }

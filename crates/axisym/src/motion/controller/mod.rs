@@ -11,11 +11,12 @@
 //!
 //! * [`VolumeBounds::over`] bounds `‖J_k‖` and `‖H_k‖` over a [`WorkVolume`];
 //!   [`VolumeBounds::tcp_limits`] turns them into [`TcpLimits`]: an
-//!   acceleration `A` with `‖J_k‖ A ≤ (1 − reserve) · a_k` everywhere (the
+//!   acceleration limit per axis `a_axis` with `‖J_k‖₁ a_axis ≤ (1 −
+//!   reserve) · a_k` everywhere (LinuxCNC limits each axis on its own; the
 //!   reserve is left for the velocity-product term `ṗᵀ H_k ṗ`), and a
-//!   speed, either the largest the joints allow in every direction
-//!   somewhere in the volume (for programs that go through [`post`]) or the
-//!   one they allow everywhere (for any program).
+//!   speed, either the largest the joints allow in some direction
+//!   somewhere in the volume (a cap for programs that go through [`post`])
+//!   or the one they allow everywhere in every direction (for any program).
 //! * [`post`] lowers each move's feed to what the joints allow along it,
 //!   given those limits, splitting a move where the allowed feed changes,
 //!   and refuses a move that leaves a joint's range anywhere along it.
@@ -34,4 +35,4 @@ mod volume;
 
 pub use error::ControllerError;
 pub use post::{post, Limiter, Piece, PostOptions, PostPlan};
-pub use volume::{TcpLimits, VolumeBounds, WorkVolume};
+pub use volume::{TcpLimits, VolumeBounds, WorkVolume, SAMPLING_MARGIN};

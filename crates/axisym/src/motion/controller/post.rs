@@ -13,6 +13,7 @@
 //! to the next: the directions between them are checked too, on both sides.
 
 use super::error::ControllerError;
+use super::volume::WorkVolume;
 use crate::analysis::{path_derivatives, Configuration};
 use crate::manipulator::Manipulator;
 use crate::motion::gcode::{Move, MoveKind, PathMode, Program};
@@ -34,9 +35,12 @@ pub struct PostOptions {
     /// maximum velocity.
     pub rapid: f64,
     /// The TCP acceleration the planner may use (m/s²): its `[TRAJ]`
-    /// maximum acceleration.
+    /// maximum acceleration, for the time estimate.
     pub acceleration: f64,
-    /// Each axis's acceleration limit (m/s²), for the time estimate.
+    /// Each axis's acceleration limit `a_axis` (m/s²): the planner keeps
+    /// `|p̈_i| ≤ a_axis` on every axis, so `|J_k p̈| ≤ ‖J_k‖₁ a_axis`, and
+    /// what is left of each joint's acceleration limit bounds the feed
+    /// through the velocity-product term.
     pub axis_acceleration: f64,
     /// A move is cut where the allowed feed changes by more than this
     /// share (0.1: ±10 %).
@@ -48,6 +52,9 @@ pub struct PostOptions {
     pub velocity_margin: f64,
     /// The robot-frame position of the program's zero (m).
     pub origin: [f64; 3],
+    /// The volume the planner's limits were derived for (its axis limits):
+    /// a move that leaves it is refused.
+    pub volume: Option<WorkVolume>,
 }
 
 impl PostOptions {
@@ -62,6 +69,7 @@ impl PostOptions {
             step: 1e-3,
             velocity_margin: 0.99,
             origin: [0.0; 3],
+            volume: None,
         }
     }
 }
@@ -190,6 +198,19 @@ fn allowed_at(
             range_degrees: [r[0].to_degrees(), r[1].to_degrees()],
         });
     }
+    // after the IK and the position check: a point beyond a joint's range
+    // is named as such, even outside the volume
+    if let Some(volume) = options.volume {
+        // within rounding of the program's numbers
+        let slack = 1e-9 * (1.0 + tcp.iter().fold(0.0_f64, |a, b| a.max(b.abs())));
+        let grown = WorkVolume {
+            min: volume.min.map(|v| v - slack),
+            max: volume.max.map(|v| v + slack),
+        };
+        if !grown.contains(tcp) {
+            return Err(ControllerError::OutsideVolume { line, tcp, volume });
+        }
+    }
     let c = Configuration::new(tcp, sol);
     let mut best = Allowed {
         feed: f64::INFINITY,
@@ -200,15 +221,16 @@ fn allowed_at(
             .map_err(|_| ControllerError::Singular { line, tcp })?;
         for k in 0..3 {
             let j = d.dq_dx;
-            let row = (j[(k, 0)].powi(2) + j[(k, 1)].powi(2) + j[(k, 2)].powi(2)).sqrt();
+            // |J_k p̈| ≤ ‖J_k‖₁ a_axis with each axis within a_axis
+            let row = j[(k, 0)].abs() + j[(k, 1)].abs() + j[(k, 2)].abs();
             let by_velocity = options.velocity_margin * v[k] / d.dq[k].abs();
-            let room = a[k] - options.acceleration * row;
+            let room = a[k] - options.axis_acceleration * row;
             if room <= 0.0 {
                 return Err(ControllerError::NoRoom {
                     line,
                     tcp,
                     arm: k + 1,
-                    acceleration: options.acceleration,
+                    acceleration: options.axis_acceleration,
                 });
             }
             let by_acceleration = (room / d.ddq[k].abs()).sqrt();
@@ -327,7 +349,7 @@ pub fn post(
         for j in 0..=n {
             let t = j as f64 / n as f64;
             let u = mv.tangent_at(t);
-            let directions = if u == [0.0; 3] {
+            let directions = if u.iter().all(|x| *x == 0.0) {
                 Vec::new()
             } else {
                 alloc::vec![u]

@@ -421,7 +421,7 @@ impl State {
             }
         };
         if let Some(p) = words.get('P') {
-            if !(p >= 1.0 && p == p.floor() && p <= MAX_TURNS) {
+            if !(p >= 1.0 && p.fract() == 0.0 && p <= MAX_TURNS) {
                 return Err(refused(
                     line,
                     format!(
