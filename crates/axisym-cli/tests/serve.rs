@@ -1,5 +1,8 @@
 //! `axisym serve`: it says where it listens once it answers, and its
-//! `/api/ik` gives the numbers of `axisym ik` (a real socket, a real process).
+//! `/api/ik` gives the numbers of `axisym ik` (a real socket, a real
+//! process); off loopback it needs `--allow-remote`; with the token
+//! required it prints the URL with the token, and the API answers only with
+//! it. Loopback only: no test binds another address.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use assert_cmd::Command;
@@ -22,7 +25,9 @@ impl Drop for Server {
     }
 }
 
-fn serve(args: &[&str]) -> Server {
+/// Starts `axisym serve ARGS --port 0`: the server and the rest of its
+/// first line after the port (`/?token=…` when the token is required).
+fn serve_with(args: &[&str]) -> (Server, String) {
     let mut child = std::process::Command::new(BIN)
         .arg("serve")
         .args(args)
@@ -34,21 +39,34 @@ fn serve(args: &[&str]) -> Server {
     BufReader::new(child.stdout.take().unwrap())
         .read_line(&mut line)
         .unwrap();
-    let port = line
+    let rest = line
         .trim_end()
         .strip_prefix("listening on http://127.0.0.1:")
-        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-        .parse()
-        .unwrap();
-    Server { child, port }
+        .unwrap_or_else(|| panic!("unexpected first line {line:?}"));
+    let digits = rest
+        .find(|c: char| !c.is_ascii_digit())
+        .unwrap_or(rest.len());
+    let port = rest[..digits].parse().unwrap();
+    (Server { child, port }, rest[digits..].to_owned())
+}
+
+fn serve(args: &[&str]) -> Server {
+    let (server, rest) = serve_with(args);
+    assert_eq!(rest, "", "on loopback the URL has no token");
+    server
 }
 
 /// A GET over HTTP/1.1: (status code, body).
 fn get(port: u16, path: &str) -> (u16, String) {
+    get_with(port, path, "")
+}
+
+/// A GET with more header lines (each ending in CRLF).
+fn get_with(port: u16, path: &str, headers: &str) -> (u16, String) {
     let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
     write!(
         s,
-        "GET {path} HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n"
+        "GET {path} HTTP/1.1\r\nHost: localhost:{port}\r\n{headers}Connection: close\r\n\r\n"
     )
     .unwrap();
     let mut text = String::new();
@@ -115,4 +133,56 @@ fn serve_refuses_an_unknown_robot_as_every_command_does() {
         err.contains("`no-such-robot` is neither a preset nor a robot file"),
         "{err}"
     );
+}
+
+#[test]
+fn serve_off_loopback_needs_allow_remote() {
+    // refused before anything is bound
+    for bind in ["0.0.0.0", "::", "192.0.2.1"] {
+        let out = Command::new(BIN)
+            .args(["serve", "--bind", bind, "--port", "0"])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{bind}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(
+            err.contains("is not a loopback address") && err.contains("--allow-remote"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn serve_with_the_token_required_prints_it_and_the_api_needs_it() {
+    let (server, rest) = serve_with(&["--require-token"]);
+    let token = rest.strip_prefix("/?token=").unwrap();
+    assert_eq!(token.len(), 64, "{rest}");
+    let ik = "/api/ik?x=1.2&y=0&z=0";
+    let (code, body) = get(server.port, ik);
+    assert_eq!(code, 401, "{body}");
+    let wrong = format!("Authorization: Bearer {}\r\n", "0".repeat(64));
+    assert_eq!(get_with(server.port, ik, &wrong).0, 403);
+    let right = format!("Authorization: Bearer {token}\r\n");
+    assert_eq!(get_with(server.port, ik, &right).0, 200);
+    // the printed URL sets the cookie, which then serves
+    let mut s = TcpStream::connect(("127.0.0.1", server.port)).unwrap();
+    write!(
+        s,
+        "GET {rest} HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nConnection: close\r\n\r\n",
+        server.port
+    )
+    .unwrap();
+    let mut text = String::new();
+    s.read_to_string(&mut text).unwrap();
+    assert!(text.starts_with("HTTP/1.1 303"), "{text}");
+    let cookie = text
+        .lines()
+        .find_map(|l| l.strip_prefix("set-cookie: "))
+        .unwrap();
+    let pair = cookie.split(';').next().unwrap();
+    let cookie = format!("Cookie: {pair}\r\n");
+    assert_eq!(get_with(server.port, ik, &cookie).0, 200);
+    // another start, another token
+    let (_other, rest2) = serve_with(&["--require-token"]);
+    assert_ne!(rest, rest2);
 }

@@ -59,6 +59,22 @@ pub enum ApiError {
     /// Too many heavy requests at once, or one took longer than allowed.
     #[error("{0}")]
     Busy(String),
+    /// A foreign host name, a request from another site, or a wrong token.
+    #[error("{0}")]
+    Forbidden(String),
+    /// The token is required and the request has none.
+    #[error("{0}")]
+    Unauthorized(String),
+    /// A request that may change something, with a content type that a
+    /// form or a cross-site request could send.
+    #[error("the content type `{0}` is not accepted: send application/json or application/toml")]
+    UnsupportedMediaType(String),
+    /// The body did not arrive within its time.
+    #[error("the body did not arrive within {seconds} s")]
+    Timeout {
+        /// The time allowed (s).
+        seconds: u64,
+    },
 }
 
 impl ApiError {
@@ -73,13 +89,19 @@ impl ApiError {
             ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
             ApiError::TooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::Busy(_) => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::Forbidden(_) => StatusCode::FORBIDDEN,
+            ApiError::Unauthorized(_) => StatusCode::UNAUTHORIZED,
+            ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            ApiError::Timeout { .. } => StatusCode::REQUEST_TIMEOUT,
         }
     }
 
-    /// The status keyword of the body: `invalid`, or `busy`.
+    /// The status keyword of the body: `invalid`, `busy`, or `forbidden`
+    /// (a foreign host or site, a missing or wrong token).
     pub fn keyword(&self) -> &'static str {
         match self {
             ApiError::Busy(_) => "busy",
+            ApiError::Forbidden(_) | ApiError::Unauthorized(_) => "forbidden",
             _ => "invalid",
         }
     }

@@ -1,11 +1,14 @@
 //! `axisym serve`: the explorer (`axisym_server`) on a local port.
 //!
-//! Prints `listening on http://ADDR:PORT` (the bound address: with
-//! `--port 0`, the port the system chose) on standard output once the
-//! socket is bound, then serves until the process is ended.
+//! Prints `listening on URL` on standard output once the socket is bound
+//! (the bound address: with `--port 0`, the port the system chose), then
+//! serves until the process is ended. The URL is `http://127.0.0.1:PORT`
+//! on loopback, and carries the token of this start (`/?token=…`) when the
+//! token is required: off loopback (which needs `--allow-remote`, and
+//! warns on standard error) or with `--require-token`.
 
-use anyhow::{Context, Result};
-use axisym_server::{Explorer, Robot};
+use anyhow::{bail, Context, Result};
+use axisym_server::{Access, Explorer, Robot, Token};
 use std::io::Write;
 use std::net::{IpAddr, Ipv4Addr, SocketAddr};
 use std::process::ExitCode;
@@ -20,10 +23,22 @@ pub struct Args {
     #[arg(long, value_name = "P", default_value_t = 8080)]
     port: u16,
     /// The address to listen on. The default answers this machine only;
-    /// any other (e.g. 0.0.0.0) lets everyone who can reach it read and
-    /// replace the robot.
+    /// any other (e.g. 0.0.0.0) needs --allow-remote, and then the token
+    /// on every API request.
     #[arg(long, value_name = "ADDR", default_value_t = IpAddr::V4(Ipv4Addr::LOCALHOST))]
     bind: IpAddr,
+    /// Listen off loopback (--bind): everyone who can reach the address and
+    /// has the printed URL (its token) can read and replace the robot.
+    #[arg(long)]
+    allow_remote: bool,
+    /// Answer this host name too (e.g. the machine's name, or a proxy's);
+    /// repeatable. Others than localhost, 127.0.0.1, [::1] and the bound
+    /// address get a 403.
+    #[arg(long, value_name = "NAME")]
+    allow_host: Vec<String>,
+    /// Require the token on loopback too (off loopback it always is).
+    #[arg(long)]
+    require_token: bool,
     /// Open the page in the default browser.
     #[arg(long)]
     open: bool,
@@ -58,8 +73,28 @@ fn open(url: &str) {
     }
 }
 
+/// The warning of a server off loopback, on standard error.
+fn warn_remote(address: SocketAddr, url: &str) {
+    let _ = writeln!(
+        std::io::stderr(),
+        "WARNING: axisym serve listens on {address}, not on loopback: everyone who can \
+         reach it and has the token can read and replace the robot. The token travels \
+         in clear text (plain HTTP): use this only on a network you trust, or behind a \
+         TLS proxy or an SSH tunnel. Open {url} (from another machine, with this \
+         machine's address; a host name needs --allow-host NAME)."
+    );
+}
+
 /// Runs the server until the process is ended.
 pub fn run(args: &Args) -> Result<ExitCode> {
+    if !args.bind.is_loopback() && !args.allow_remote {
+        bail!(
+            "--bind {} is not a loopback address: everyone who can reach it could read and \
+             replace the robot. Add --allow-remote to listen there anyway (every API request \
+             then needs the printed token)",
+            args.bind
+        );
+    }
     let robot = load(&args.robot)?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
@@ -71,8 +106,16 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             .await
             .with_context(|| format!("cannot listen on {wanted}"))?;
         let address = listener.local_addr().context("the bound address")?;
-        let server = tokio::spawn(axisym_server::serve(listener, Explorer::new(robot)));
-        let url = format!("http://{address}");
+        let token = Token::random().context("no random token: the system has no random source")?;
+        let mut access = Access::new(address, token).require_token(args.require_token);
+        for name in &args.allow_host {
+            access = access.allow_host(name).context("--allow-host")?;
+        }
+        let url = access.url();
+        if !address.ip().is_loopback() {
+            warn_remote(address, &url);
+        }
+        let server = tokio::spawn(axisym_server::serve(listener, Explorer::new(robot), access));
         let mut out = std::io::stdout().lock();
         writeln!(out, "listening on {url}")?;
         out.flush()?;

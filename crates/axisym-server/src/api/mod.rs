@@ -26,6 +26,7 @@ pub mod sweep;
 use crate::error::ApiError;
 use crate::params::Params;
 use crate::robot::{Edit, Robot, MAX_ROBOT_FILE};
+use crate::serving::BODY_TIMEOUT;
 use crate::Explorer;
 use axisym::analysis::workspace::Bounds;
 use axisym::{presets, ManipulatorSpec};
@@ -181,13 +182,23 @@ pub async fn robot_spec(State(ex): Shared) -> Json<RobotInfo> {
     Json(RobotInfo::of(&ex.robot()))
 }
 
-/// Reads a body of at most [`MAX_ROBOT_FILE`] bytes as UTF-8.
+/// Reads a body of at most [`MAX_ROBOT_FILE`] bytes as UTF-8, within
+/// [`BODY_TIMEOUT`]; a larger `Content-Length` is refused before a byte is
+/// read.
 async fn body_text(body: Body) -> Result<String, ApiError> {
-    let bytes: Bytes = axum::body::to_bytes(body, MAX_ROBOT_FILE)
-        .await
-        .map_err(|_| ApiError::TooLarge {
-            limit: MAX_ROBOT_FILE,
-        })?;
+    let too_large = ApiError::TooLarge {
+        limit: MAX_ROBOT_FILE,
+    };
+    if axum::body::HttpBody::size_hint(&body).lower() > MAX_ROBOT_FILE as u64 {
+        return Err(too_large);
+    }
+    let bytes: Bytes =
+        tokio::time::timeout(BODY_TIMEOUT, axum::body::to_bytes(body, MAX_ROBOT_FILE))
+            .await
+            .map_err(|_| ApiError::Timeout {
+                seconds: BODY_TIMEOUT.as_secs(),
+            })?
+            .map_err(|_| too_large)?;
     String::from_utf8(bytes.to_vec())
         .map_err(|_| ApiError::BadRequest("the body is not UTF-8 text".to_owned()))
 }
@@ -198,7 +209,7 @@ async fn replace(
     ex: &Arc<Explorer>,
     build: impl FnOnce() -> Result<Robot, ApiError> + Send + 'static,
 ) -> Result<Json<RobotInfo>, ApiError> {
-    let robot = ex.heavy(build).await??;
+    let robot = ex.change(build).await??;
     let info = RobotInfo::of(&robot);
     ex.set_robot(robot);
     Ok(Json(info))
