@@ -72,7 +72,8 @@ pub async fn serve(
         let (http, app) = (http.clone(), app.clone());
         tokio::spawn(async move {
             let _slot = slot;
-            // EXPERIMENT
+            // hyper gets the connection (and allocates its buffers) only
+            // once a byte has come: an idle flood costs a small task each
             if tokio::time::timeout(HEADER_TIMEOUT, stream.readable())
                 .await
                 .is_err()
