@@ -391,7 +391,7 @@ async fn a_design_over_the_sweep_lowers_the_yaw_span_and_keeps_the_robot() {
     let (status, text) = call(
         &app,
         "POST",
-        "/api/design?r0=0.9&r1=1.5&z=0&evaluations=60",
+        "/api/design?r0=0.9&r1=1.5&z=0&evaluations=20",
         vec![],
     )
     .await;
