@@ -1,5 +1,7 @@
-//! The page: its HTML, script and style, and three.js (vendored, MIT, with
-//! its licence), all inside the binary.
+//! The page: its HTML, scripts (`explorer.js`, the controls, importing
+//! `state.js`, `api.js`, `view.js` the 3D view and `plots.js` the map and
+//! the sweep) and style, and three.js (vendored, MIT, with its licence), all
+//! inside the binary.
 
 use axum::http::header;
 use axum::response::{IntoResponse, Response};
@@ -11,7 +13,7 @@ struct Asset {
     body: &'static str,
 }
 
-const ASSETS: [Asset; 5] = [
+const ASSETS: [Asset; 9] = [
     Asset {
         path: "/",
         content_type: "text/html; charset=utf-8",
@@ -21,6 +23,26 @@ const ASSETS: [Asset; 5] = [
         path: "/explorer.js",
         content_type: "text/javascript; charset=utf-8",
         body: include_str!("../static/explorer.js"),
+    },
+    Asset {
+        path: "/state.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../static/state.js"),
+    },
+    Asset {
+        path: "/api.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../static/api.js"),
+    },
+    Asset {
+        path: "/view.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../static/view.js"),
+    },
+    Asset {
+        path: "/plots.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../static/plots.js"),
     },
     Asset {
         path: "/explorer.css",

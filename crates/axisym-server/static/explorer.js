@@ -1,232 +1,14 @@
-// The axisym explorer's page: the robot in 3D (three.js), its TCP dragged or
-// typed, the readouts, the geometry editor, the workspace map and the radial
-// sweep. Everything is computed by the server's JSON API (/api/...); this
-// file only asks and draws.
+// The axisym explorer's page: its controls. The robot in 3D is view.js's,
+// the map and the sweep plots.js's, the requests api.js's; everything is
+// computed by the server's JSON API (/api/...); the page only asks and draws.
 import * as THREE from './vendor/three.module.min.js';
-
-const ARM_COLORS = [0xe02020, 0x18a818, 0x2050e0];
-const $ = (id) => document.getElementById(id);
-
-// What a test (or a curious user) can read: frames drawn, poses applied,
-// requests sent, the last request's round trip.
-const stats = { frames: 0, ticks: 0, poses: 0, requests: 0, lastRoundTripMs: 0, drags: 0, renderMs: 0 };
-window.explorerStats = stats;
-
-const state = {
-  info: null,        // /api/robot/spec
-  good: null,        // the last pose with status ok
-  tcp: [0, 0, 0],    // the TCP asked for last
-  inflight: 0,       // pose requests out
-  sent: 0,           // pose requests sent
-  applied: 0,        // the newest answer applied
-  pending: null,
-  showAll: false,
-  map: null,
-  sweepKey: '',
-  sweep: null,
-  sweepInflight: false,
-  allInflight: false,
-  dirty: true,
-  plotsAt: 0,
-  textAt: 0,
-  textPending: null,
-  tcpInputsPending: false,
-};
-
-// ---------------------------------------------------------------- the 3D view
-const canvas = $('view');
-// no multisampling: with software WebGL (no GPU) it costs more than the
-// rest of a frame together
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, powerPreference: 'high-performance' });
-const FULL_RESOLUTION = Math.min(window.devicePixelRatio || 1, 2);
-// While a gesture moves the view or the TCP, frames are drawn at this
-// fraction of the resolution (with software WebGL the pixels are most of a
-// frame's cost); on release the view is drawn again at full resolution.
-const MOVING_RESOLUTION = 0.6;
-renderer.setPixelRatio(FULL_RESOLUTION);
-function moving(on) {
-  const ratio = on ? FULL_RESOLUTION * MOVING_RESOLUTION : FULL_RESOLUTION;
-  if (renderer.getPixelRatio() !== ratio) {
-    renderer.setPixelRatio(ratio);
-    resize();
-  }
-}
-renderer.setClearColor(0xffffff);
-const scene = new THREE.Scene();
-const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 100);
-camera.up.set(0, 0, 1);
-scene.add(new THREE.AmbientLight(0xffffff, 1.9));
-const sun = new THREE.DirectionalLight(0xffffff, 1.2);
-sun.position.set(2, -3, 5);
-scene.add(sun);
-
-const grid = new THREE.GridHelper(4, 20, 0xcccccc, 0xe6e6e6);
-grid.rotation.x = Math.PI / 2;
-scene.add(grid);
-
-const orbit = { azimuth: -1.0, elevation: 0.45, distance: 5, target: new THREE.Vector3(0.6, 0, 0) };
-function placeCamera() {
-  const o = orbit;
-  const ce = Math.cos(o.elevation);
-  camera.position.set(
-    o.target.x + o.distance * ce * Math.cos(o.azimuth),
-    o.target.y + o.distance * ce * Math.sin(o.azimuth),
-    o.target.z + o.distance * Math.sin(o.elevation));
-  camera.lookAt(o.target);
-  state.dirty = true;
-}
-
-function resize() {
-  const w = canvas.clientWidth, h = canvas.clientHeight;
-  if (w === 0 || h === 0) return;
-  renderer.setSize(w, h, false);
-  camera.aspect = w / h;
-  camera.updateProjectionMatrix();
-  state.dirty = true;
-}
-new ResizeObserver(resize).observe(canvas);
-
-const UNIT_CYLINDER = new THREE.CylinderGeometry(1, 1, 1, 12);
-const UNIT_SPHERE = new THREE.SphereGeometry(1, 14, 10);
-const Y = new THREE.Vector3(0, 1, 0);
-const tmpA = new THREE.Vector3(), tmpB = new THREE.Vector3(), tmpD = new THREE.Vector3();
-
-// A rod between two points: a unit cylinder moved, turned and stretched.
-const tmpQ = new THREE.Quaternion(), tmpS = new THREE.Vector3(), tmpM = new THREE.Matrix4();
-function rodMatrix(a, b, radius) {
-  tmpA.fromArray(a); tmpB.fromArray(b);
-  tmpD.subVectors(tmpB, tmpA);
-  const len = tmpD.length();
-  tmpA.add(tmpB).multiplyScalar(0.5);
-  if (len > 1e-12) tmpQ.setFromUnitVectors(Y, tmpD.divideScalar(len)); else tmpQ.identity();
-  tmpS.set(radius, Math.max(len, 1e-9), radius);
-  return tmpM.compose(tmpA, tmpQ, tmpS);
-}
-function ballMatrix(at, radius) {
-  tmpA.fromArray(at);
-  tmpS.setScalar(radius);
-  return tmpM.compose(tmpA, tmpQ.identity(), tmpS);
-}
-
-const COLUMN_COLOR = new THREE.Color(0xb8b8b8);
-const JOINT_COLOR = new THREE.Color(0x707070);
-const ARM_THREE_COLORS = ARM_COLORS.map((c) => new THREE.Color(c));
-
-// One drawn configuration of the robot: column, upper arms, links, platform.
-// Every rod (upper arms, links, the yaw bar, the column) is one instance of
-// one instanced cylinder and every joint one of an instanced sphere, each
-// with its colour: three draw calls a view (with software WebGL the number
-// of draw calls, not the pixels, is most of a frame's cost).
-class RobotView {
-  constructor(opacity, withColumn) {
-    this.group = new THREE.Group();
-    this.see = opacity < 1;
-    this.opacity = opacity;
-    this.withColumn = withColumn;
-    this.material = new THREE.MeshLambertMaterial({
-      color: 0xffffff, transparent: this.see, opacity, depthWrite: !this.see });
-    this.plateMat = new THREE.MeshLambertMaterial({
-      color: 0x8090a0, transparent: true, opacity: this.see ? opacity * 0.6 : 0.55,
-      side: THREE.DoubleSide, depthWrite: false });
-    this.rods = null;
-    this.balls = null;
-    this.plate = new THREE.Mesh(new THREE.BufferGeometry(), this.plateMat);
-    this.group.add(this.plate);
-    this.count = -1;
-    scene.add(this.group);
-  }
-
-  build(n) {
-    for (const m of [this.rods, this.balls]) {
-      if (m) { this.group.remove(m); m.dispose(); }
-    }
-    // rods: an upper arm and a link per link, the yaw bar, the column;
-    // balls: an elbow and a platform joint per link, the TCP
-    this.rods = new THREE.InstancedMesh(UNIT_CYLINDER, this.material, 2 * n + 2);
-    this.balls = new THREE.InstancedMesh(UNIT_SPHERE, this.material, 2 * n + 1);
-    for (const m of [this.rods, this.balls]) {
-      m.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
-      m.frustumCulled = false;
-      this.group.add(m);
-    }
-    this.plate.geometry.dispose();
-    const g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(n * 9), 3));
-    this.plate.geometry = g;
-    this.count = n;
-  }
-
-  update(s, scale) {
-    const n = s.arms.reduce((k, a) => k + a.length, 0);
-    if (n !== this.count) this.build(n);
-    const thick = 0.018 * scale, thin = 0.008 * scale;
-    let r = 0, b = 0;
-    s.arms.forEach((arm, i) => {
-      const color = ARM_THREE_COLORS[i % 3];
-      for (const e of arm) {
-        this.rods.setMatrixAt(r, rodMatrix(e.axis, e.elbow, thick)); this.rods.setColorAt(r++, color);
-        this.rods.setMatrixAt(r, rodMatrix(e.elbow, e.platform, thin)); this.rods.setColorAt(r++, color);
-        this.balls.setMatrixAt(b, ballMatrix(e.elbow, thick * 1.5)); this.balls.setColorAt(b++, color);
-        this.balls.setMatrixAt(b, ballMatrix(e.platform, thin * 1.8)); this.balls.setColorAt(b++, JOINT_COLOR);
-      }
-    });
-    const p = s.platform;
-    const ya = 0.22 * scale;
-    this.rods.setMatrixAt(r, rodMatrix(p.tcp, [p.tcp[0] + ya * Math.cos(p.phi), p.tcp[1] + ya * Math.sin(p.phi), p.tcp[2]], thin * 0.8));
-    this.rods.setColorAt(r++, JOINT_COLOR);
-    const c = s.column;
-    this.rods.setMatrixAt(r, rodMatrix([0, 0, c.bottom], [0, 0, c.top], c.radius));
-    this.rods.setColorAt(r++, COLUMN_COLOR);
-    this.rods.count = this.withColumn ? r : r - 1;
-    this.balls.setMatrixAt(b, ballMatrix(p.tcp, thin * 1.6)); this.balls.setColorAt(b++, JOINT_COLOR);
-    this.balls.count = b;
-    for (const m of [this.rods, this.balls]) {
-      m.instanceMatrix.needsUpdate = true;
-      m.instanceColor.needsUpdate = true;
-    }
-    // the plate: a fan of triangles from the TCP through the joints in angular order
-    const pts = p.joints.map((j) => [Math.atan2(j[1] - p.tcp[1], j[0] - p.tcp[0]), j])
-      .sort((u, v) => u[0] - v[0]).map((x) => x[1]);
-    const pos = this.plate.geometry.attributes.position;
-    for (let i = 0; i < pts.length; i++) {
-      const u = pts[i], v = pts[(i + 1) % pts.length];
-      pos.setXYZ(3 * i, p.tcp[0], p.tcp[1], p.tcp[2]);
-      pos.setXYZ(3 * i + 1, u[0], u[1], p.tcp[2]);
-      pos.setXYZ(3 * i + 2, v[0], v[1], p.tcp[2]);
-    }
-    pos.needsUpdate = true;
-    this.plate.geometry.computeBoundingSphere();
-    this.group.visible = true;
-  }
-
-  hide() { this.group.visible = false; }
-}
-
-const live = new RobotView(1, true);
-const ghost = new RobotView(0.22, false);
-const others = [];
-const handle = new THREE.Mesh(UNIT_SPHERE, new THREE.MeshBasicMaterial({
-  color: 0xffc000, transparent: true, opacity: 0.85, depthTest: false }));
-handle.renderOrder = 10;
-scene.add(handle);
-const dragPlane = new THREE.Plane();
-const raycaster = new THREE.Raycaster();
-
-function render() {
-  const t0 = performance.now();
-  renderer.render(scene, camera);
-  stats.renderMs += performance.now() - t0;
-  stats.frames += 1;
-}
-
-function tick() {
-  stats.ticks += 1;
-  if (state.dirty) {
-    state.dirty = false;
-    render();
-  }
-  requestAnimationFrame(tick);
-}
+import { $, state, stats } from './state.js';
+import { api } from './api.js';
+import {
+  canvas, renderer, scene, camera, orbit, placeCamera, moving, resize, tick, fitView, handleOnScreen,
+  RobotView, live, ghost, others, handle, dragPlane, raycaster,
+} from './view.js';
+import { mapCanvas, mapFrame, drawMap, loadMap, drawSweep } from './plots.js';
 
 // ------------------------------------------------------------ the mouse
 let gesture = null;
@@ -298,16 +80,6 @@ canvas.addEventListener('wheel', (ev) => {
   orbit.distance = Math.max(0.2, Math.min(40, orbit.distance * Math.exp(ev.deltaY * 0.001)));
   placeCamera();
 }, { passive: false });
-
-// ------------------------------------------------------------ talking to the server
-async function api(path, options) {
-  const res = await fetch(path, options);
-  const text = await res.text();
-  let body;
-  try { body = JSON.parse(text); } catch (e) { body = { error: text }; }
-  return { ok: res.ok, status: res.status, body };
-}
-
 function fmt(v, digits = 12) {
   return v === null || v === undefined ? '—' : Number(v).toPrecision(digits);
 }
@@ -503,83 +275,6 @@ $('fk-apply').addEventListener('click', async () => {
   applyPose(pose);
 });
 
-// ------------------------------------------------------------ the map
-const mapCanvas = $('map');
-function mapColor(field, k) {
-  const m = state.map;
-  const status = m.status[k];
-  if (field === 'status') {
-    return [[70, 160, 90], [238, 238, 238], [200, 40, 40], [240, 160, 40], [170, 100, 200], [150, 200, 230], [120, 120, 120]][status] || [0, 0, 0];
-  }
-  if (status !== 0) return status === 1 ? [238, 238, 238] : [205, 205, 205];
-  const v = m[field][k];
-  if (v === null) return [205, 205, 205];
-  let t;
-  if (field === 'condition') t = Math.min(1, Math.log10(Math.max(1, v)) / 2);
-  else t = Math.min(1, Math.abs(v) / Math.max(1e-9, state.mapYawScale));
-  // dark blue → teal → yellow
-  return [Math.round(40 + 215 * t), Math.round(40 + 180 * Math.min(1, t * 1.4)), Math.round(130 * (1 - t) + 40)];
-}
-
-let mapImage = null;
-function renderMapImage() {
-  const m = state.map, n = m.resolution, field = $('map-field').value;
-  if (field === 'phi_p') {
-    state.mapYawScale = m.phi_p.reduce((a, v, k) => (v !== null && m.status[k] === 0 ? Math.max(a, Math.abs(v)) : a), 0);
-  }
-  const off = document.createElement('canvas');
-  off.width = n; off.height = n;
-  const ctx = off.getContext('2d');
-  const img = ctx.createImageData(n, n);
-  for (let j = 0; j < n; j++) {
-    for (let i = 0; i < n; i++) {
-      const [r, g, b] = mapColor(field, j * n + i);
-      const o = 4 * ((n - 1 - j) * n + i); // z up
-      img.data[o] = r; img.data[o + 1] = g; img.data[o + 2] = b; img.data[o + 3] = 255;
-    }
-  }
-  ctx.putImageData(img, 0, 0);
-  mapImage = off;
-  const info = field === 'condition' ? 'colour: log10(condition) 0–2'
-    : field === 'phi_p' ? `colour: |φp| 0–${state.mapYawScale.toFixed(3)} rad`
-      : `${m.reachable} reachable cells, ${m.area.toFixed(3)} m², scan ${(m.seconds * 1000).toFixed(0)} ms`;
-  $('map-info').textContent = info;
-}
-
-function mapFrame() {
-  const m = state.map, W = mapCanvas.width, H = mapCanvas.height;
-  const sr = W / (m.r[1] - m.r[0]), sz = H / (m.z[1] - m.z[0]);
-  const s = Math.min(sr, sz);
-  const w = (m.r[1] - m.r[0]) * s, h = (m.z[1] - m.z[0]) * s;
-  return { s, x0: 0, y0: (H - h) / 2, w, h };
-}
-
-function drawMap() {
-  if (!state.map || !mapImage) return;
-  const ctx = mapCanvas.getContext('2d');
-  const m = state.map, f = mapFrame();
-  ctx.fillStyle = '#fff';
-  ctx.fillRect(0, 0, mapCanvas.width, mapCanvas.height);
-  ctx.imageSmoothingEnabled = false;
-  ctx.drawImage(mapImage, f.x0, f.y0, f.w, f.h);
-  const at = (r, z) => [f.x0 + (r - m.r[0]) * f.s, f.y0 + f.h - (z - m.z[0]) * f.s];
-  const cross = (r, z, color, size) => {
-    const [x, y] = at(r, z);
-    ctx.strokeStyle = color; ctx.lineWidth = 2;
-    ctx.beginPath(); ctx.moveTo(x - size, y - size); ctx.lineTo(x + size, y + size);
-    ctx.moveTo(x - size, y + size); ctx.lineTo(x + size, y - size); ctx.stroke();
-  };
-  const h = state.info.home_tcp;
-  cross(Math.hypot(h[0], h[1]), h[2], '#555', 4);
-  const t = state.tcp;
-  const [x, y] = at(Math.hypot(t[0], t[1]), t[2]);
-  ctx.strokeStyle = state.good && state.good.tcp.every((v, i) => v === t[i]) ? '#000' : '#d00';
-  ctx.lineWidth = 2;
-  ctx.beginPath(); ctx.arc(x, y, 5, 0, 2 * Math.PI); ctx.stroke();
-  ctx.fillStyle = '#333'; ctx.font = '10px sans-serif';
-  ctx.fillText(`r ${m.r[0].toFixed(1)}–${m.r[1].toFixed(2)} m, z ${m.z[0].toFixed(2)}–${m.z[1].toFixed(2)} m`, 4, mapCanvas.height - 4);
-}
-
 mapCanvas.addEventListener('click', (ev) => {
   if (!state.map) return;
   const rect = mapCanvas.getBoundingClientRect();
@@ -591,63 +286,6 @@ mapCanvas.addEventListener('click', (ev) => {
   const az = Math.hypot(t[0], t[1]) > 1e-9 ? Math.atan2(t[1], t[0]) : 0;
   setTcp([r * Math.cos(az), r * Math.sin(az), z]);
 });
-$('map-field').addEventListener('change', () => { if (state.map) { renderMapImage(); drawMap(); } });
-
-async function loadMap() {
-  const r = await api('/api/map?n=200');
-  if (!r.ok) { $('map-info').textContent = r.body.error; return; }
-  state.map = r.body;
-  renderMapImage();
-  drawMap();
-}
-
-// ------------------------------------------------------------ the sweep plot
-function drawSweep() {
-  const c = $('sweep'), ctx = c.getContext('2d');
-  const W = c.width, H = c.height, L = 40, R = 40, T = 10, B = 24;
-  ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, W, H);
-  const s = state.sweep;
-  if (!s) return;
-  const r0 = s.r[0], r1 = s.r[s.r.length - 1];
-  const X = (r) => L + (r - r0) / (r1 - r0) * (W - L - R);
-  const yaw = s.phi.map((v) => (v === null ? null : v * 180 / Math.PI));
-  const cond = s.condition.map((v) => (v === null ? null : Math.log10(Math.max(1, v))));
-  const range = (vs) => {
-    const f = vs.filter((v) => v !== null);
-    if (f.length === 0) return [0, 1];
-    let lo = Math.min(...f), hi = Math.max(...f);
-    if (hi - lo < 1e-9) { lo -= 0.5; hi += 0.5; }
-    return [lo, hi];
-  };
-  const [y0, y1] = range(yaw), [c0, c1] = [0, Math.max(1, range(cond)[1])];
-  const Yy = (v) => T + (1 - (v - y0) / (y1 - y0)) * (H - T - B);
-  const Yc = (v) => T + (1 - (v - c0) / (c1 - c0)) * (H - T - B);
-  ctx.strokeStyle = '#999'; ctx.lineWidth = 1;
-  ctx.strokeRect(L, T, W - L - R, H - T - B);
-  const curve = (vs, Yf, color) => {
-    ctx.strokeStyle = color; ctx.lineWidth = 1.6; ctx.beginPath();
-    let on = false;
-    vs.forEach((v, k) => {
-      if (v === null) { on = false; return; }
-      const x = X(s.r[k]), y = Yf(v);
-      if (on) ctx.lineTo(x, y); else ctx.moveTo(x, y);
-      on = true;
-    });
-    ctx.stroke();
-  };
-  curve(yaw, Yy, '#c03090');
-  curve(cond, Yc, '#1070a0');
-  ctx.fillStyle = '#333'; ctx.font = '10px sans-serif';
-  ctx.fillText(`${y1.toFixed(2)}°`, 2, T + 8); ctx.fillText(`${y0.toFixed(2)}°`, 2, H - B);
-  ctx.fillText(`10^${c1.toFixed(1)}`, W - R + 3, T + 8); ctx.fillText('1', W - R + 3, H - B);
-  ctx.fillText(`r = ${r0.toFixed(2)} … ${r1.toFixed(2)} m (z = ${s.z.toFixed(3)} m)`, L, H - 8);
-  const t = state.good ? state.good.tcp : state.tcp;
-  const r = Math.hypot(t[0], t[1]);
-  ctx.strokeStyle = '#000'; ctx.setLineDash([3, 3]);
-  ctx.beginPath(); ctx.moveTo(X(r), T); ctx.lineTo(X(r), H - B); ctx.stroke();
-  ctx.setLineDash([]);
-}
-
 // ------------------------------------------------------------ the robot and its editor
 const EDIT_FIELDS = [['a', (l) => l.a], ['theta', (l) => l.theta || 0], ['h', (l) => l.h], ['l', (l) => l.l],
   ['px', (l) => l.p[0]], ['py', (l) => l.p[1]], ['pz', (l) => l.p[2]]];
@@ -698,14 +336,6 @@ $('preset').addEventListener('change', async (ev) => {
   else $('robot-error').textContent = r.body.error;
 });
 
-function fitView(info) {
-  const sc = info.scale;
-  const h = info.home_tcp;
-  orbit.target.set(0.5 * Math.hypot(h[0], h[1]), 0, 0.5 * (h[2] + info.home_scene.column.top) - 0.1 * sc);
-  orbit.distance = 1.6 * sc + 0.9 * Math.hypot(h[0], h[1]);
-  orbit.azimuth = -1.0; orbit.elevation = 0.45;
-  placeCamera();
-}
 
 // A robot from the server (at start, after an edit, a file, a preset).
 async function useRobot(info, toHome) {
@@ -782,16 +412,18 @@ $('reset-view').addEventListener('click', () => fitView(state.info));
 window.explorer = {
   renderer,
   scene,
-  handleOnScreen() {
-    const v = handle.position.clone().project(camera);
-    const r = canvas.getBoundingClientRect();
-    return { x: r.left + (v.x + 1) / 2 * r.width, y: r.top + (1 - v.y) / 2 * r.height };
-  },
+  handleOnScreen,
   state,
 };
 
 async function start() {
   const presets = await api('/api/presets');
+  if (!presets.ok) {
+    // no token (the server needs it) or a refused host: say what to open
+    showStatus(presets.body.status || 'invalid', presets.body.error);
+    document.body.dataset.ready = 'refused';
+    return;
+  }
   $('preset').innerHTML = presets.body.map((p) => `<option title="${p.description}">${p.name}</option>`).join('');
   const info = await api('/api/robot/spec');
   $('preset').value = info.body.spec.name;
