@@ -1,21 +1,32 @@
 """The explorer in a real browser: Debian's headless Chromium, software
 WebGL (SwiftShader), driven by Playwright.
 
-Starts `target/release/axisym serve --robot tau-triangular --port 0` (or
-$AXISYM_BIN), reads its `listening on` line and checks what issue #23 asks:
-no console errors, a typed TCP gives the numbers of `axisym ik` (1e-9), a TCP
-out of reach shows `unreachable` and keeps the last good pose, a length that
-breaks home shows the file's error and keeps the robot, the robot at home is
-drawn in the three arms' colours, the map and the plot render, and the frame
-rate while the TCP handle is dragged. Screenshots go to target/browser/.
+Starts `target/release/axisym serve --robot tau-triangular --port 0
+--require-token` (or $AXISYM_BIN), reads its `listening on` line (the URL
+with the token) and checks what issue #23 asks: no console errors, a typed
+TCP gives the numbers of `axisym ik` (1e-9), a TCP out of reach shows
+`unreachable` and keeps the last good pose, a length that breaks home shows
+the file's error and keeps the robot, the robot at home is drawn in the
+three arms' colours, the map and the plot render, and the frame rate while
+the TCP handle is dragged; all under the server's security headers and its
+token. And what issue #29 asks: a page of another origin on this machine
+(a second server, Python's http.server, on another port) tries fetch POSTs
+and form POSTs on every route that changes something, each refused with a
+403 or blocked by the browser (the test prints which), and the robot is
+unchanged; a name rebound to 127.0.0.1 gets a 403; the page is not framed;
+a page without the token says what to open; the default server (loopback, no
+token) works as before. Screenshots go to target/browser/.
 
 Run it with `.ci/browser` (which installs what it needs).
 """
 
+import http.server
+import json
 import math
 import os
 import pathlib
 import subprocess
+import threading
 import time
 
 import pytest
@@ -43,16 +54,32 @@ def reference_ik(tcp):
     return [float(v) for v in row[3:7]]
 
 
-@pytest.fixture(scope="module")
-def server():
+def start_server(*extra):
+    """`axisym serve` on a free loopback port: the process and the URL it printed."""
     proc = subprocess.Popen(
-        [str(BIN), "serve", "--robot", ROBOT, "--port", "0"], stdout=subprocess.PIPE, text=True
+        [str(BIN), "serve", "--robot", ROBOT, "--port", "0", *extra], stdout=subprocess.PIPE, text=True
     )
     line = proc.stdout.readline().strip()
     assert line.startswith("listening on http://127.0.0.1:"), line
-    yield line.removeprefix("listening on ")
+    return proc, line.removeprefix("listening on ")
+
+
+def stop(proc):
     proc.terminate()
     proc.wait(timeout=10)
+
+
+@pytest.fixture(scope="module")
+def server():
+    """The URL printed with the token (`/?token=…`): the page keeps it as a cookie."""
+    proc, url = start_server("--require-token")
+    assert "/?token=" in url, url
+    yield url
+    stop(proc)
+
+
+def origin_of(url):
+    return url.split("/?")[0]
 
 
 ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox"]
@@ -65,15 +92,21 @@ ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox"
 SOFTWARE_COMPOSITING = ["--disable-gpu-compositing"]
 
 
+# Every page predicate is a function: Playwright evaluates a bare expression
+# with eval(), which the page's CSP (no 'unsafe-eval') refuses.
 def open_page(pw, url, extra=()):
     browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS + list(extra))
-    page = browser.new_page(viewport={"width": 1366, "height": 768})
+    # a context of its own (not new_page's): another page can join it, as a
+    # second tab of the user's browser, with the explorer's cookie
+    page = browser.new_context(viewport={"width": 1366, "height": 768}).new_page()
     errors = []
     page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
     page.on("pageerror", lambda e: errors.append(f"pageerror: {e}"))
     page.goto(url)
+    # the printed URL's token became a cookie and left the address bar
+    assert "token" not in page.url, page.url
     page.wait_for_selector("body[data-ready='1']", timeout=30_000)
-    page.wait_for_function("document.getElementById('status').textContent === 'ok'")
+    page.wait_for_function("() => document.getElementById('status').textContent === 'ok'")
     return browser, page, errors
 
 
@@ -252,7 +285,7 @@ def test_dragging_the_tcp_handle_gives_the_numbers_of_axisym_ik(session):
         page.mouse.move(start["x"] + 3 * k, start["y"] + 2 * k)
     seconds = time.monotonic() - t0
     page.mouse.up()
-    page.wait_for_function("!window.explorer.state.inflight && !window.explorer.state.pending")
+    page.wait_for_function("() => !window.explorer.state.inflight && !window.explorer.state.pending")
     assert page.evaluate("window.explorerStats.drags") > grabbed, "the handle was grabbed"
     assert page.text_content("#status") == "ok"
     tcp = page.evaluate("window.explorer.state.good.tcp")
@@ -271,7 +304,7 @@ def measure_drag(page, label):
     the report's lines."""
     go_home(page)
     runs = [page.evaluate(SYNTHETIC_DRAG, 2.0) for _ in range(2)]
-    page.wait_for_function("!window.explorer.state.inflight && !window.explorer.state.pending")
+    page.wait_for_function("() => !window.explorer.state.inflight && !window.explorer.state.pending")
     lines = [
         f"{label}: frames/s {r['frames'] / r['seconds']:.1f}  poses/s {r['poses'] / r['seconds']:.1f}  "
         f"pointer moves/s {r['moves'] / r['seconds']:.1f}  "
@@ -322,7 +355,7 @@ def test_a_length_that_breaks_home_shows_the_files_error_and_keeps_the_robot(ses
     length = float(page.input_value(field))
     page.fill(field, repr(length + 0.05))
     page.dispatch_event(field, "change")
-    page.wait_for_function("document.getElementById('robot-error').textContent.length > 0")
+    page.wait_for_function("() => document.getElementById('robot-error').textContent.length > 0")
     message = page.text_content("#robot-error")
     print(f"\n{message}")
     assert "home does not close: arm 1, link 3 misses" in message
@@ -343,7 +376,7 @@ def test_a_length_that_breaks_home_shows_the_files_error_and_keeps_the_robot(ses
 def test_every_solution_is_listed_when_asked(session):
     page, errors = session
     page.check("#show-all")
-    page.wait_for_function("document.getElementById('solutions').textContent.includes('IK')")
+    page.wait_for_function("() => document.getElementById('solutions').textContent.includes('IK')")
     text = page.text_content("#solutions")
     assert "home" in text
     page.screenshot(path=str(OUT / "all-solutions.png"))
@@ -355,20 +388,20 @@ def test_a_design_is_shown_and_can_be_used(session):
     page, errors = session
     page.fill("#design-evaluations", "200")
     page.click("#design-run")
-    page.wait_for_function("document.getElementById('design-result').textContent.includes('evaluations')")
+    page.wait_for_function("() => document.getElementById('design-result').textContent.includes('evaluations')")
     text = page.text_content("#design-result")
     print(f"\n{text}")
     assert "yaw span" in text
     if page.is_visible("#design-use"):
         page.click("#design-use")
-        page.wait_for_function("document.getElementById('robot-name').textContent.includes('designed')")
-        page.wait_for_function("document.getElementById('status').textContent === 'ok'")
+        page.wait_for_function("() => document.getElementById('robot-name').textContent.includes('designed')")
+        page.wait_for_function("() => document.getElementById('status').textContent === 'ok'")
     assert errors == []
 
 
 def test_the_map_and_the_plot_render(session):
     page, errors = session
-    page.wait_for_function("window.explorer.state.map !== null && window.explorer.state.sweep !== null")
+    page.wait_for_function("() => window.explorer.state.map !== null && window.explorer.state.sweep !== null")
     page.wait_for_timeout(300)
     for name in ("map", "sweep"):
         path = OUT / f"{name}.png"
@@ -377,3 +410,200 @@ def test_the_map_and_the_plot_render(session):
         print(f"\n{name}: {drawn:.1%} of the pixels drawn, {colours} colours")
         assert drawn > 0.05 and colours > 5, name
     assert errors == []
+
+
+# ---------------------------------------------------------------- issue 29
+
+class ForeignSite:
+    """A second local server on another port (Python's http.server): its
+    pages are another origin of the same site (127.0.0.1) as the explorer's,
+    so the explorer's SameSite cookie goes along with their requests."""
+
+    def __init__(self):
+        class Page(http.server.BaseHTTPRequestHandler):
+            def do_GET(self):
+                body = b"<!doctype html><title>another site</title><iframe name=sink></iframe>"
+                self.send_response(200)
+                self.send_header("content-type", "text/html")
+                self.send_header("content-length", str(len(body)))
+                self.end_headers()
+                self.wfile.write(body)
+
+            def log_message(self, *args):
+                pass
+
+        self.httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Page)
+        self.url = f"http://127.0.0.1:{self.httpd.server_address[1]}/"
+        threading.Thread(target=self.httpd.serve_forever, daemon=True).start()
+
+    def close(self):
+        self.httpd.shutdown()
+        self.httpd.server_close()
+
+
+# Each try, run in the foreign page: a fetch, or a form submitted into its iframe.
+FOREIGN_TRY = """async ([how, url, type, body]) => {
+  if (how === 'form') {
+    const f = document.createElement('form');
+    f.method = 'POST'; f.action = url; f.target = 'sink'; f.enctype = type;
+    const i = document.createElement('input');
+    i.name = 'x'; i.value = body; f.appendChild(i);
+    document.body.appendChild(f); f.submit(); f.remove();
+    return 'submitted';
+  }
+  try {
+    const r = await fetch(url, { method: 'POST', mode: how, credentials: 'include',
+                                 headers: { 'content-type': type }, body });
+    return r.type === 'opaque' ? 'opaque' : 'status ' + r.status;
+  } catch (e) {
+    return 'rejected: ' + e;
+  }
+}"""
+
+
+def test_another_local_origin_cannot_change_the_robot(session, server):
+    page, errors = session
+    explorer = origin_of(server)
+    before = page.evaluate("fetch('/api/robot').then(r => r.text())")
+    # (an earlier test may have put a designed robot in place: this one's
+    # is whatever is there now)
+    name = page.evaluate("fetch('/api/robot/spec').then(r => r.json())")["spec"]["name"]
+    edited = before + "\n# edited by another site\n"
+    edit = json.dumps({"arm": 1, "field": "home.x", "value": 1.3, "rehome": "tcp"})
+    routes = [
+        ("/api/robot", edited),
+        ("/api/robot/edit", edit),
+        ("/api/robot/preset?name=tau-parallel", ""),
+        ("/api/design?evaluations=5", ""),
+    ]
+    # simple requests (no preflight: the issue's three are of this kind),
+    # a request that needs a preflight, and forms
+    ways = [
+        ("no-cors", "text/plain"),
+        ("no-cors", "application/x-www-form-urlencoded"),
+        ("cors", "application/json"),
+        ("form", "application/x-www-form-urlencoded"),
+        ("form", "text/plain"),
+        ("form", "multipart/form-data"),
+    ]
+    foreign = ForeignSite()
+    attacker = page.context.new_page()  # the user's browser: the explorer's cookie is there
+    seen = {}
+    attacker.on("response", lambda r: seen.setdefault(r.url, []).append(f"{r.request.method} {r.status}"))
+    attacker.on("requestfailed", lambda r: seen.setdefault(r.url, []).append(f"{r.method} failed {r.failure}"))
+    refusals = []
+    attacker.on("console", lambda m: refusals.append(m.text))
+    # what the server answered, as the network saw it: Playwright reports
+    # no response for an answer that the browser then hid from the page
+    # (Cross-Origin-Resource-Policy), nor for a preflight; Chromium's
+    # DevTools protocol does (the status line as it came)
+    cdp = page.context.new_cdp_session(attacker)
+    cdp.send("Network.enable")
+    urls, answered = {}, {}
+    cdp.on("Network.requestWillBeSent", lambda e: urls.__setitem__(e["requestId"], (e["request"]["method"], e["request"]["url"])))
+    cdp.on("Network.responseReceivedExtraInfo", lambda e: answered.setdefault(e["requestId"], e["statusCode"]))
+    report = []
+    try:
+        attacker.goto(foreign.url)
+        k = 0
+        for path, body in routes:
+            for how, kind in ways:
+                k += 1
+                sep = "&" if "?" in path else "?"
+                url = f"{explorer}{path}{sep}try={k}"
+                js = attacker.evaluate(FOREIGN_TRY, [how, url, kind, body])
+                # wait for the network's word on it
+                for _ in range(100):
+                    if url in seen:
+                        break
+                    attacker.wait_for_timeout(20)
+                attacker.wait_for_timeout(50)
+                net = seen.get(url, [])
+                server = sorted(
+                    f"{urls.get(r, ('?', ''))[0]} {code}"
+                    for r, code in answered.items()
+                    if urls.get(r, ("", ""))[1] == url
+                )
+                if "POST 403" in server:
+                    verdict = "refused by the server: 403"
+                    if not any(n.startswith("POST 403") for n in net):
+                        verdict += " (its answer then hidden from the page by Cross-Origin-Resource-Policy)"
+                elif how == "cors" and js.startswith("rejected") and not any(m.startswith("POST") for m in server):
+                    verdict = "blocked by the browser: its preflight was refused, the POST never sent"
+                else:
+                    verdict = None
+                report.append(f"{path} {how} {kind}: {verdict or 'NOT REFUSED'} (server: {server}; page saw: {js}; network: {net})")
+                assert verdict, report[-1]
+                after = page.evaluate("fetch('/api/robot').then(r => r.text())")
+                assert after == before, f"the robot changed after {report[-1]}"
+        # the explorer cannot be framed by another site: Chromium refuses
+        # the frame (frame-ancestors 'none') and so never asks for its script
+        attacker.evaluate(
+            "(u) => new Promise((ok) => { const f = document.createElement('iframe'); f.onload = ok; f.src = u; document.body.appendChild(f); setTimeout(ok, 2000); })",
+            explorer + "/",
+        )
+        assert any(f"{explorer}/" == u for u in seen), "the frame was asked for"
+        assert any("frame-ancestors" in m for m in refusals), refusals
+        assert f"{explorer}/explorer.js" not in seen, "the framed page ran"
+    finally:
+        attacker.close()
+        foreign.close()
+    print("\nrequests from " + foreign.url + ":\n" + "\n".join(report))
+    assert page.evaluate("fetch('/api/robot').then(r => r.text())") == before, "the robot is unchanged"
+    spec = page.evaluate("fetch('/api/robot/spec').then(r => r.json())")
+    assert spec["spec"]["name"] == name
+    assert errors == []
+
+
+def test_a_name_rebound_to_loopback_gets_403(server, playwright):
+    port = origin_of(server).rsplit(":", 1)[1]
+    browser = playwright.chromium.launch(
+        executable_path=CHROMIUM, args=ARGS + ["--host-resolver-rules=MAP evil.example 127.0.0.1"]
+    )
+    try:
+        page = browser.new_page()
+        for path in ["/", "/explorer.js", "/api/robot", "/api/robot/spec"]:
+            response = page.goto(f"http://evil.example:{port}{path}")
+            assert response.status == 403, (path, response.status)
+            assert "is not this server's" in response.text()
+        # the rebound page's own (same-origin) requests
+        got = page.evaluate(
+            """async () => [
+                (await fetch('/api/robot')).status,
+                (await fetch('/api/robot/preset?name=tau-parallel', {method: 'POST'})).status]"""
+        )
+        assert got == [403, 403], got
+        print(f"\nhttp://evil.example:{port} (mapped to 127.0.0.1): page, script and API all 403")
+    finally:
+        browser.close()
+
+
+def test_a_page_without_the_token_says_what_to_open(server, playwright):
+    browser = playwright.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+    try:
+        page = browser.new_page()
+        page.goto(origin_of(server) + "/")
+        page.wait_for_selector("body[data-ready='refused']", timeout=30_000)
+        assert page.text_content("#status") == "forbidden"
+        assert "printed" in page.text_content("#reason")
+        assert page.goto(origin_of(server) + "/?token=wrong").status == 403
+    finally:
+        browser.close()
+
+
+def test_on_loopback_the_printed_url_works_as_before(playwright):
+    """The default server: loopback, no token in its URL; the page answers
+    and changes the robot as it always did."""
+    proc, url = start_server()
+    try:
+        assert "token" not in url, url
+        browser, page, errors = open_page(playwright, url)
+        try:
+            page.select_option("#preset", "tau-parallel")
+            page.wait_for_function("() => document.getElementById('robot-name').textContent.startsWith('tau-parallel')")
+            page.wait_for_function("() => document.getElementById('status').textContent === 'ok'")
+            assert errors == []
+        finally:
+            browser.close()
+    finally:
+        stop(proc)
