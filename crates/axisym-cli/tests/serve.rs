@@ -2,7 +2,10 @@
 //! `/api/ik` gives the numbers of `axisym ik` (a real socket, a real
 //! process); off loopback it needs `--allow-remote`; with the token
 //! required it prints the URL with the token, and the API answers only with
-//! it. Loopback only: no test binds another address.
+//! it. One test binds every address (`--bind 0.0.0.0 --allow-remote`), for
+//! the moment it takes to read the warning and ask three requests, with
+//! the token required on every API route; the others listen on loopback
+//! only.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use assert_cmd::Command;
@@ -150,6 +153,54 @@ fn serve_off_loopback_needs_allow_remote() {
             "{err}"
         );
     }
+}
+
+#[test]
+fn serve_off_loopback_with_allow_remote_warns_and_needs_the_token() {
+    let mut child = std::process::Command::new(BIN)
+        .args([
+            "serve",
+            "--bind",
+            "0.0.0.0",
+            "--allow-remote",
+            "--port",
+            "0",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    // the warning is written before the URL
+    let mut warning = String::new();
+    BufReader::new(child.stderr.take().unwrap())
+        .read_line(&mut warning)
+        .unwrap();
+    let rest = line
+        .trim_end()
+        .strip_prefix("listening on http://127.0.0.1:")
+        .unwrap_or_else(|| panic!("unexpected first line {line:?}"));
+    let (port, token) = rest.split_once("/?token=").unwrap();
+    let server = Server {
+        child,
+        port: port.parse().unwrap(),
+    };
+    assert!(
+        warning.starts_with("WARNING: axisym serve listens on 0.0.0.0:")
+            && warning.contains("not on loopback")
+            && warning.contains(&format!("/?token={token}")),
+        "{warning}"
+    );
+    assert_eq!(token.len(), 64, "{rest}");
+    let spec = "/api/robot/spec";
+    assert_eq!(get(server.port, spec).0, 401);
+    let wrong = format!("X-Axisym-Token: {}\r\n", "0".repeat(64));
+    assert_eq!(get_with(server.port, spec, &wrong).0, 403);
+    let right = format!("X-Axisym-Token: {token}\r\n");
+    assert_eq!(get_with(server.port, spec, &right).0, 200);
 }
 
 #[test]
