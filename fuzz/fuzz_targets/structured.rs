@@ -72,6 +72,7 @@ fn spec(input: &Input) -> ManipulatorSpec {
         limits: Default::default(),
         drives: Default::default(),
         mass: None,
+        stiffness: None,
     }
 }
 

@@ -107,6 +107,7 @@ fn start(ratio: f64) -> Option<ManipulatorSpec> {
         limits: Default::default(),
         drives: Default::default(),
         mass: None,
+        stiffness: None,
     })
 }
 

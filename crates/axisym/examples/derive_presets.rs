@@ -66,6 +66,7 @@ fn layout(name: &str, q_deg: [f64; 3], arms: [(WorkingMode, &[J]); 3]) -> Manipu
         limits: Default::default(),
         drives: Default::default(),
         mass: None,
+        stiffness: None,
     }
 }
 

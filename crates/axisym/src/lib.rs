@@ -15,7 +15,7 @@
 //! | 3 | `manipulator/` | the validated, immutable [`Manipulator`] type and its seed table | 0–2 |
 //! | 4 | `solvers/` | every [IK method](ik) and the [forward kinematics](fk), with the helpers they share below them | 0–3 |
 //! | 5 | `construction/` | [`Manipulator::new`] (validation, home, branch, applicability, seed table), [`presets`], [`robot_file`] | 0–4 |
-//! | 6 | `analysis/`, `batch.rs`, `calibration/`, `design/`, `dynamics/` | [`analysis`] (Jacobians, singularities, figures of merit, workspace), [`batch`], [`calibration`], [`design`], [`dynamics`] | 0–5 |
+//! | 6 | `analysis/`, `batch.rs`, `calibration/`, `design/`, `dynamics/`, `stiffness/` | [`analysis`] (Jacobians, singularities, figures of merit, workspace), [`batch`], [`calibration`], [`design`], [`dynamics`], [`stiffness`] | 0–5 |
 //!
 //! # Features
 //!
@@ -81,6 +81,7 @@ pub mod calibration;
 pub mod design;
 pub mod dynamics;
 pub mod motion;
+pub mod stiffness;
 
 pub use construction::presets;
 pub use construction::rehome;
@@ -102,3 +103,4 @@ pub use model::solution::{FkSolution, IkSolution, YawSeed};
 pub use model::spec::{
     Arm, Home, HomeConfiguration, Limits, ManipulatorSpec, HOME_TOLERANCE, STRUCTURE_TOLERANCE,
 };
+pub use model::stiffness::{ArmBeam, PerArm, StiffnessModel};

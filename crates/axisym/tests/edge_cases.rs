@@ -646,6 +646,7 @@ fn degenerate_robot_files_give_the_specific_error() {
         limits: Default::default(),
         drives: Default::default(),
         mass: None,
+        stiffness: None,
     };
     assert_eq!(
         check(&spec, "parallel planes"),

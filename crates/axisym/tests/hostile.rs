@@ -74,6 +74,7 @@ fn spec() -> impl Strategy<Value = ManipulatorSpec> {
             limits: Default::default(),
             drives: Default::default(),
             mass: None,
+            stiffness: None,
         })
 }
 

@@ -17,7 +17,8 @@ use crate::model::drives::Drives;
 use crate::model::error::{LinkField, ModelError, MAX_LENGTH};
 use crate::model::mass::MassModel;
 use crate::model::singularity::DIRECT_SINGULAR;
-use crate::model::spec::{Limits, ManipulatorSpec, STRUCTURE_TOLERANCE};
+use crate::model::spec::{Arm, Limits, ManipulatorSpec, STRUCTURE_TOLERANCE};
+use crate::model::stiffness::{PerArm, StiffnessModel};
 use crate::solvers::residuals::residuals;
 use alloc::format;
 
@@ -191,11 +192,12 @@ pub(super) fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
     }
     check_limits(&spec.limits)?;
     check_drives(&spec.drives)?;
-    match &spec.mass {
-        Some(mass) => {
-            let links = spec.arms.iter().map(|arm| arm.links.len()).sum();
-            check_mass(mass, links)
-        }
+    if let Some(mass) = &spec.mass {
+        let links = spec.arms.iter().map(|arm| arm.links.len()).sum();
+        check_mass(mass, links)?;
+    }
+    match &spec.stiffness {
+        Some(stiffness) => check_stiffness(stiffness, &spec.arms),
         None => Ok(()),
     }
 }
@@ -261,6 +263,72 @@ pub(crate) fn check_mass(mass: &MassModel, links: usize) -> Result<(), ModelErro
     let given = mass.link_mass.len();
     if given > 1 && given != links {
         return Err(ModelError::LinkMassCount { given, links });
+    }
+    Ok(())
+}
+
+/// Every stiffness-model value is positive and finite; the links' own `EA`
+/// are none or one per link; every link has an `EA`.
+pub(crate) fn check_stiffness(model: &StiffnessModel, arms: &[Arm]) -> Result<(), ModelError> {
+    let positive = |field: &'static str, values: Option<PerArm>| -> Result<(), ModelError> {
+        let bad = |value: f64| !(value.is_finite() && value > 0.0);
+        match values {
+            Some(PerArm::All(value)) if bad(value) => Err(ModelError::InvalidStiffness {
+                field,
+                index: None,
+                value,
+            }),
+            Some(PerArm::Each(values)) => match values.iter().position(|v| bad(*v)) {
+                Some(i) => Err(ModelError::InvalidStiffness {
+                    field,
+                    index: Some(i + 1),
+                    value: values[i],
+                }),
+                None => Ok(()),
+            },
+            _ => Ok(()),
+        }
+    };
+    positive("link_ea", model.link_ea)?;
+    positive("drive", model.drive)?;
+    if let Some(beam) = &model.beam {
+        for (field, values) in beam.fields() {
+            let field = match field {
+                "e" => "beam.e",
+                "g" => "beam.g",
+                "area" => "beam.area",
+                "i" => "beam.i",
+                "j" => "beam.j",
+                _ => "beam.length",
+            };
+            positive(field, values)?;
+        }
+    }
+    let links: usize = arms.iter().map(|arm| arm.links.len()).sum();
+    let given = model.link_ea_own.len();
+    if given != 0 && given != links {
+        return Err(ModelError::LinkStiffnessCount { given, links });
+    }
+    let mut index = 0;
+    for (i, arm) in arms.iter().enumerate() {
+        for j in 0..arm.links.len() {
+            if let Some(Some(value)) = model.link_ea_own.get(index) {
+                if !(value.is_finite() && *value > 0.0) {
+                    return Err(ModelError::InvalidLinkStiffness {
+                        arm: i + 1,
+                        link: j + 1,
+                        value: *value,
+                    });
+                }
+            }
+            if model.link_ea_of(i, index).is_none() {
+                return Err(ModelError::MissingLinkStiffness {
+                    arm: i + 1,
+                    link: j + 1,
+                });
+            }
+            index += 1;
+        }
     }
     Ok(())
 }

@@ -307,6 +307,7 @@ fn build(
         limits: Default::default(),
         drives: Default::default(),
         mass: None,
+        stiffness: None,
     }
 }
 

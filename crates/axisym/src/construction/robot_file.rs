@@ -283,6 +283,7 @@ fn to_spec(doc: &FileDoc) -> ManipulatorSpec {
                 payload: get(&m.payload),
             }
         }),
+        stiffness: None,
     }
 }
 
@@ -432,6 +433,10 @@ fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String) {
                 .unwrap_or(0..0);
             (span, "mass.link_mass".into())
         }
+        ModelError::InvalidStiffness { .. }
+        | ModelError::InvalidLinkStiffness { .. }
+        | ModelError::MissingLinkStiffness { .. }
+        | ModelError::LinkStiffnessCount { .. } => (0..0, "stiffness".into()),
         ModelError::ArmCount { .. }
         | ModelError::ConstraintCount { .. }
         | ModelError::TooFewParallelograms { .. } => match doc.arm.first() {

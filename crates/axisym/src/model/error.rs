@@ -275,6 +275,47 @@ pub enum ModelError {
         /// How many links the manipulator has.
         links: usize,
     },
+    /// A stiffness-model value (`[stiffness]`) is not a positive finite
+    /// number.
+    #[error("stiffness: `{field}`{at} must be a positive finite number, it is {value}", at = match index { Some(i) => alloc::format!("[{i}]"), None => String::new() })]
+    InvalidStiffness {
+        /// The field: `link_ea`, `drive`, or `beam.e`, `beam.g`,
+        /// `beam.area`, `beam.i`, `beam.j`, `beam.length`.
+        field: &'static str,
+        /// The arm (from 1) of a per-arm array, if it is one.
+        index: Option<usize>,
+        /// The value given.
+        value: f64,
+    },
+    /// A link's own axial stiffness (`ea` in its `[[arm.link]]`) is not a
+    /// positive finite number.
+    #[error("arm {arm}, link {link}: `ea` must be a positive finite number, it is {value}")]
+    InvalidLinkStiffness {
+        /// The arm (from 1).
+        arm: usize,
+        /// The link (from 1).
+        link: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// A link has no axial stiffness: neither `[stiffness] link_ea` nor its
+    /// own `ea`.
+    #[error("arm {arm}, link {link} has no axial stiffness: give `link_ea` in [stiffness] or `ea` in the link")]
+    MissingLinkStiffness {
+        /// The arm (from 1).
+        arm: usize,
+        /// The link (from 1).
+        link: usize,
+    },
+    /// `link_ea_own` (the links' own `ea`) has neither no entry nor one per
+    /// link.
+    #[error("stiffness: {given} links' own `ea` entries for {links} links")]
+    LinkStiffnessCount {
+        /// How many entries were given.
+        given: usize,
+        /// How many links the manipulator has.
+        links: usize,
+    },
 }
 
 /// Why an inverse-kinematics call gave no solution. Arms and links count from 1.

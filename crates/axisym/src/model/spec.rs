@@ -1,9 +1,10 @@
-//! What a robot file says: arms, home, limits, drives, mass. Plain data, not yet checked;
+//! What a robot file says: arms, home, limits, drives, mass, stiffness. Plain data, not yet checked;
 //! [`crate::Manipulator::new`] validates it.
 
 use super::drives::Drives;
 use super::link::{Link, WorkingMode};
 use super::mass::MassModel;
+use super::stiffness::StiffnessModel;
 use alloc::string::String;
 use alloc::vec::Vec;
 use serde::{Deserialize, Serialize};
@@ -109,6 +110,10 @@ pub struct ManipulatorSpec {
     /// needs. `None`: no torques are computed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass: Option<MassModel>,
+    /// The stiffness model (optional `[stiffness]` table): what
+    /// `axisym::stiffness` needs. `None`: no stiffness is computed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<StiffnessModel>,
 }
 
 /// The home configuration, solved to machine precision.

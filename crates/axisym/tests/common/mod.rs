@@ -203,6 +203,7 @@ pub fn random_manipulator(seed: u64, clustering: Clustering, scale: f64) -> Opti
         limits: Default::default(),
         drives: Default::default(),
         mass: None,
+        stiffness: None,
     };
     let manipulator = Manipulator::new(spec).ok()?;
     Some(Generated {
