@@ -30,11 +30,47 @@ pub(super) struct FileDoc {
 }
 
 /// A per-arm value: one number for all arms, or an array of three.
-#[derive(Deserialize, Clone, Copy)]
-#[serde(untagged)]
+#[derive(Clone, Copy)]
 pub(super) enum PerArmDoc {
     One(f64),
     Each([f64; 3]),
+}
+
+impl<'de> Deserialize<'de> for PerArmDoc {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = PerArmDoc;
+            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str("a number (for all arms) or an array of three numbers (one per arm)")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<PerArmDoc, E> {
+                Ok(PerArmDoc::One(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<PerArmDoc, E> {
+                Ok(PerArmDoc::One(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<PerArmDoc, E> {
+                Ok(PerArmDoc::One(v as f64))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<PerArmDoc, A::Error> {
+                let mut values = [0.0; 3];
+                let mut n = 0;
+                while let Some(v) = seq.next_element::<f64>()? {
+                    if n < 3 {
+                        values[n] = v;
+                    }
+                    n += 1;
+                }
+                if n == 3 {
+                    Ok(PerArmDoc::Each(values))
+                } else {
+                    Err(serde::de::Error::invalid_length(n, &self))
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 impl PerArmDoc {
