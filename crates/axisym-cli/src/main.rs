@@ -117,6 +117,11 @@ enum Command {
     /// robot's [mass] model, the torque–speed plot (--plot DIR); or the
     /// holding torques over the workspace (--static).
     Dynamics(Box<commands::dynamics::Args>),
+    /// The TCP's stiffness per pose (x,y,z, or q1,q2,q3 with --joints) with
+    /// the robot's [stiffness] model: k_min,k_max (N/m) and the softest
+    /// direction, f1 (Hz, with [mass]), the 6×6 matrix (--matrix), the
+    /// deflection under a wrench (--load).
+    Stiffness(Box<commands::stiffness::Args>),
     /// The robot for simulators: a MuJoCo model (--mjcf FILE) with its mass
     /// model, assembled at home, the closed chains as equality constraints.
     Export(commands::export::Args),
@@ -201,6 +206,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Rehome(args) => commands::rehome::run(&args),
         Command::Dynamics(args) => commands::dynamics::run(&args),
         Command::Export(args) => commands::export::run(&args),
+        Command::Stiffness(args) => commands::stiffness::run(&args),
         Command::Serve(args) => commands::serve::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Calibrate(args) => commands::calibrate::run(&args),

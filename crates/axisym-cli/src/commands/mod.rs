@@ -13,6 +13,7 @@ pub mod ik_all;
 pub mod presets;
 pub mod rehome;
 pub mod serve;
+pub mod stiffness;
 pub mod trajectory;
 pub mod verify;
 pub mod workspace;
