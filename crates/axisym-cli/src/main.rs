@@ -87,6 +87,11 @@ enum Command {
         /// Joint cone half-angle (rad), overriding the robot file's `[limits]`.
         #[arg(long, value_name = "RAD", value_parser = commands::workspace::parse_cone)]
         joint_cone: Option<f64>,
+        /// Also map `stiffness` (k_min, with the robot's [stiffness]) or
+        /// `frequency` (f1, with [stiffness] and [mass]); repeatable. The
+        /// worst cell is marked, the values in NAME-stiffness.csv.
+        #[arg(long, value_name = "MAP", value_enum)]
+        map: Vec<commands::workspace::ExtraMap>,
     },
     /// A 3D picture of the manipulator at a pose (.svg or .png).
     Draw {
@@ -220,6 +225,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             out,
             column_radius,
             joint_cone,
+            map,
         } => {
             let m = robot::resolve(&robot)?;
             let options = commands::workspace::Options {
@@ -227,6 +233,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 out,
                 column_radius,
                 joint_cone,
+                extra: map,
             };
             commands::workspace::run(&m, &options)
         }

@@ -77,10 +77,26 @@ fn figures_are_the_library_s_by_tcp_and_by_readings() {
     );
     assert_eq!(code, 0, "{err}");
     let header: Vec<&str> = out.lines().next().unwrap().split(',').collect();
-    assert_eq!(&header[..9], &["x", "y", "z", "k_min", "k_max", "k_min_dir_x", "k_min_dir_y", "k_min_dir_z", "f1"]);
+    assert_eq!(
+        &header[..9],
+        &[
+            "x",
+            "y",
+            "z",
+            "k_min",
+            "k_max",
+            "k_min_dir_x",
+            "k_min_dir_y",
+            "k_min_dir_z",
+            "f1"
+        ]
+    );
     assert_eq!(header[9], "K11");
     assert_eq!(header[44], "K66");
-    assert_eq!(&header[45..], &["dx", "dy", "dz", "drx", "dry", "drz", "status"]);
+    assert_eq!(
+        &header[45..],
+        &["dx", "dy", "dz", "drx", "dry", "drz", "status"]
+    );
     let wrench = [10.0, -20.0, -100.0, 1.0, 2.0, -3.0];
     for (row, t) in rows(&out).iter().zip(TCPS) {
         let c = Configuration::new(t, axisym::ik::solve(&m, t).unwrap());
@@ -126,13 +142,22 @@ fn figures_are_the_library_s_by_tcp_and_by_readings() {
 fn bad_input_exits_2_naming_the_field() {
     let dir = tempfile::tempdir().unwrap();
     let cases = [
-        (MODEL.replace("drive = 2.0e6", "drive = -2.0e6"), "stiffness.drive"),
+        (
+            MODEL.replace("drive = 2.0e6", "drive = -2.0e6"),
+            "stiffness.drive",
+        ),
         (MODEL.replace("g = 2.6e10", "g = 0.0"), "stiffness.beam.g"),
         (
-            MODEL.replace("link_ea = [2.0e7, 2.0e7, 1.5e7]", "link_ea = [2.0e7, 2.0e7]"),
+            MODEL.replace(
+                "link_ea = [2.0e7, 2.0e7, 1.5e7]",
+                "link_ea = [2.0e7, 2.0e7]",
+            ),
             "an array of three numbers (one per arm)",
         ),
-        (MODEL.replace("link_ea = [2.0e7, 2.0e7, 1.5e7]\n", ""), "stiffness.link_ea"),
+        (
+            MODEL.replace("link_ea = [2.0e7, 2.0e7, 1.5e7]\n", ""),
+            "stiffness.link_ea",
+        ),
         (MODEL.replace("drive = 2.0e6", "drives = 2.0e6"), "drives"),
     ];
     for (model, field) in cases {
@@ -186,7 +211,10 @@ fn direct_singular_tcp(m: &Manipulator) -> [f64; 3] {
     let mut best = (f64::INFINITY, 0.0, 0.0);
     for j in 0..n {
         for i in 0..n {
-            let (r, z) = (b.r[0] + (i as f64 + 0.5) * dr, b.z[0] + (j as f64 + 0.5) * dz);
+            let (r, z) = (
+                b.r[0] + (i as f64 + 0.5) * dr,
+                b.z[0] + (j as f64 + 0.5) * dz,
+            );
             let d = det(r, z);
             if d < best.0 {
                 best = (d, r, z);
@@ -223,19 +251,147 @@ fn a_pose_with_no_finite_stiffness_gets_its_status_not_nan() {
     let input = format!("x,y,z\n1.1,0.2,-0.1\n{},{},{}\n9,0,0\n", t[0], t[1], t[2]);
     let (code, out, err) = run(
         &[
-            "stiffness", "--robot", "tau-triangular", "--link-ea", "2e7", "--drive", "2e6",
-            "--matrix", "--load", "0,0,-100",
+            "stiffness",
+            "--robot",
+            "tau-triangular",
+            "--link-ea",
+            "2e7",
+            "--drive",
+            "2e6",
+            "--matrix",
+            "--load",
+            "0,0,-100",
         ],
         &input,
     );
     assert_eq!(code, 1, "{err}");
-    assert!(!out.to_lowercase().contains("nan") && !out.contains("inf"), "{out}");
+    assert!(
+        !out.to_lowercase().contains("nan") && !out.contains("inf"),
+        "{out}"
+    );
     let rows = rows(&out);
     assert_eq!(rows[0].last().unwrap(), "ok");
     assert_eq!(rows[1].last().unwrap(), "singular");
     assert_eq!(rows[2].last().unwrap(), "unreachable");
     for row in &rows[1..] {
-        assert!(row[3..row.len() - 1].iter().all(String::is_empty), "{row:?}");
+        assert!(
+            row[3..row.len() - 1].iter().all(String::is_empty),
+            "{row:?}"
+        );
     }
-    assert!(err.contains("1 singular") && err.contains("1 unreachable"), "{err}");
+    assert!(
+        err.contains("1 singular") && err.contains("1 unreachable"),
+        "{err}"
+    );
+}
+
+/// `workspace --map stiffness --map frequency`: the maps, and a CSV whose
+/// every cell is the library's figure at that cell's configuration; the
+/// summary's worst cell is the CSV's smallest k_min.
+#[test]
+fn workspace_maps_stiffness_and_frequency() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = robot(dir.path(), "tau-triangular", MODEL);
+    let m = axisym::robot_file::parse(&std::fs::read_to_string(&r).unwrap()).unwrap();
+    let s = Stiffness::new(&m).unwrap();
+    let mass = m.spec().mass.clone().unwrap();
+    let out = dir.path().join("maps");
+    let (code, summary, err) = run(
+        &[
+            "workspace",
+            "--robot",
+            &r,
+            "--resolution",
+            "24",
+            "--out",
+            out.to_str().unwrap(),
+            "--map",
+            "stiffness",
+            "--map",
+            "frequency",
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    for map in ["stiffness", "frequency"] {
+        let png = std::fs::read(out.join(format!("tau-triangular-{map}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        let svg = std::fs::read_to_string(out.join(format!("tau-triangular-{map}.svg"))).unwrap();
+        assert!(svg.contains("</svg>"));
+    }
+    let csv = std::fs::read_to_string(out.join("tau-triangular-stiffness.csv")).unwrap();
+    assert!(csv.starts_with("r,z,k_min,f1,status\n"));
+    let ws = std::fs::read_to_string(out.join("tau-triangular-workspace.csv")).unwrap();
+    let mut checked = 0;
+    let mut worst = f64::INFINITY;
+    for (row, cell) in rows(&csv).iter().zip(rows(&ws)) {
+        assert_eq!(row[0], cell[0]);
+        assert_eq!(row[1], cell[1]);
+        if cell[2] != "reachable" {
+            assert!(row[2].is_empty() && row[3].is_empty());
+            assert_eq!(row[4], cell[2]);
+            continue;
+        }
+        let conf = Configuration {
+            tcp: [num(&row[0]), 0.0, num(&row[1])],
+            phi: num(&cell[6]),
+            q: [num(&cell[3]), num(&cell[4]), num(&cell[5])],
+        };
+        match s.at(&m, &conf) {
+            Ok(k) => {
+                assert_eq!(row[4], "reachable");
+                assert!(close(num(&row[2]), k.k_min()), "{row:?}");
+                let f1 = s.modes(&m, &conf, &mass).unwrap().lowest().unwrap();
+                assert!(close(num(&row[3]), f1), "{row:?}");
+                worst = worst.min(k.k_min());
+                checked += 1;
+            }
+            Err(e) => {
+                assert_eq!(e.status(), "singular");
+                assert_eq!(row[4], "singular");
+            }
+        }
+    }
+    assert!(checked > 50, "{checked}");
+    assert!(
+        summary.contains(&format!("k_min: worst {:.4e} N/um", worst * 1e-6)),
+        "{summary}"
+    );
+    assert!(summary.contains("f1: lowest"), "{summary}");
+}
+
+/// `--map` without the tables it needs: exit 2, naming the table, and
+/// nothing written.
+#[test]
+fn workspace_map_without_its_table_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let no_mass = robot(
+        dir.path(),
+        "tau-triangular",
+        &MODEL[..MODEL.find("[mass]").unwrap()],
+    );
+    let cases = [
+        ("tau-triangular", "stiffness", "[stiffness]"),
+        (no_mass.as_str(), "frequency", "[mass]"),
+    ];
+    for (r, map, table) in cases {
+        let out = dir.path().join(format!("out-{map}"));
+        let (code, _, err) = run(
+            &[
+                "workspace",
+                "--robot",
+                r,
+                "--resolution",
+                "10",
+                "--out",
+                out.to_str().unwrap(),
+                "--map",
+                map,
+            ],
+            "",
+        );
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(table) && err.contains("--map"), "{err}");
+        assert!(!out.exists(), "{map}: {out:?} was created");
+    }
 }

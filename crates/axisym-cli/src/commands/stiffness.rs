@@ -72,7 +72,12 @@ pub struct Args {
 }
 
 /// The robot's stiffness model with the command line's overrides.
-pub fn model(robot: &str, m: &axisym::Manipulator, link_ea: Option<PerArm>, drive: Option<PerArm>) -> Result<Stiffness> {
+pub fn model(
+    robot: &str,
+    m: &axisym::Manipulator,
+    link_ea: Option<PerArm>,
+    drive: Option<PerArm>,
+) -> Result<Stiffness> {
     let mut model = match (&m.spec().stiffness, link_ea) {
         (Some(s), _) => s.clone(),
         (None, Some(_)) => StiffnessModel::default(),
@@ -115,7 +120,14 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     };
     let mut header: Vec<String> = input.iter().map(|c| c.to_string()).collect();
     header.extend(
-        ["k_min", "k_max", "k_min_dir_x", "k_min_dir_y", "k_min_dir_z"].map(String::from),
+        [
+            "k_min",
+            "k_max",
+            "k_min_dir_x",
+            "k_min_dir_y",
+            "k_min_dir_z",
+        ]
+        .map(String::from),
     );
     if mass.is_some() {
         header.push("f1".into());

@@ -8,12 +8,23 @@
 //! `NAME-workspace.csv`. The maps show the part of the grid around the
 //! reachable cells; colour scales are fixed (condition number 1…1000 on a log scale,
 //! φ_p ±30°, saturated beyond) so that maps of different robots compare.
+//!
+//! With `--map stiffness` (the robot's `[stiffness]`, issue 30), also
+//! `NAME-stiffness.{png,svg}`: `k_min` (N/µm) over the grid, and with `--map
+//! frequency` (and `[mass]`) `NAME-frequency.{png,svg}`: the lowest natural
+//! frequency `f1` (Hz); their colour scales run over the map's own range
+//! on a log scale (the structure's stiffness has no natural fixed scale, and
+//! it spans decades towards a singularity), the worst cell is
+//! marked with a circle, and `NAME-stiffness.csv` holds `r,z,k_min,f1,status`
+//! per cell (`status` as the workspace CSV's, or `singular` where the
+//! structure has no finite stiffness).
 
 use super::draw::{plot_error, render, Picture};
 #[cfg(doc)]
 use crate::csv_io;
 use anyhow::{anyhow, Result};
 use axisym::analysis::workspace::{Cell, CellStatus, Summary, Workspace, WorkspaceOptions};
+use axisym::stiffness::{stiffness_map, Stiffness, StiffnessMap};
 use axisym::{Limits, Manipulator};
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::coord::Shift;
@@ -34,10 +45,50 @@ pub struct Options {
     pub column_radius: Option<f64>,
     /// Joint cone half-angle (rad) overriding the robot's.
     pub joint_cone: Option<f64>,
+    /// The extra maps asked for with `--map`.
+    pub extra: Vec<ExtraMap>,
+}
+
+/// A map beyond the three the command always draws (`--map`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExtraMap {
+    /// `k_min`, the smallest translational stiffness (the robot's `[stiffness]`).
+    Stiffness,
+    /// `f1`, the lowest natural frequency (`[stiffness]` and `[mass]`).
+    Frequency,
+}
+
+/// The stiffness model and masses the extra maps need, checked before
+/// anything is scanned or written.
+fn stiffness_for(m: &Manipulator, extra: &[ExtraMap]) -> Result<Option<Stiffness>> {
+    if extra.is_empty() {
+        return Ok(None);
+    }
+    let s = match &m.spec().stiffness {
+        Some(model) => Stiffness::with_model(m, model)
+            .map_err(|e| anyhow!("robot `{}`, [stiffness]: {e}", m.name()))?,
+        None => anyhow::bail!(
+            "--map {}: robot `{}` has no [stiffness] table (see docs/guide/stiffness.md)",
+            if extra.contains(&ExtraMap::Stiffness) {
+                "stiffness"
+            } else {
+                "frequency"
+            },
+            m.name()
+        ),
+    };
+    if extra.contains(&ExtraMap::Frequency) && m.spec().mass.is_none() {
+        anyhow::bail!(
+            "--map frequency: robot `{}` has no [mass] table (see docs/guide/dynamics.md)",
+            m.name()
+        );
+    }
+    Ok(Some(s))
 }
 
 /// Runs `axisym workspace`.
 pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
+    let stiffness = stiffness_for(m, &options.extra)?;
     let own = m.spec().limits;
     let limits = Limits {
         column_radius: options.column_radius.or(own.column_radius),
@@ -63,6 +114,11 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
         },
         |rows| bar.set_position(rows as u64),
     );
+    let frequency = options.extra.contains(&ExtraMap::Frequency);
+    let smap = stiffness.as_ref().map(|s| {
+        let mass = m.spec().mass.as_ref().filter(|_| frequency);
+        stiffness_map(m, s, mass, &w)
+    });
     let scan_time = start.elapsed();
     bar.finish_and_clear();
 
@@ -70,11 +126,21 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
     let path = |suffix: &str| options.out.join(format!("{stem}-{suffix}"));
     let csv = path("workspace.csv");
     let mut files = vec![csv.clone()];
-    let kinds = [
+    let stiffness_csv = smap.as_ref().map(|_| path("stiffness.csv"));
+    files.extend(stiffness_csv.clone());
+    let mut kinds = vec![
         MapKind::Reachability,
         MapKind::Condition,
         MapKind::ParasiticYaw,
     ];
+    for extra in [ExtraMap::Stiffness, ExtraMap::Frequency] {
+        if options.extra.contains(&extra) {
+            kinds.push(match extra {
+                ExtraMap::Stiffness => MapKind::Stiffness,
+                ExtraMap::Frequency => MapKind::Frequency,
+            });
+        }
+    }
     let mut maps = Vec::new();
     for (n, kind) in kinds.iter().enumerate() {
         for ext in ["png", "svg"] {
@@ -87,12 +153,18 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
     // map's cell colours and the shown range once for both formats, then
     // the six pictures. The first error in the order of `files` is reported.
     let (csv_result, map_results) = rayon::join(
-        || write_csv(&w, &csv),
+        || {
+            write_csv(&w, &csv)?;
+            match (&smap, &stiffness_csv) {
+                (Some(map), Some(file)) => write_stiffness_csv(&w, map, frequency, file),
+                _ => Ok(()),
+            }
+        },
         || {
             let crop = crop(&w);
-            let colors: Vec<Vec<Option<RGBColor>>> = kinds
+            let colors: Vec<(Vec<Option<RGBColor>>, Scale)> = kinds
                 .par_iter()
-                .map(|&kind| cell_colors(&w, kind))
+                .map(|&kind| cell_colors(&w, smap.as_ref(), kind))
                 .collect();
             maps.par_iter()
                 .map(|(kind, n, file)| {
@@ -100,7 +172,8 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
                         w: &w,
                         kind: *kind,
                         m,
-                        colors: &colors[*n],
+                        colors: &colors[*n].0,
+                        scale: colors[*n].1,
                         crop,
                     };
                     render(file, (760, 640), &map)
@@ -113,7 +186,15 @@ pub fn run(m: &Manipulator, options: &Options) -> Result<ExitCode> {
         r?;
     }
     let s = w.summary();
-    print_summary(m, &w, &s, &limits, scan_time.as_secs_f64(), &files)?;
+    print_summary(
+        m,
+        &w,
+        &s,
+        &limits,
+        smap.as_ref(),
+        scan_time.as_secs_f64(),
+        &files,
+    )?;
     Ok(if s.reachable > 0 {
         ExitCode::SUCCESS
     } else {
@@ -189,6 +270,59 @@ fn write_csv(w: &Workspace, path: &Path) -> Result<()> {
     out.flush().map_err(err)
 }
 
+/// `NAME-stiffness.csv`: `r,z,k_min,f1,status` per cell, row-major as
+/// the workspace CSV; `f1` only with `--map frequency`.
+fn write_stiffness_csv(
+    w: &Workspace,
+    map: &StiffnessMap,
+    frequency: bool,
+    path: &Path,
+) -> Result<()> {
+    let name = path.display();
+    let file =
+        std::fs::File::create(path).map_err(|e| anyhow!("cannot create output `{name}`: {e}"))?;
+    let mut out = std::io::BufWriter::new(file);
+    let err = |e: std::io::Error| anyhow!("cannot write `{name}`: {e}");
+    let mut ryu = ryu::Buffer::new();
+    let mut text = String::from(if frequency {
+        "r,z,k_min,f1,status\n"
+    } else {
+        "r,z,k_min,status\n"
+    });
+    let n = w.resolution();
+    for j in 0..n {
+        for i in 0..n {
+            let c = map.cell(i, j);
+            text.push_str(ryu.format(w.r(i)));
+            text.push(',');
+            text.push_str(ryu.format(w.z(j)));
+            text.push(',');
+            if let Some(k) = c.k_min {
+                text.push_str(ryu.format(k));
+            }
+            text.push(',');
+            if frequency {
+                if let Some(f) = c.f1 {
+                    text.push_str(ryu.format(f));
+                }
+                text.push(',');
+            }
+            text.push_str(if c.singular {
+                "singular"
+            } else {
+                w.cell(i, j).status.name()
+            });
+            text.push('\n');
+        }
+        if text.len() > 1 << 16 {
+            out.write_all(text.as_bytes()).map_err(err)?;
+            text.clear();
+        }
+    }
+    out.write_all(text.as_bytes()).map_err(err)?;
+    out.flush().map_err(err)
+}
+
 /// One row of the CSV, as [`csv_io::RowWriter`] writes it: numbers
 /// shortest round-trip, ten empty fields for a cell without figures.
 fn csv_row(buf: &mut Vec<u8>, ryu: &mut ryu::Buffer, r: &str, z: &str, cell: &Cell) {
@@ -227,6 +361,7 @@ fn print_summary(
     w: &Workspace,
     s: &Summary,
     limits: &Limits,
+    smap: Option<&StiffnessMap>,
     seconds: f64,
     files: &[PathBuf],
 ) -> Result<()> {
@@ -299,6 +434,30 @@ fn print_summary(
             r.min, r.max
         )?;
     }
+    if let Some(map) = smap {
+        let singular = map.cells().iter().filter(|c| c.singular).count();
+        let at = |(i, j): (usize, usize)| format!("r {:.4} m, z {:.4} m", w.r(i), w.z(j));
+        match map.softest() {
+            Some((cell, k)) => {
+                let most = map
+                    .cells()
+                    .iter()
+                    .filter_map(|c| c.k_min)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                writeln!(
+                    out,
+                    "k_min: worst {:.4e} N/um at {}, best {:.4e} N/um; {singular} reachable cells with no finite stiffness",
+                    k * 1e-6,
+                    at(cell),
+                    most * 1e-6
+                )?;
+            }
+            None => writeln!(out, "k_min: no cell with a finite stiffness")?,
+        }
+        if let Some((cell, f)) = map.lowest_frequency() {
+            writeln!(out, "f1: lowest {f:.4e} Hz at {}", at(cell))?;
+        }
+    }
     writeln!(out, "scan: {seconds:.3} s")?;
     for f in files {
         writeln!(out, "wrote {}", f.display())?;
@@ -312,6 +471,17 @@ enum MapKind {
     Reachability,
     Condition,
     ParasiticYaw,
+    Stiffness,
+    Frequency,
+}
+
+/// A continuous map's colour scale: the values at its ends, and the worst
+/// cell's centre `(r, z)` to mark.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Scale {
+    lo: f64,
+    hi: f64,
+    worst: Option<(f64, f64)>,
 }
 
 impl MapKind {
@@ -320,6 +490,8 @@ impl MapKind {
             MapKind::Reachability => "reachability",
             MapKind::Condition => "condition",
             MapKind::ParasiticYaw => "parasitic-yaw",
+            MapKind::Stiffness => "stiffness",
+            MapKind::Frequency => "frequency",
         }
     }
 }
@@ -330,25 +502,71 @@ struct Map<'a> {
     m: &'a Manipulator,
     /// [`Map::color`] of every cell, row-major.
     colors: &'a [Option<RGBColor>],
+    /// The colour scale of a stiffness or frequency map.
+    scale: Scale,
     /// [`crop`] of the workspace.
     crop: ([usize; 2], [usize; 2]),
 }
 
-/// [`Map::color`] of every cell of a map, row-major (rows in parallel).
-fn cell_colors(w: &Workspace, kind: MapKind) -> Vec<Option<RGBColor>> {
+/// [`Map::color`] of every cell of a map, row-major (rows in parallel),
+/// and its scale.
+fn cell_colors(
+    w: &Workspace,
+    smap: Option<&StiffnessMap>,
+    kind: MapKind,
+) -> (Vec<Option<RGBColor>>, Scale) {
     let n = w.resolution();
-    let map = MapColors { w, kind };
-    (0..n)
+    let value = |c: &axisym::stiffness::StiffnessMapCell| log_value(kind, c);
+    let scale = smap
+        .map(|map| {
+            let worst = match kind {
+                MapKind::Stiffness => map.softest(),
+                _ => map.lowest_frequency(),
+            };
+            let (lo, hi) = map
+                .cells()
+                .iter()
+                .filter_map(value)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
+            Scale {
+                lo,
+                hi,
+                worst: worst.map(|((i, j), _)| (w.r(i), w.z(j))),
+            }
+        })
+        .unwrap_or_default();
+    let map = MapColors {
+        w,
+        kind,
+        smap,
+        scale,
+    };
+    let colors = (0..n)
         .into_par_iter()
         .flat_map_iter(|j| (0..n).map(move |i| (i, j)))
         .map(|(i, j)| map.color(i, j))
-        .collect()
+        .collect();
+    (colors, scale)
+}
+
+/// What a stiffness or frequency map colours a cell by: log10 of `k_min`
+/// in N/µm, or of `f1` in Hz (both span decades towards a singularity).
+fn log_value(kind: MapKind, c: &axisym::stiffness::StiffnessMapCell) -> Option<f64> {
+    match kind {
+        MapKind::Stiffness => c.k_min.map(|k| (k * 1e-6).log10()),
+        MapKind::Frequency => c.f1.filter(|f| *f > 0.0).map(f64::log10),
+        _ => None,
+    }
 }
 
 /// What a cell's colour depends on.
 struct MapColors<'a> {
     w: &'a Workspace,
     kind: MapKind,
+    smap: Option<&'a StiffnessMap>,
+    scale: Scale,
 }
 
 /// Colour levels of the continuous maps.
@@ -440,6 +658,20 @@ impl MapColors<'_> {
                 });
                 Some(palette(self.kind, t))
             }
+            MapKind::Stiffness | MapKind::Frequency => {
+                let c = self.smap?.cell(i, j);
+                match log_value(self.kind, c) {
+                    Some(v) => {
+                        let Scale { lo, hi, .. } = self.scale;
+                        let t = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+                        Some(palette(self.kind, self.level(t)))
+                    }
+                    None if c.singular || cell.status != CellStatus::Unreachable => {
+                        Some(RGBColor(215, 215, 215))
+                    }
+                    None => Some(WHITE),
+                }
+            }
         }
     }
 
@@ -465,6 +697,8 @@ impl Map<'_> {
             MapKind::Reachability => "reachable workspace",
             MapKind::Condition => "condition number of ∂q/∂(x, y, z)",
             MapKind::ParasiticYaw => "parasitic yaw φ_p",
+            MapKind::Stiffness => "smallest translational stiffness k_min (o worst)",
+            MapKind::Frequency => "lowest natural frequency f1 (o lowest)",
         };
         format!("{}: {what}", self.m.name())
     }
@@ -549,6 +783,15 @@ impl Picture for Map<'_> {
                 BLACK.stroke_width(2),
             )))
             .map_err(plot_error)?;
+        if let Some(worst) = self.scale.worst {
+            chart
+                .draw_series(std::iter::once(Circle::new(
+                    worst,
+                    8,
+                    RGBColor(220, 30, 30).stroke_width(3),
+                )))
+                .map_err(plot_error)?;
+        }
         // the key
         match self.kind {
             MapKind::Reachability => {
@@ -578,10 +821,25 @@ impl Picture for Map<'_> {
                     .draw(&Text::new("× home", (8, 64 + 22 * 7), font))
                     .map_err(plot_error)?;
             }
-            MapKind::Condition | MapKind::ParasiticYaw => {
+            MapKind::Condition
+            | MapKind::ParasiticYaw
+            | MapKind::Stiffness
+            | MapKind::Frequency => {
                 let (lo, hi, desc) = match self.kind {
                     MapKind::Condition => (0.0, COND_RANGE, "log10(cond)"),
-                    _ => (-PHI_P_RANGE, PHI_P_RANGE, "φ_p (°)"),
+                    MapKind::ParasiticYaw => (-PHI_P_RANGE, PHI_P_RANGE, "φ_p (°)"),
+                    MapKind::Stiffness => (self.scale.lo, self.scale.hi, "log10 k_min (N/um)"),
+                    MapKind::Frequency | MapKind::Reachability => {
+                        (self.scale.lo, self.scale.hi, "log10 f1 (Hz)")
+                    }
+                };
+                // a map with one value (or none) still gets a bar
+                let (lo, hi) = if lo.is_finite() && hi > lo {
+                    (lo, hi)
+                } else if lo.is_finite() {
+                    (lo - 0.5, lo + 0.5)
+                } else {
+                    (0.0, 1.0)
                 };
                 let mut bar = ChartBuilder::on(&right)
                     .margin_top(50)
