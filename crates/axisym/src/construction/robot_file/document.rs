@@ -53,7 +53,10 @@ impl<'de> Deserialize<'de> for PerArmDoc {
             fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<PerArmDoc, E> {
                 Ok(PerArmDoc::One(v as f64))
             }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<PerArmDoc, A::Error> {
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<PerArmDoc, A::Error> {
                 let mut values = [0.0; 3];
                 let mut n = 0;
                 while let Some(v) = seq.next_element::<f64>()? {
