@@ -70,6 +70,8 @@ mod guide {
     mod python {}
     #[doc = include_str!("../../../docs/guide/performance.md")]
     mod performance {}
+    #[doc = include_str!("../../../docs/guide/stiffness.md")]
+    mod stiffness {}
 }
 
 pub mod analysis;
