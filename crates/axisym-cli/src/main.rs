@@ -86,6 +86,11 @@ enum Command {
         /// Joint cone half-angle (rad), overriding the robot file's `[limits]`.
         #[arg(long, value_name = "RAD", value_parser = commands::workspace::parse_cone)]
         joint_cone: Option<f64>,
+        /// Also map `stiffness` (k_min, with the robot's [stiffness]) or
+        /// `frequency` (f1, with [stiffness] and [mass]); repeatable. The
+        /// worst cell is marked, the values in NAME-stiffness.csv.
+        #[arg(long, value_name = "MAP", value_enum)]
+        map: Vec<commands::workspace::ExtraMap>,
     },
     /// A 3D picture of the manipulator at a pose (.svg or .png).
     Draw {
@@ -124,6 +129,11 @@ enum Command {
     /// robot's [mass] model, the torque–speed plot (--plot DIR); or the
     /// holding torques over the workspace (--static).
     Dynamics(Box<commands::dynamics::Args>),
+    /// The TCP's stiffness per pose (x,y,z, or q1,q2,q3 with --joints) with
+    /// the robot's [stiffness] model: k_min,k_max (N/m) and the softest
+    /// direction, f1 (Hz, with [mass]), the 6×6 matrix (--matrix), the
+    /// deflection under a wrench (--load).
+    Stiffness(Box<commands::stiffness::Args>),
     /// The robot for simulators: a MuJoCo model (--mjcf FILE) with its mass
     /// model, assembled at home, the closed chains as equality constraints.
     Export(commands::export::Args),
@@ -209,6 +219,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Linuxcnc { command } => commands::linuxcnc::run(&command),
         Command::Dynamics(args) => commands::dynamics::run(&args),
         Command::Export(args) => commands::export::run(&args),
+        Command::Stiffness(args) => commands::stiffness::run(&args),
         Command::Serve(args) => commands::serve::run(&args),
         Command::Verify { out, step } => commands::verify::run(&out, step),
         Command::Calibrate(args) => commands::calibrate::run(&args),
@@ -222,6 +233,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             out,
             column_radius,
             joint_cone,
+            map,
         } => {
             let m = robot::resolve(&robot)?;
             let options = commands::workspace::Options {
@@ -229,6 +241,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 out,
                 column_radius,
                 joint_cone,
+                extra: map,
             };
             commands::workspace::run(&m, &options)
         }

@@ -14,6 +14,7 @@ pub mod linuxcnc;
 pub mod presets;
 pub mod rehome;
 pub mod serve;
+pub mod stiffness;
 pub mod trajectory;
 pub mod verify;
 pub mod workspace;

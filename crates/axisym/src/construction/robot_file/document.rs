@@ -6,6 +6,7 @@ use crate::model::drives::Drives;
 use crate::model::link::{Link, WorkingMode};
 use crate::model::mass::{MassModel, STANDARD_GRAVITY};
 use crate::model::spec::{Arm, Home, Limits, ManipulatorSpec};
+use crate::model::stiffness::{ArmBeam, PerArm, StiffnessModel};
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -24,6 +25,87 @@ pub(super) struct FileDoc {
     pub(super) drives: Option<Spanned<DrivesDoc>>,
     #[serde(default)]
     pub(super) mass: Option<Spanned<MassDoc>>,
+    #[serde(default)]
+    pub(super) stiffness: Option<Spanned<StiffnessDoc>>,
+}
+
+/// A per-arm value: one number for all arms, or an array of three.
+#[derive(Clone, Copy)]
+pub(super) enum PerArmDoc {
+    One(f64),
+    Each([f64; 3]),
+}
+
+impl<'de> Deserialize<'de> for PerArmDoc {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = PerArmDoc;
+            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str("a number (for all arms) or an array of three numbers (one per arm)")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<PerArmDoc, E> {
+                Ok(PerArmDoc::One(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<PerArmDoc, E> {
+                Ok(PerArmDoc::One(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<PerArmDoc, E> {
+                Ok(PerArmDoc::One(v as f64))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<PerArmDoc, A::Error> {
+                let mut values = [0.0; 3];
+                let mut n = 0;
+                while let Some(v) = seq.next_element::<f64>()? {
+                    if n < 3 {
+                        values[n] = v;
+                    }
+                    n += 1;
+                }
+                if n == 3 {
+                    Ok(PerArmDoc::Each(values))
+                } else {
+                    Err(serde::de::Error::invalid_length(n, &self))
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+impl PerArmDoc {
+    fn model(self) -> PerArm {
+        match self {
+            PerArmDoc::One(v) => PerArm::All(v),
+            PerArmDoc::Each(v) => PerArm::Each(v),
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct StiffnessDoc {
+    #[serde(default)]
+    pub(super) link_ea: Option<Spanned<PerArmDoc>>,
+    #[serde(default)]
+    pub(super) drive: Option<Spanned<PerArmDoc>>,
+    #[serde(default)]
+    pub(super) beam: Option<Spanned<BeamDoc>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct BeamDoc {
+    pub(super) e: Spanned<PerArmDoc>,
+    pub(super) g: Spanned<PerArmDoc>,
+    pub(super) area: Spanned<PerArmDoc>,
+    pub(super) i: Spanned<PerArmDoc>,
+    pub(super) j: Spanned<PerArmDoc>,
+    #[serde(default)]
+    pub(super) length: Option<Spanned<PerArmDoc>>,
 }
 
 #[derive(Deserialize)]
@@ -107,6 +189,8 @@ pub(super) struct LinkDoc {
     pub(super) p: Spanned<[f64; 3]>,
     #[serde(default)]
     pub(super) theta: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(super) ea: Option<Spanned<f64>>,
 }
 
 /// The plain description the file gives (home as written; see `resolved`).
@@ -183,5 +267,39 @@ pub(super) fn to_spec(doc: &FileDoc) -> ManipulatorSpec {
                 payload: get(&m.payload),
             }
         }),
+        stiffness: stiffness(doc),
     }
+}
+
+/// The `[stiffness]` table and the links' own `ea`: a model when either is
+/// given.
+fn stiffness(doc: &FileDoc) -> Option<StiffnessModel> {
+    let own: Vec<Option<f64>> = doc
+        .arm
+        .iter()
+        .flat_map(|arm| arm.get_ref().link.iter())
+        .map(|link| link.get_ref().ea.as_ref().map(|v| *v.get_ref()))
+        .collect();
+    let any_own = own.iter().any(Option::is_some);
+    if doc.stiffness.is_none() && !any_own {
+        return None;
+    }
+    let get = |v: &Option<Spanned<PerArmDoc>>| v.as_ref().map(|v| v.get_ref().model());
+    let table = doc.stiffness.as_ref().map(Spanned::get_ref);
+    Some(StiffnessModel {
+        link_ea: table.and_then(|t| get(&t.link_ea)),
+        link_ea_own: if any_own { own } else { Vec::new() },
+        drive: table.and_then(|t| get(&t.drive)),
+        beam: table.and_then(|t| t.beam.as_ref()).map(|b| {
+            let b = b.get_ref();
+            ArmBeam {
+                e: b.e.get_ref().model(),
+                g: b.g.get_ref().model(),
+                area: b.area.get_ref().model(),
+                i: b.i.get_ref().model(),
+                j: b.j.get_ref().model(),
+                length: get(&b.length),
+            }
+        }),
+    })
 }

@@ -140,6 +140,49 @@ pub(super) fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String
                 .unwrap_or(0..0);
             (span, "mass.link_mass".into())
         }
+        ModelError::InvalidStiffness { field, index, .. } => {
+            let table = doc.stiffness.as_ref();
+            let span = table.and_then(|t| {
+                let t = t.get_ref();
+                let beam = t.beam.as_ref().map(Spanned::get_ref);
+                match *field {
+                    "link_ea" => t.link_ea.as_ref().map(Spanned::span),
+                    "drive" => t.drive.as_ref().map(Spanned::span),
+                    "beam.e" => beam.map(|b| b.e.span()),
+                    "beam.g" => beam.map(|b| b.g.span()),
+                    "beam.area" => beam.map(|b| b.area.span()),
+                    "beam.i" => beam.map(|b| b.i.span()),
+                    "beam.j" => beam.map(|b| b.j.span()),
+                    _ => beam.and_then(|b| b.length.as_ref().map(Spanned::span)),
+                }
+                .or(Some(table?.span()))
+            });
+            let path = match index {
+                Some(i) => format!("stiffness.{field}[{i}]"),
+                None => format!("stiffness.{field}"),
+            };
+            (span.unwrap_or(0..0), path)
+        }
+        ModelError::InvalidLinkStiffness { arm, link, .. } => {
+            let (span, path) = link_span(*arm, *link, None);
+            let value = doc
+                .arm
+                .get(arm.wrapping_sub(1))
+                .and_then(|a| a.get_ref().link.get(link.wrapping_sub(1)))
+                .and_then(|l| l.get_ref().ea.as_ref().map(Spanned::span));
+            (value.unwrap_or(span), format!("{path}.ea"))
+        }
+        ModelError::MissingLinkStiffness { arm, link } => {
+            let span = doc
+                .stiffness
+                .as_ref()
+                .map_or_else(|| link_span(*arm, *link, None).0, Spanned::span);
+            (span, "stiffness.link_ea".into())
+        }
+        ModelError::LinkStiffnessCount { .. } => (
+            doc.stiffness.as_ref().map_or(0..0, Spanned::span),
+            "stiffness".into(),
+        ),
         ModelError::ArmCount { .. }
         | ModelError::ConstraintCount { .. }
         | ModelError::TooFewParallelograms { .. } => match doc.arm.first() {

@@ -267,3 +267,55 @@ fn integers_are_accepted_as_numbers() {
     let text = preset_text().replacen("h = 0.0\n", "h = 0\n", 1);
     parse(&text).unwrap();
 }
+
+#[test]
+fn stiffness_round_trips_and_bad_entries_point_at_the_field() {
+    use crate::model::stiffness::{ArmBeam, PerArm, StiffnessModel};
+    let mut spec = crate::construction::presets::spec("tau-triangular").unwrap();
+    let links: usize = spec.arms.iter().map(|a| a.links.len()).sum();
+    let mut own = alloc::vec![None; links];
+    own[4] = Some(1.0e7);
+    spec.stiffness = Some(StiffnessModel {
+        link_ea: Some(PerArm::Each([2.0e7, 2.0e7, 1.5e7])),
+        link_ea_own: own,
+        drive: Some(PerArm::All(2.0e5)),
+        beam: Some(ArmBeam {
+            length: Some(PerArm::All(0.5)),
+            ..ArmBeam::uniform(7.0e10, 2.6e10, 8.0e-4, 4.0e-7, 8.0e-7)
+        }),
+    });
+    let text = to_toml(&spec);
+    let m = parse(&text).unwrap();
+    assert_eq!(m.spec().stiffness, spec.stiffness);
+    // one number for all arms
+    let one = text.replace("drive = 200000.0", "drive = [200000.0, 200000.0, 200000.0]");
+    assert_eq!(
+        parse_spec(&one).unwrap().stiffness.unwrap().drive,
+        Some(PerArm::Each([2.0e5; 3]))
+    );
+    let cases = [
+        (
+            "link_ea = [20000000.0, 20000000.0, 15000000.0]",
+            "link_ea = [20000000.0, -1.0, 15000000.0]",
+            "stiffness.link_ea[2]",
+        ),
+        ("drive = 200000.0", "drive = 0.0", "stiffness.drive"),
+        ("g = 26000000000.0", "g = nan", "stiffness.beam.g"),
+        ("length = 0.5", "length = -0.5", "stiffness.beam.length"),
+        ("ea = 10000000.0", "ea = -3.0", "arm[2].link[2].ea"),
+    ];
+    for (from, to, field) in cases {
+        assert!(text.contains(from), "{from}\n{text}");
+        let err = parse(&text.replace(from, to)).unwrap_err();
+        assert_eq!(err.field, field, "{err}");
+        let (line, _) = position(&text, text.find(from).unwrap());
+        assert_eq!(err.line, line, "{err}");
+    }
+    // a link with no EA at all
+    let bare = text.replace("link_ea = [20000000.0, 20000000.0, 15000000.0]\n", "");
+    let err = parse(&bare).unwrap_err();
+    assert_eq!(err.field, "stiffness.link_ea");
+    assert!(err.message.contains("no axial stiffness"), "{err}");
+    let unknown = text.replace("drive = 200000.0", "drives = 200000.0");
+    assert!(parse(&unknown).unwrap_err().message.contains("drives"));
+}

@@ -1,6 +1,7 @@
 //! A description written back as a robot file.
 
 use crate::model::spec::ManipulatorSpec;
+use crate::model::stiffness::PerArm;
 
 /// Writes a description as a robot file (shortest round-trip floats).
 ///
@@ -66,6 +67,28 @@ pub fn to_toml(spec: &ManipulatorSpec) -> String {
         let _ = writeln!(out, "platform_inertia_z = {}", f(mass.platform_inertia_z));
         let _ = writeln!(out, "payload = {}", f(mass.payload));
     }
+    let per_arm = |v: PerArm| match v {
+        PerArm::All(x) => f(x),
+        PerArm::Each(x) => v3(x),
+    };
+    if let Some(s) = &spec.stiffness {
+        let _ = writeln!(out, "\n[stiffness]");
+        if let Some(v) = s.link_ea {
+            let _ = writeln!(out, "link_ea = {}", per_arm(v));
+        }
+        if let Some(v) = s.drive {
+            let _ = writeln!(out, "drive = {}", per_arm(v));
+        }
+        if let Some(b) = &s.beam {
+            let _ = writeln!(out, "\n[stiffness.beam]");
+            for (field, value) in b.fields() {
+                if let Some(v) = value {
+                    let _ = writeln!(out, "{field} = {}", per_arm(v));
+                }
+            }
+        }
+    }
+    let mut index = 0;
     for arm in &spec.arms {
         let _ = writeln!(out, "\n[[arm]]\nmode = \"{}\"", arm.mode);
         if arm.offset != 0.0 {
@@ -83,6 +106,14 @@ pub fn to_toml(spec: &ManipulatorSpec) -> String {
             if link.theta != 0.0 {
                 let _ = writeln!(out, "theta = {}", f(link.theta));
             }
+            let own = spec
+                .stiffness
+                .as_ref()
+                .and_then(|s| s.link_ea_own.get(index));
+            if let Some(Some(ea)) = own {
+                let _ = writeln!(out, "ea = {}", f(*ea));
+            }
+            index += 1;
         }
     }
     out
