@@ -155,3 +155,56 @@ pub(crate) fn complete_at(
         phi: arm::wrap(phi),
     })
 }
+
+/// Whether [`complete_at`] at this root ends in [`IkError::OtherAssembly`]
+/// with margins that no rounding-level change of the root can cross: each
+/// other arm reaches in its working mode with `|sin q_d| ≥ margin` (so
+/// neither out of reach nor at an arm–link singularity, whose threshold is
+/// [`ARM_LINK_SINGULAR`]), and the forward Jacobian's determinant is at
+/// least `margin` away from zero (its threshold [`DIRECT_SINGULAR`]) with
+/// the sign of the other assembly. A copy of the root 1e-12 rad away moves
+/// these by about 1e-12, so its completion ends in the same error.
+///
+/// The same formulas as [`complete_at`] (the arm directions by
+/// [`arm_direction`], the rows and [`det4`]), kept apart so that the IK's
+/// hot path pays nothing for them.
+pub(crate) fn robustly_other_assembly(
+    m: &Manipulator,
+    tcp: [f64; 3],
+    [cos_phi, sin_phi]: [f64; 2],
+    [cos_q, sin_q]: [f64; 2],
+    margin: f64,
+) -> bool {
+    let mut rows = [[0.0; 4]; 4];
+    for (row, constraint) in m.constraints.iter().enumerate() {
+        let p = constraint.platform_joint(tcp, cos_phi, sin_phi);
+        let vertical = tcp[2] + constraint.dz;
+        let (cp, sp) = if row < 2 {
+            let (ct, st) = (constraint.cos_theta, constraint.sin_theta);
+            (cos_q * ct - sin_q * st, sin_q * ct + cos_q * st)
+        } else {
+            let (a, l) = (constraint.a, constraint.l);
+            let r2 = p[0] * p[0] + p[1] * p[1];
+            let cos_qd = (r2 + vertical * vertical + a * a - l * l) / (2.0 * a * r2.sqrt());
+            // NaN (r = 0) fails too
+            if !(1.0 - cos_qd * cos_qd >= margin * margin) {
+                return false;
+            }
+            match arm_direction(constraint, p, vertical, m.scale) {
+                Ok(direction) => direction,
+                Err(_) => return false,
+            }
+        };
+        let d = [p[0] - constraint.a * cp, p[1] - constraint.a * sp, vertical];
+        let (rx, ry) = (p[0] - tcp[0], p[1] - tcp[1]);
+        let inv_l = 1.0 / constraint.l;
+        rows[row] = [
+            d[0] * inv_l,
+            d[1] * inv_l,
+            d[2] * inv_l,
+            (d[1] * rx - d[0] * ry) * inv_l / m.scale,
+        ];
+    }
+    let det = det4(&rows);
+    det.abs() >= margin.max(DIRECT_SINGULAR) && (det > 0.0) != m.assembly
+}

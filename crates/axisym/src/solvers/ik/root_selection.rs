@@ -14,7 +14,7 @@ use crate::model::error::IkError;
 use crate::model::singularity::Singularity;
 use crate::model::solution::IkSolution;
 use crate::solvers::branch::{judge, Verdict};
-use crate::solvers::completion::complete_at;
+use crate::solvers::completion::{complete_at, robustly_other_assembly};
 
 /// A root φ of E with the coupled arm's angle and its verdict.
 pub(crate) struct Candidate {
@@ -154,25 +154,95 @@ pub(crate) fn no_valid_root(m: &Manipulator, coupled: &Coupled) -> bool {
     let Some(roots) = yaw_roots::isolate(coupled) else {
         return false;
     };
+    roots
+        .as_slice()
+        .iter()
+        .all(|&phi| robust_verdict(m, coupled, phi) == Some(false))
+}
+
+/// Two roots of E closer than this (rad) are the same root: [`yaw_roots::isolate`]
+/// refines to about 1e-12 rad, Newton to rounding, and distinct roots that
+/// the grid settles are far further apart.
+const SAME_ROOT: f64 = 1e-8;
+
+/// After a valid root (Newton's, `c`) completed in another assembly
+/// ([`IkError::OtherAssembly`]): whether [`nearest_valid_root`] would
+/// return that error too, proven without its polynomial search.
+///
+/// * The completion is robust ([`robustly_other_assembly`] with margin
+///   [`ROBUST`]: the other arms' `|sin q_d|` and the forward Jacobian's
+///   determinant far from their thresholds), so the fallback's copy of the
+///   root, a rounding error away, completes in the other assembly too.
+/// * [`yaw_roots::isolate`] settles every root of E; `c.phi` is one of
+///   them, robustly valid (so the fallback's copy is valid too), and every
+///   other root is robustly invalid, as in [`no_valid_root`].
+///
+/// Then the fallback's only valid root completes in the other assembly,
+/// which is its answer. `false` decides nothing. The cheap test (the
+/// completion) comes first.
+///
+/// This is what keeps a workspace map's cells beyond a direct singularity
+/// (about a third of tau-quadrilateral's half-plane) off the degree-8
+/// search, as they were before valid roots gave way to the next one.
+pub(crate) fn only_valid_root_in_other_assembly(
+    m: &Manipulator,
+    coupled: &Coupled,
+    tcp: [f64; 3],
+    c: &Candidate,
+) -> bool {
+    robustly_other_assembly(m, tcp, [c.cos_phi, c.sin_phi], [c.cos_q, c.sin_q], ROBUST)
+        && no_other_valid_root(m, coupled, c.phi)
+}
+
+/// Whether every root of E is settled by [`yaw_roots::isolate`], exactly
+/// one of them (within [`SAME_ROOT`]) is `phi` and robustly valid, and
+/// every other one is robustly invalid ([`robust_verdict`]).
+fn no_other_valid_root(m: &Manipulator, coupled: &Coupled, phi: f64) -> bool {
+    let Some(roots) = yaw_roots::isolate(coupled) else {
+        return false;
+    };
+    let mut own = 0;
+    for &root in roots.as_slice() {
+        let verdict = robust_verdict(m, coupled, root);
+        if wrap(root - phi).abs() < SAME_ROOT {
+            if verdict != Some(true) {
+                return false;
+            }
+            own += 1;
+        } else if verdict != Some(false) {
+            return false;
+        }
+    }
+    own == 1
+}
+
+/// The verdict of a root of E where a rounding error cannot change it:
+/// `Some(true)` valid (in the working modes, on home's branch), `Some(false)`
+/// in another working mode or on another branch, both with `|sin q_d|` and
+/// (for the branch) `|df/dφ|` at least [`ROBUST`]; `None` otherwise, or
+/// when the links do not close.
+fn robust_verdict(m: &Manipulator, coupled: &Coupled, phi: f64) -> Option<bool> {
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    let v = coupled.value(cos_phi, sin_phi);
+    let (sin_q, cos_q) = coupled.arm_angle(&v)?;
+    let tol = 1e-9 * m.scale;
+    let ej = v.j.g(sin_q, cos_q).abs() / (2.0 * m.constraints[0].l);
+    let ek = v.k.g(sin_q, cos_q).abs() / (2.0 * m.constraints[1].l);
+    if !(ej <= tol && ek <= tol) {
+        return None;
+    }
+    let root = classify_abc(v.j, v.k, v.dj, v.dk, sin_q, cos_q);
+    if !root.sin_qd.iter().all(|&s| s >= ROBUST) {
+        return None;
+    }
     let mode = m.constraints[0].mode;
-    roots.as_slice().iter().all(|&phi| {
-        let (sin_phi, cos_phi) = phi.sin_cos();
-        let v = coupled.value(cos_phi, sin_phi);
-        let Some((sin_q, cos_q)) = coupled.arm_angle(&v) else {
-            return false;
-        };
-        let tol = 1e-9 * m.scale;
-        let ej = v.j.g(sin_q, cos_q).abs() / (2.0 * m.constraints[0].l);
-        let ek = v.k.g(sin_q, cos_q).abs() / (2.0 * m.constraints[1].l);
-        if !(ej <= tol && ek <= tol) {
-            return false;
-        }
-        let root = classify_abc(v.j, v.k, v.dj, v.dk, sin_q, cos_q);
-        if !root.sin_qd.iter().all(|&s| s >= ROBUST) {
-            return false;
-        }
-        root.modes != [mode, mode] || (root.slope.abs() >= ROBUST && (root.slope > 0.0) != m.branch)
-    })
+    if root.modes != [mode, mode] {
+        return Some(false);
+    }
+    if !(root.slope.abs() >= ROBUST) {
+        return None;
+    }
+    Some((root.slope > 0.0) == m.branch)
 }
 
 /// The fallback: every real root of E (no initial guess, see
