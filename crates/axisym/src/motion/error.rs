@@ -49,6 +49,44 @@ pub enum MotionError {
         /// The value given.
         value: f64,
     },
+    /// A limit is positive but too small to time with ([`super::MIN_LIMIT`]):
+    /// the squared path speeds it allows underflow, and the trajectory
+    /// would take ages.
+    #[error("{field}{arm} = {value:e}: too small to time with (at least {min:e} in its units, m, rad, s, N·m)", arm = match arm { Some(a) => alloc::format!(" of arm {a}"), None => alloc::string::String::new() })]
+    LimitTooSmall {
+        /// As [`MotionError::InvalidLimit`]'s.
+        field: &'static str,
+        /// The arm (from 1), for a per-arm limit.
+        arm: Option<usize>,
+        /// The value given.
+        value: f64,
+        /// The smallest accepted.
+        min: f64,
+    },
+    /// A drive cannot hold the pose at rest where the path starts or ends:
+    /// its torque limit is below the holding (gravity) torque there.
+    #[error("drive {drive} cannot hold the pose at s = {s:.6} m: the holding torque there is {torque:.4} N·m, its torque limit {limit:.4} N·m")]
+    HoldingTorque {
+        /// Where along the path (m): an end, where it is at rest.
+        s: f64,
+        /// The drive (arm, from 1).
+        drive: usize,
+        /// The holding torque there (N·m, signed).
+        torque: f64,
+        /// The drive's torque limit (N·m).
+        limit: f64,
+    },
+    /// A waypoint is finite but beyond 1e6 m, the largest length a robot
+    /// file may give: its squares would swamp the path (and overflow).
+    #[error("waypoint {row}: {value:e} m is out of range (every coordinate within ±{max:e} m)")]
+    WaypointOutOfRange {
+        /// The waypoint (from 1).
+        row: usize,
+        /// The coordinate given (m).
+        value: f64,
+        /// The bound (m).
+        max: f64,
+    },
     /// A kind of limit the timing needs is missing: without it the path
     /// could be followed infinitely fast.
     #[error("no {what} is given (robot file [drives] or the command line): the timing would be unbounded")]
@@ -145,6 +183,7 @@ impl MotionError {
                 | MotionError::NoDerivative { .. }
                 | MotionError::BranchChange { .. }
                 | MotionError::Infeasible { .. }
+                | MotionError::HoldingTorque { .. }
         )
     }
 }

@@ -97,6 +97,14 @@ impl MotionLimits {
                         value: *value,
                     });
                 }
+                if *value < MIN_LIMIT {
+                    return Err(MotionError::LimitTooSmall {
+                        field,
+                        arm: Some(k + 1),
+                        value: *value,
+                        min: MIN_LIMIT,
+                    });
+                }
             }
         }
         for (field, value) in [
@@ -109,6 +117,14 @@ impl MotionLimits {
                         field,
                         arm: None,
                         value,
+                    });
+                }
+                if value < MIN_LIMIT {
+                    return Err(MotionError::LimitTooSmall {
+                        field,
+                        arm: None,
+                        value,
+                        min: MIN_LIMIT,
                     });
                 }
             }
@@ -131,6 +147,13 @@ impl MotionLimits {
         Ok(())
     }
 }
+
+/// The smallest limit of any kind the timing takes (in the limit's units:
+/// rad/s, rad/s², rad/s³, N·m, m/s, m/s²). A smaller one is refused
+/// ([`MotionError::LimitTooSmall`]): the squared path speeds it allows
+/// underflow, and a trajectory under it would last beyond
+/// [`MAX_SAMPLES`] periods on any path a robot makes.
+pub const MIN_LIMIT: f64 = 1e-9;
 
 /// How the planner works: grid, servo period, singularity bound.
 ///

@@ -49,7 +49,7 @@ mod trajectory;
 
 pub use binding::Binding;
 pub use error::MotionError;
-pub use limits::{MotionLimits, PlanOptions, GRID_RANGE, MAX_SAMPLES};
+pub use limits::{MotionLimits, PlanOptions, GRID_RANGE, MAX_SAMPLES, MIN_LIMIT};
 pub use path::{Path, PathPoint};
 pub use plan::{plan, plan_with_progress, InverseDynamics};
 pub use progress::Progress;

@@ -20,6 +20,7 @@
 use super::error::MotionError;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
+use crate::model::error::MAX_LENGTH;
 use alloc::vec::Vec;
 
 /// A polynomial piece: `P(u) = Σ c_n uⁿ`, `u ∈ [0, 1]`, over `[start, start + len]`.
@@ -118,6 +119,13 @@ fn check_waypoints(waypoints: &[[f64; 3]]) -> Result<Vec<f64>, MotionError> {
     for (row, w) in waypoints.iter().enumerate() {
         if !w.iter().all(|v| v.is_finite()) {
             return Err(MotionError::NonFiniteWaypoint { row: row + 1 });
+        }
+        if let Some(&value) = w.iter().find(|v| v.abs() > MAX_LENGTH) {
+            return Err(MotionError::WaypointOutOfRange {
+                row: row + 1,
+                value,
+                max: MAX_LENGTH,
+            });
         }
     }
     let extent = waypoints

@@ -372,8 +372,15 @@ pub fn plan_with_progress(
             // at rest at both ends of the stretch the drives hold the pose
             for (p, t) in [(points.first(), rows.first()), (points.last(), rows.last())] {
                 if let (Some(p), Some(t)) = (p, t) {
-                    if (0..3).any(|k| !(t.g[k].abs() <= limit[k] * super::topp::MARGIN)) {
-                        return Err(MotionError::Infeasible { s: p.s });
+                    if let Some(k) =
+                        (0..3).find(|&k| !(t.g[k].abs() <= limit[k] * super::topp::MARGIN))
+                    {
+                        return Err(MotionError::HoldingTorque {
+                            s: p.s,
+                            drive: k + 1,
+                            torque: t.g[k],
+                            limit: limit[k],
+                        });
                     }
                 }
             }

@@ -85,7 +85,10 @@ mod tests {
         };
         let e = plan(&m, &path, &weak, &o, Some(&d)).unwrap_err();
         assert!(
-            matches!(e, crate::motion::MotionError::Infeasible { .. }),
+            matches!(
+                e,
+                crate::motion::MotionError::HoldingTorque { drive: 1, .. }
+            ),
             "{e}"
         );
     }
