@@ -93,7 +93,7 @@ pub use formulas::applicability::{Applicability, EXACT_GEOMETRY};
 pub use formulas::structure::Structure;
 pub use manipulator::Manipulator;
 pub use model::drives::Drives;
-pub use model::error::{FkError, IkError, LinkField, ModelError};
+pub use model::error::{FkError, HomeSlip, IkError, LinkField, ModelError};
 pub use model::link::{Link, WorkingMode};
 pub use model::mass::{MassModel, STANDARD_GRAVITY};
 pub use model::method::{ParallelMismatch, WhyNot};

@@ -14,7 +14,7 @@ use crate::manipulator::Manipulator;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
 use crate::model::drives::Drives;
-use crate::model::error::{LinkField, ModelError, MAX_LENGTH};
+use crate::model::error::{LinkField, ModelError, MAX_ANGLE, MAX_LENGTH};
 use crate::model::mass::MassModel;
 use crate::model::singularity::DIRECT_SINGULAR;
 use crate::model::spec::{Limits, ManipulatorSpec, STRUCTURE_TOLERANCE};
@@ -137,6 +137,12 @@ pub(super) fn check_values(spec: &ManipulatorSpec) -> Result<(), ModelError> {
         }
         if !arm.offset.is_finite() {
             return Err(ModelError::NonFiniteOffset { arm: i + 1 });
+        }
+        if arm.offset.abs() > MAX_ANGLE {
+            return Err(ModelError::OffsetOutOfRange {
+                arm: i + 1,
+                value: arm.offset,
+            });
         }
         for (j, link) in arm.links.iter().enumerate() {
             let fields = [

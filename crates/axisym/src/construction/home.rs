@@ -6,7 +6,7 @@ use crate::formulas::coupled::{newton, Coupled};
 use crate::formulas::length_equation::LinkConstants;
 #[cfg(not(feature = "std"))]
 use crate::math::Float as _;
-use crate::model::error::ModelError;
+use crate::model::error::{HomeSlip, ModelError};
 use crate::model::link::WorkingMode;
 use crate::model::spec::{HomeConfiguration, ManipulatorSpec, HOME_TOLERANCE};
 use alloc::format;
@@ -20,7 +20,8 @@ pub(crate) fn solve(
     scale: f64,
 ) -> Result<HomeConfiguration, ModelError> {
     let tcp = spec.home.tcp;
-    let q = arm_angles(spec, constraints, tcp, spec.home.yaw, scale)?;
+    let q = arm_angles(spec, constraints, tcp, spec.home.yaw, scale)
+        .map_err(|e| with_slip(spec, constraints, tcp, scale, e))?;
     // Refine the yaw on the eliminated equation, then the angles.
     let coupled = Coupled::new(constraints, tcp);
     let phi = newton(&coupled, spec.home.yaw)
@@ -32,6 +33,47 @@ pub(crate) fn solve(
         phi: arm::wrap(phi),
         q: refined,
     })
+}
+
+/// [`ModelError::HomeDoesNotClose`] as [`ModelError::HomeSlip`] when one
+/// likely slip undone closes home: an arm's other working mode, or the
+/// yaw read as degrees (refined as home's yaw is); any other error as is.
+fn with_slip(
+    spec: &ManipulatorSpec,
+    constraints: &[LinkConstants; 4],
+    tcp: [f64; 3],
+    scale: f64,
+    error: ModelError,
+) -> ModelError {
+    let ModelError::HomeDoesNotClose { arm, link, by } = error else {
+        return error;
+    };
+    let slip = |slip| ModelError::HomeSlip {
+        arm,
+        link,
+        by,
+        slip,
+    };
+    for k in 0..spec.arms.len() {
+        let mut flipped = spec.clone();
+        let closes = match spec.arms[k].mode {
+            WorkingMode::Right => WorkingMode::Left,
+            WorkingMode::Left => WorkingMode::Right,
+        };
+        flipped.arms[k].mode = closes;
+        if arm_angles(&flipped, constraints, tcp, spec.home.yaw, scale).is_ok() {
+            return slip(HomeSlip::Mode { arm: k + 1, closes });
+        }
+    }
+    let yaw = spec.home.yaw;
+    let coupled = Coupled::new(constraints, tcp);
+    let phi = newton(&coupled, yaw.to_radians())
+        .filter(|phi| (phi - yaw.to_radians()).abs() < 1e-3)
+        .unwrap_or(yaw.to_radians());
+    if yaw.abs() > 1e-3 && arm_angles(spec, constraints, tcp, phi, scale).is_ok() {
+        return slip(HomeSlip::YawInDegrees { yaw });
+    }
+    error
 }
 
 /// The arm angles in the declared working modes at the pose `(tcp, phi)`,

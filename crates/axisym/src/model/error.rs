@@ -12,6 +12,54 @@ use thiserror::Error;
 /// the largest length, swamp the other links.
 pub const MAX_LENGTH: f64 = 1e6;
 
+/// The largest encoder offset (rad) a robot file may give, the bound the
+/// server's API puts on a joint reading: beyond it an angle has lost its
+/// meaning to rounding (at 1e9 rad, 1e-7 rad; at 1e16, a turn).
+pub const MAX_ANGLE: f64 = 1e6;
+
+/// A likely slip in a robot file's `[home]` or `mode`, found because undoing
+/// it closes home ([`ModelError::HomeSlip`]).
+///
+/// ```
+/// use axisym::HomeSlip;
+/// let s = HomeSlip::YawInDegrees { yaw: 30.0 };
+/// assert!(s.to_string().contains("radians"));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum HomeSlip {
+    /// The arm closes home in its other working mode.
+    Mode {
+        /// The arm (from 1).
+        arm: usize,
+        /// The mode it closes in.
+        closes: crate::model::link::WorkingMode,
+    },
+    /// Home closes with the yaw read as degrees.
+    YawInDegrees {
+        /// The yaw as written.
+        yaw: f64,
+    },
+}
+
+impl core::fmt::Display for HomeSlip {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            HomeSlip::Mode { arm, closes } => write!(
+                f,
+                "it closes with arm {arm} in the other working mode: should the arm say \
+                 mode = \"{closes}\"?"
+            ),
+            HomeSlip::YawInDegrees { yaw } => write!(
+                f,
+                "it closes with yaw = {yaw} read as degrees: [home] yaw is in radians \
+                 (yaw = {:.9})",
+                yaw.to_radians()
+            ),
+        }
+    }
+}
+
 /// `[x, y, z]` TCPs for messages, millimetre precision.
 fn list_tcps(tcps: &[[f64; 3]]) -> String {
     use core::fmt::Write;
@@ -95,6 +143,14 @@ pub enum ModelError {
         /// The arm (from 1).
         arm: usize,
     },
+    /// An arm's encoder offset is finite but beyond [`MAX_ANGLE`].
+    #[error("arm {arm}: `offset` = {value:e} rad: out of range (|offset| ≤ {MAX_ANGLE:e} rad, as a joint reading)")]
+    OffsetOutOfRange {
+        /// The arm (from 1).
+        arm: usize,
+        /// The value given (rad).
+        value: f64,
+    },
     /// A length that must be positive is not.
     #[error("arm {arm}, link {link}: `{field}` must be positive, it is {value}")]
     NonPositive {
@@ -177,6 +233,22 @@ pub enum ModelError {
         link: usize,
         /// The length error (m).
         by: f64,
+    },
+    /// Home does not close as written ([`ModelError::HomeDoesNotClose`]),
+    /// but does with one likely slip undone: an arm's other working mode,
+    /// or the yaw read as degrees.
+    #[error(
+        "home does not close: arm {arm}, link {link} misses its length by {by:.3e} m; hint: {slip}"
+    )]
+    HomeSlip {
+        /// The arm (from 1).
+        arm: usize,
+        /// The link (from 1).
+        link: usize,
+        /// The length error (m).
+        by: f64,
+        /// What closes it.
+        slip: HomeSlip,
     },
     /// Home is given by the arm readings `q`, but no assembly of them has
     /// every arm in its declared working mode.

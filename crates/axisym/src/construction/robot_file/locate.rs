@@ -48,15 +48,18 @@ pub(super) fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String
         ModelError::DuplicateLink { arm, second, .. }
         | ModelError::NotAParallelogram { arm, second, .. } => link_span(*arm, *second, None),
         ModelError::HomeDoesNotClose { arm, link, .. }
+        | ModelError::HomeSlip { arm, link, .. }
         | ModelError::HomeModeMismatch { arm, link, .. } => link_span(*arm, *link, None),
         ModelError::EmptyArm { arm } => arm_span(*arm),
-        ModelError::NonFiniteOffset { arm } => match doc.arm.get(arm.wrapping_sub(1)) {
-            Some(a) => (
-                a.get_ref().offset.as_ref().map_or(a.span(), |o| o.span()),
-                format!("arm[{arm}].offset"),
-            ),
-            None => (0..0, String::new()),
-        },
+        ModelError::NonFiniteOffset { arm } | ModelError::OffsetOutOfRange { arm, .. } => {
+            match doc.arm.get(arm.wrapping_sub(1)) {
+                Some(a) => (
+                    a.get_ref().offset.as_ref().map_or(a.span(), |o| o.span()),
+                    format!("arm[{arm}].offset"),
+                ),
+                None => (0..0, String::new()),
+            }
+        }
         ModelError::ParallelParallelograms { second_arm, .. } => arm_span(*second_arm),
         ModelError::NonFiniteHome { field } if *field == "yaw" => (
             home.yaw.as_ref().map_or(doc.home.span(), Spanned::span),
@@ -138,5 +141,70 @@ pub(super) fn locate(doc: &FileDoc, error: &ModelError) -> (Range<usize>, String
             Some(a) => (a.span(), "arm".into()),
             None => (doc.name.span(), "arm".into()),
         },
+    }
+}
+
+/// The TOML path of the key whose line holds `offset` (`mass.arm_inertia`,
+/// `arm[2].link[1].l`), for an error the reader gives without one (a value
+/// of the wrong type or length); empty when that line is not `key = …`.
+pub(super) fn field_at(text: &str, offset: usize) -> String {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |n| n + 1);
+    let line = text[start..]
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .trim_start();
+    let Some((key, _)) = line.split_once('=') else {
+        return String::new();
+    };
+    let key = key.trim();
+    if key.is_empty()
+        || !key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        return String::new();
+    }
+    // the table the key is in: the last header above it, arrays of
+    // tables counted from 1
+    let mut counts: Vec<(String, usize)> = Vec::new();
+    let mut table = String::new();
+    for header in text[..start].lines().map(str::trim) {
+        let (name, array) = if let Some(n) = header.strip_prefix("[[") {
+            (n.split("]]").next().unwrap_or_default().trim(), true)
+        } else if let Some(n) = header.strip_prefix('[') {
+            (n.split(']').next().unwrap_or_default().trim(), false)
+        } else {
+            continue;
+        };
+        let mut path = String::new();
+        let mut prefix = String::new();
+        for (k, part) in name.split('.').enumerate() {
+            if k > 0 {
+                prefix.push('.');
+                path.push('.');
+            }
+            prefix.push_str(part.trim());
+            path.push_str(part.trim());
+            let last = k + 1 == name.split('.').count();
+            if last && array {
+                // a new element: deeper arrays start again
+                counts.retain(|(p, _)| !p.starts_with(&format!("{prefix}.")));
+                match counts.iter_mut().find(|(p, _)| *p == prefix) {
+                    Some(c) => c.1 += 1,
+                    None => counts.push((prefix.clone(), 1)),
+                }
+            }
+            if let Some((_, n)) = counts.iter().find(|(p, _)| *p == prefix) {
+                path.push_str(&format!("[{n}]"));
+            }
+        }
+        table = path;
+    }
+    if table.is_empty() {
+        key.to_string()
+    } else {
+        format!("{table}.{key}")
     }
 }

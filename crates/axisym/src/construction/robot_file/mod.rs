@@ -8,7 +8,7 @@
 //! |---|---|
 //! | `mod.rs` | [`parse`], [`parse_spec`], [`RobotFileError`]: text to a validated manipulator, errors with line, column and field |
 //! | `document.rs` | the file's tables as serde reads them, with their spans, and the plain description they give |
-//! | `locate.rs` | where in the file a [`ModelError`] points: the span and the field's path |
+//! | `locate.rs` | where in the file a [`ModelError`] (or a value of the wrong type) points: the span and the field's path |
 //! | `write.rs` | [`to_toml`]: a description written back as a robot file |
 //!
 //! ```
@@ -119,7 +119,8 @@ fn model_error(text: &str, doc: &FileDoc, model: ModelError) -> RobotFileError {
 fn parse_doc(text: &str) -> Result<FileDoc, RobotFileError> {
     toml::from_str::<FileDoc>(text).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
-        error_at(text, span, String::new(), e.message().trim().to_string())
+        let field = locate::field_at(text, span.start);
+        error_at(text, span, field, e.message().trim().to_string())
     })
 }
 

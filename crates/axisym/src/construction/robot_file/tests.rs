@@ -249,3 +249,39 @@ fn integers_are_accepted_as_numbers() {
     let text = preset_text().replacen("h = 0.0\n", "h = 0\n", 1);
     parse(&text).unwrap();
 }
+
+/// A value of the wrong length or type is named by its field's path, as a
+/// model error is (arrays of tables counted from 1).
+#[test]
+fn wrong_type_names_the_field() {
+    let text = preset_text() + "\n[mass]\narm_inertia = [0.1, 0.2]\n";
+    let err = parse(&text).unwrap_err();
+    assert_eq!(err.field, "mass.arm_inertia", "{err}");
+    assert!(err.to_string().contains("mass.arm_inertia: "), "{err}");
+    // the second link of the third arm
+    let mut n = 0;
+    let bad: String = preset_text()
+        .lines()
+        .map(|l| {
+            if l.starts_with("a = ") {
+                n += 1;
+                if n == 5 {
+                    return "a = \"long\"".to_string();
+                }
+            }
+            l.to_string()
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let err = parse(&bad).unwrap_err();
+    let arms_before = bad
+        .lines()
+        .take_while(|l| *l != "a = \"long\"")
+        .filter(|l| *l == "[[arm]]")
+        .count();
+    assert!(
+        err.field.starts_with(&format!("arm[{arms_before}].link[")),
+        "{err}"
+    );
+    assert!(err.field.ends_with("].a"), "{err}");
+}
