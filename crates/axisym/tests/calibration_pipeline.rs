@@ -230,7 +230,9 @@ fn pipeline_with(
         fit_rms: cal.after.rms,
         held_out_rms,
         held_out_used,
-        predicted_rms: cal.predicted.map_or(f64::NAN, |p| p.rms),
+        // the check poses keep the plan's margin from singularities: the
+        // prediction over the same part of the region
+        predicted_rms: cal.predicted.map_or(f64::NAN, |p| p.clear_rms),
         predicted_range: cal.predicted.map_or([f64::NAN; 2], |p| p.range),
         predicted_mean: cal.predicted.map_or(f64::NAN, |p| p.mean_square_root),
         condition: cal.observability.condition,

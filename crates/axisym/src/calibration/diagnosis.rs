@@ -1,6 +1,12 @@
 //! When a calibration failed: the checks run on every fit, their bounds,
 //! and what each failure tells the user to do.
 
+use super::accuracy::Accuracy;
+use super::identifiability::Spectrum;
+use super::parameters::ErrorModel;
+use super::setup::Setup;
+use nalgebra::{DMatrix, DVector};
+
 /// Largest condition number `σ_1/σ_r` of the scaled identification
 /// Jacobian (the directions the data see) for a fit to count as well
 /// determined. Beyond it the weakest direction is known 10⁵ times less
@@ -61,10 +67,11 @@ pub enum Failure {
         /// or by [`super::Options::row_numbers`]).
         rows: Vec<usize>,
     },
-    /// The TCP error predicted over the region exceeds [`ACCURACY_FACTOR`]
-    /// times the noise level.
+    /// The TCP error predicted over the region, clear of singularities
+    /// ([`super::Accuracy::clear_rms`]), exceeds [`ACCURACY_FACTOR`] times
+    /// the noise level.
     Inaccurate {
-        /// Predicted RMS over the region (m).
+        /// Predicted RMS over the region clear of singularities (m).
         predicted: f64,
         /// The noise level it is compared with, `√3 σ` (m).
         level: f64,
@@ -112,7 +119,7 @@ impl std::fmt::Display for Failure {
             } => write!(
                 f,
                 "poses not measured will be worse than the fit: predicted TCP error {predicted:.3e} \
-                 m RMS over the region, more than {ACCURACY_FACTOR} times the noise level \
+                 m RMS over the region (clear of singularities), more than {ACCURACY_FACTOR} times the noise level \
                  {level:.3e} m; weakly determined: {}; measure at poses chosen by `--plan` over \
                  the region of use",
                 parameters
@@ -123,4 +130,108 @@ impl std::fmt::Display for Failure {
             ),
         }
     }
+}
+
+/// What [`diagnose`] looks at.
+pub(super) struct Diagnosis<'a> {
+    pub(super) model: &'a ErrorModel,
+    pub(super) setup: &'a Setup,
+    /// Whether the fit converged, and in how many iterations.
+    pub(super) converged: bool,
+    pub(super) iterations: usize,
+    /// The spectrum of the measurements alone.
+    pub(super) spectrum: &'a Spectrum,
+    /// The residual standard deviation per axis (m).
+    pub(super) sigma: Option<f64>,
+    /// The residuals' lengths (m) and their rows.
+    pub(super) residuals: &'a [f64],
+    pub(super) rows: &'a [usize],
+    pub(super) noise: f64,
+    pub(super) predicted: Option<&'a Accuracy>,
+    /// Every parameter's standard deviation (by the model's index).
+    pub(super) std_devs: &'a [Option<f64>],
+    pub(super) cov: Option<&'a DMatrix<f64>>,
+    pub(super) prior: bool,
+}
+
+/// Every [`Failure`] that applies.
+pub(super) fn diagnose(d: &Diagnosis) -> Vec<Failure> {
+    let mut out = Vec::new();
+    if !d.converged {
+        out.push(Failure::NotConverged {
+            iterations: d.iterations,
+        });
+    }
+    let values = &d.spectrum.values;
+    // with a prior the weak directions are held by it: what matters is
+    // the accuracy they leave, checked below
+    if let (Some(&first), Some(&last), false) = (values.first(), values.last(), d.prior) {
+        let condition = first / last;
+        if condition > CONDITION_LIMIT {
+            let v = d
+                .spectrum
+                .directions
+                .last()
+                .map(|x| x.2.clone())
+                .unwrap_or_else(|| DVector::zeros(d.setup.free.len()));
+            let mut comps: Vec<(usize, f64)> = v.iter().copied().enumerate().collect();
+            comps.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+            let parameters = comps
+                .iter()
+                .take(4)
+                .filter(|c| c.1.abs() > 0.1)
+                .map(|c| d.model.parameters()[d.setup.free[c.0]].name.clone())
+                .collect();
+            out.push(Failure::IllConditioned {
+                condition,
+                limit: CONDITION_LIMIT,
+                parameters,
+            });
+        }
+    }
+    let sigma = d.sigma;
+    if let Some(s) = sigma {
+        if s > NOISE_FACTOR * d.noise {
+            let norms = d.residuals;
+            let mut order: Vec<usize> = (0..norms.len()).collect();
+            order.sort_by(|&a, &b| norms[b].total_cmp(&norms[a]));
+            out.push(Failure::ResidualAboveNoise {
+                sigma: s,
+                noise: d.noise,
+                rows: order.iter().take(5).map(|&k| d.rows[k]).collect(),
+            });
+        }
+    }
+    if let (Some(p), Some(cov)) = (d.predicted, d.cov) {
+        let level = 3f64.sqrt() * sigma.unwrap_or(0.0).max(0.2 * d.noise);
+        // the poses clear of singularities, where a plan measures: near
+        // one the error grows whatever the calibration (said apart)
+        let predicted = if p.poses > p.near_singular {
+            p.clear_rms
+        } else {
+            p.rms
+        };
+        if predicted > ACCURACY_FACTOR * level {
+            // the parameters with the largest TCP effect of their
+            // uncertainty: column norm × standard deviation (scaled)
+            let mut contrib: Vec<(usize, f64)> = (0..d.setup.free.len())
+                .map(|k| (k, cov[(k, k)].max(0.0)))
+                .collect();
+            contrib.sort_by(|a, b| b.1.total_cmp(&a.1));
+            let parameters = contrib
+                .iter()
+                .take(4)
+                .filter_map(|&(k, _)| {
+                    let i = d.setup.free[k];
+                    d.std_devs[i].map(|s| (d.model.parameters()[i].name.clone(), s))
+                })
+                .collect();
+            out.push(Failure::Inaccurate {
+                predicted,
+                level,
+                parameters,
+            });
+        }
+    }
+    out
 }

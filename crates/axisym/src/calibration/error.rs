@@ -33,7 +33,7 @@ fn too_many_skipped(usable: usize, total: usize, needed: usize, skipped: &[Skipp
     }
     let reasons: Vec<String> = kinds
         .iter()
-        .map(|(kind, n, first)| format!("{n} {kind} (first: row {}: {})", first.row, first.error))
+        .map(|(kind, n, first)| format!("{n} {kind} (first: {})", first.error))
         .collect();
     format!(
         "{usable} of {total} rows usable, at least {needed} needed; skipped: {}",

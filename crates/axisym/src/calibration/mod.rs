@@ -41,9 +41,12 @@
 struct GuideCalibration;
 
 mod accuracy;
+mod bound;
 mod closure;
+mod covariance;
 mod diagnosis;
 mod error;
+mod fit;
 pub mod identifiability;
 mod identify;
 pub mod jacobian;
@@ -52,8 +55,13 @@ mod parameters;
 mod plan;
 mod prior;
 mod region;
+mod rows;
+mod setup;
+mod spread;
 
-pub use accuracy::{Accuracy, PREDICTION_POSES};
+pub use accuracy::{Accuracy, PREDICTION_POSES, USE_CONDITION};
+pub use bound::bound90;
+pub use covariance::{Covariance, PoseError, PosePrediction, Predictor};
 pub use diagnosis::{Failure, ACCURACY_FACTOR, CONDITION_LIMIT, NOISE_FACTOR};
 pub use error::{CalibrationError, SkippedRow};
 pub use identifiability::{Gauge, Observability};

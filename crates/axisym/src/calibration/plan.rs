@@ -15,10 +15,10 @@
 use super::closure::Geometry;
 use super::error::CalibrationError;
 use super::identifiability::{self, Observability};
-use super::identify::Setup;
 use super::jacobian::tcp_jacobian;
 use super::parameters::ErrorModel;
 use super::region::{halton, Region, SingularMargin, SINGULAR_MARGIN};
+use super::setup::Setup;
 use crate::analysis::Configuration;
 use crate::fk::{self, FkSeed, FkSolution};
 use crate::Manipulator;
@@ -132,7 +132,7 @@ pub fn plan(m: &Manipulator, n: usize, options: &PlanOptions) -> Result<Plan, Ca
     let model = ErrorModel::new(m);
     let fixed = model.select(&options.fix)?;
     let values = model.values(m.spec());
-    let identifiable = super::identify::structural_rank(&model, &fixed, &values);
+    let identifiable = super::setup::structural_rank(&model, &fixed, &values);
     if 3 * n < identifiable || n == 0 {
         return Err(CalibrationError::TooFewMeasurements {
             measurements: n,
