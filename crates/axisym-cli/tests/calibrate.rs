@@ -226,11 +226,11 @@ fn bad_rows_are_named() {
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("row 4 skipped") && err.contains("`y` is not a finite number"),
+        err.contains("skipped row 4: `y` is not a finite number"),
         "{err}"
     );
     assert!(
-        err.contains("row 6 skipped") && err.contains("cannot be assembled"),
+        err.contains("skipped row 6: the joint readings cannot be assembled"),
         "{err}"
     );
     // strict: exit 2 naming the first
@@ -326,7 +326,8 @@ fn rows_are_named_by_their_line_in_the_file() {
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("row 7 skipped: row 7: `y` is not a finite number"),
+        err.contains("warning: skipped row 7: `y` is not a finite number")
+            && !err.contains("row 7: row 7"),
         "{err}"
     );
     let json: serde_json::Value =

@@ -28,11 +28,40 @@ pub struct Args {
     pub robot: String,
     /// Measurements: CSV with columns q1,q2,q3 (joint readings) and x,y,z
     /// (the TCP measured in the base frame, m); other columns ignored.
-    #[arg(value_name = "MEASUREMENTS", required_unless_present = "plan")]
+    #[arg(value_name = "MEASUREMENTS", required_unless_present_any = ["plan", "covariance"])]
     pub input: Option<PathBuf>,
     /// The calibrated robot file (TOML), or with --plan the poses (CSV).
-    #[arg(short, long, value_name = "OUT")]
-    pub output: PathBuf,
+    #[arg(
+        short,
+        long,
+        value_name = "OUT",
+        required_unless_present = "covariance"
+    )]
+    pub output: Option<PathBuf>,
+    /// Predict the TCP error at these poses: CSV with columns q1,q2,q3
+    /// (joint readings) or x,y,z (TCP, m); written to --predict-out with
+    /// the columns sigma (RMS of the predicted error, m), bound90 (90 %
+    /// quantile of its length, m) and status.
+    #[arg(
+        long,
+        value_name = "POSES.csv",
+        requires = "predict_out",
+        conflicts_with = "plan"
+    )]
+    pub predict: Option<PathBuf>,
+    /// Where --predict writes (CSV).
+    #[arg(long, value_name = "PRED.csv", requires = "predict")]
+    pub predict_out: Option<PathBuf>,
+    /// With --predict and no measurements: the report of the calibration
+    /// (--report REPORT.json), whose `covariance` it predicts with; the
+    /// robot (--robot) is then the calibrated file.
+    #[arg(
+        long,
+        value_name = "REPORT.json",
+        requires = "predict",
+        conflicts_with = "input"
+    )]
+    pub covariance: Option<PathBuf>,
     /// Parameters to keep at their nominal values, comma-separated names or
     /// prefixes ending in `*`: arm1.link2.a, arm2.offset, arm3.*.
     #[arg(long, value_name = "NAMES", value_delimiter = ',')]
@@ -49,13 +78,13 @@ pub struct Args {
     /// Drop the measurement with the largest residual while it exceeds
     /// this many times the median, fitting again after each (one outlier
     /// costs one row).
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
     pub outliers: Option<f64>,
     /// Fail (exit 2) on the first unusable row instead of skipping it.
     #[arg(long)]
     pub strict: bool,
     /// Plan N measurement poses instead of calibrating.
-    #[arg(long, value_name = "N", value_parser = crate::bounds::plan)]
+    #[arg(long, value_name = "N", value_parser = crate::bounds::plan, allow_hyphen_values = true)]
     pub plan: Option<usize>,
     /// The region, `r=MIN:MAX,z=MIN:MAX,azimuth=MIN:MAX` (m, m, degrees;
     /// any part may be left out): where --plan chooses the poses, and
@@ -64,32 +93,55 @@ pub struct Args {
     #[arg(long, value_name = "REGION", allow_hyphen_values = true)]
     pub region: Option<String>,
     /// With --plan: candidate configurations to choose from.
-    #[arg(long, value_name = "N", default_value_t = 10_000, value_parser = crate::bounds::plan)]
+    #[arg(long, value_name = "N", default_value_t = 10_000, value_parser = crate::bounds::plan, allow_hyphen_values = true)]
     pub candidates: usize,
     /// The expected measurement noise, standard deviation per axis (m): a
     /// residual more than 3 times it fails the calibration.
-    #[arg(long, value_name = "M", default_value_t = 50e-6)]
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 50e-6,
+        allow_hyphen_values = true
+    )]
     pub noise: f64,
     /// The build tolerance of the drawing (m, one standard deviation of
     /// every length): the prior of the fit (MAP, Tikhonov toward the
     /// nominal values). 0: plain least squares, no prior.
-    #[arg(long, value_name = "M", default_value_t = 0.5e-3)]
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.5e-3,
+        allow_hyphen_values = true
+    )]
     pub tolerance: f64,
     /// The build tolerance of every link angle θ (degrees).
-    #[arg(long, value_name = "DEG", default_value_t = 0.1)]
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 0.1,
+        allow_hyphen_values = true
+    )]
     pub tolerance_angle: f64,
 }
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let m = crate::robot::resolve(&args.robot)?;
+    if let (Some(cov), Some(poses), Some(out)) =
+        (&args.covariance, &args.predict, &args.predict_out)
+    {
+        return super::predict::run_alone(&m, cov, poses, out, args.degrees);
+    }
+    let Some(output) = &args.output else {
+        bail!("--output is missing (the calibrated robot file, or with --plan the poses)");
+    };
     match args.plan {
-        Some(n) => plan(&m, n, args),
-        None => calibrate(&m, args),
+        Some(n) => plan(&m, n, output, args),
+        None => calibrate(&m, output, args),
     }
 }
 
-fn plan(m: &Manipulator, n: usize, args: &Args) -> Result<ExitCode> {
+fn plan(m: &Manipulator, n: usize, output: &Path, args: &Args) -> Result<ExitCode> {
     let mut region = Region::of(m);
     if let Some(text) = &args.region {
         parse_region(text, &mut region)?;
@@ -101,7 +153,7 @@ fn plan(m: &Manipulator, n: usize, args: &Args) -> Result<ExitCode> {
         ..PlanOptions::default()
     };
     let p = calibration::plan(m, n, &options)?;
-    let mut w = csv_io::writer(Some(&args.output))?;
+    let mut w = csv_io::writer(Some(output))?;
     let k = if args.degrees {
         180.0 / std::f64::consts::PI
     } else {
@@ -128,7 +180,7 @@ fn plan(m: &Manipulator, n: usize, args: &Args) -> Result<ExitCode> {
         "{n} poses chosen from {} candidates ({} exchanges) -> {}",
         p.candidates,
         p.exchanges,
-        args.output.display()
+        output.display()
     )?;
     writeln!(std::io::stdout(),
         "observability: O1 (product) {:.4e}, smallest singular value {:.4e}, noise amplification {:.4e}, condition {:.4e}",
@@ -203,11 +255,17 @@ fn read_measurements(path: &Path, degrees: bool) -> Result<(Vec<Measurement>, Ve
     Ok((out, numbers))
 }
 
-fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
+fn calibrate(m: &Manipulator, output: &Path, args: &Args) -> Result<ExitCode> {
     let Some(input) = &args.input else {
         bail!("the measurements file is missing");
     };
     let (rows, lines) = read_measurements(input, args.degrees)?;
+    // the poses to predict at, read whole before anything is written
+    let poses = args
+        .predict
+        .as_deref()
+        .map(|p| super::predict::read(p, args.degrees))
+        .transpose()?;
     let mut region = Region::of(m);
     if let Some(text) = &args.region {
         parse_region(text, &mut region)?;
@@ -242,7 +300,10 @@ fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
     let cal = calibration::identify(m, &rows, &options).map_err(|e| {
         let hint = match &e {
             CalibrationError::TooManySkipped { .. }
-            | CalibrationError::TooFewMeasurements { .. } => units_hint(&rows, args.degrees),
+            | CalibrationError::TooFewMeasurements { .. }
+            | CalibrationError::Unreachable { .. } => {
+                units_hint(&rows, args.degrees) + &length_hint(&rows, m)
+            }
             _ => String::new(),
         };
         anyhow!(
@@ -253,15 +314,33 @@ fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
     let text = robot_file::to_toml(&cal.spec);
     // the file must read back as a valid robot
     robot_file::parse(&text).map_err(|e| anyhow!("the calibrated robot file is not valid: {e}"))?;
-    std::fs::write(&args.output, &text)
-        .with_context(|| format!("cannot write `{}`", args.output.display()))?;
+    // the prediction, checked before anything is written
+    let predictor = match (&poses, &cal.covariance) {
+        (Some(_), None) => bail!(
+            "--predict: no prediction without redundant measurements (the fit has no residual \
+             to estimate the noise from)"
+        ),
+        (Some(_), Some(c)) => Some(
+            c.predictor(&cal.manipulator)
+                .map_err(|e| anyhow!("--predict: {e}"))?,
+        ),
+        _ => None,
+    };
+    std::fs::write(output, &text)
+        .with_context(|| format!("cannot write `{}`", output.display()))?;
     let summary = summary(&cal, rows.len());
     write!(std::io::stdout(), "{summary}")?;
     writeln!(
         std::io::stdout(),
         "calibrated robot file -> {}",
-        args.output.display()
+        output.display()
     )?;
+    let mut predictions_ok = true;
+    if let (Some(p), Some(poses), Some(out)) = (&predictor, &poses, &args.predict_out) {
+        let w = super::predict::write(p, poses, out)?;
+        super::predict::report(&w, out)?;
+        predictions_ok = w.failed == 0;
+    }
     if let Some(path) = &args.report {
         std::fs::write(path, report(&cal)?)
             .with_context(|| format!("cannot write `{}`", path.display()))?;
@@ -278,7 +357,8 @@ fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
     }
     let mut err = std::io::stderr();
     for s in &cal.skipped {
-        let _ = writeln!(err, "warning: row {} skipped: {}", s.row, s.error);
+        // the error names its row
+        let _ = writeln!(err, "warning: skipped {}", s.error);
     }
     if !cal.dropped.is_empty() {
         let _ = writeln!(err, "warning: rows dropped as outliers: {:?}", cal.dropped);
@@ -287,14 +367,14 @@ fn calibrate(m: &Manipulator, args: &Args) -> Result<ExitCode> {
         let _ = writeln!(
             err,
             "error: the calibration failed ({} written, but do not trust it):",
-            args.output.display()
+            output.display()
         );
         for f in &cal.failures {
             let _ = writeln!(err, "  - {f}");
         }
     }
     Ok(
-        if cal.skipped.is_empty() && cal.dropped.is_empty() && !cal.failed() {
+        if cal.skipped.is_empty() && cal.dropped.is_empty() && !cal.failed() && predictions_ok {
             ExitCode::SUCCESS
         } else {
             ExitCode::from(1)
@@ -330,6 +410,29 @@ fn units_hint(rows: &[Measurement], degrees: bool) -> String {
         format!(
             "; hint: readings up to {largest:.1} are beyond a turn in radians: add --degrees if \
              they are degrees"
+        )
+    } else {
+        String::new()
+    }
+}
+
+/// A hint when the measured TCPs look like millimetres: the farthest from
+/// the base is hundreds of times the robot's size, and a thousandth of it
+/// would be of that size.
+fn length_hint(rows: &[Measurement], m: &Manipulator) -> String {
+    let far = rows
+        .iter()
+        .map(|r| r.tcp.iter().map(|v| v * v).sum::<f64>().sqrt())
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, f64::max);
+    let h = m.home().tcp;
+    let size = m
+        .scale()
+        .max((h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt());
+    if far > 100.0 * size && far / 1000.0 < 10.0 * size {
+        format!(
+            "; hint: the measured TCPs reach {far:.1} from the base, where the robot spans about \
+             {size:.3} m: are x,y,z in millimetres? They must be in metres (divide by 1000)"
         )
     } else {
         String::new()
@@ -389,6 +492,12 @@ fn summary(cal: &Calibration, total: usize) -> String {
                  (median; 80% between {:.3e} and {:.3e} m), worst pose {:.3e} m at ({:.3}, {:.3}, {:.3})",
                 p.poses, p.rms, p.range[0], p.range[1], p.max, p.max_at[0], p.max_at[1], p.max_at[2]
             );
+            let _ = writeln!(
+                s,
+                "  of which {} poses near a singularity (closer than the plan's margin): RMS {:.3e} m \
+                 there, {:.3e} m over the others",
+                p.near_singular, p.near_singular_rms, p.clear_rms
+            );
         }
         None => {
             let _ = writeln!(
@@ -396,6 +505,13 @@ fn summary(cal: &Calibration, total: usize) -> String {
                 "accuracy to expect on poses not measured: unknown (no redundant measurements)"
             );
         }
+    }
+    if let Some(note) = cal
+        .covariance
+        .as_ref()
+        .and_then(super::predict::model_error_note)
+    {
+        let _ = writeln!(s, "{note}");
     }
     let _ = writeln!(
         s,
@@ -449,7 +565,10 @@ fn report(cal: &Calibration) -> Result<String> {
         "predicted": cal.predicted.map(|p| json!({
             "rms": p.rms, "range": p.range, "mean_square_root": p.mean_square_root,
             "max": p.max, "max_at": p.max_at, "poses": p.poses,
+            "near_singular": p.near_singular, "near_singular_rms": p.near_singular_rms,
+            "clear_rms": p.clear_rms, "model_error": p.model_error,
         })),
+        "covariance": cal.covariance.as_ref().map(super::predict::covariance_json),
         "failed": cal.failed(),
         "failures": cal.failures.iter().map(|f| f.to_string()).collect::<Vec<_>>(),
         "dropped": cal.dropped,

@@ -10,6 +10,7 @@ pub mod fk;
 pub mod fk_all;
 pub mod ik;
 pub mod ik_all;
+pub mod predict;
 pub mod presets;
 pub mod rehome;
 pub mod serve;
