@@ -23,10 +23,16 @@ pub const MAX_PLAN: usize = 1_000_000;
 pub const MAX_SWEEP_SAMPLES: usize = 1_500_000;
 
 fn count(s: &str, lo: usize, hi: usize, what: &str) -> Result<usize, String> {
-    let n: usize = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}` is not a whole number ({what})"))?;
+    let n: usize = s.trim().parse().map_err(|_| {
+        if s.trim().parse::<f64>().is_ok_and(|v| v < 0.0) {
+            format!(
+                "{} is negative: must be positive, at least {lo} {what}",
+                s.trim()
+            )
+        } else {
+            format!("`{s}` is not a whole number ({what})")
+        }
+    })?;
     if n < lo {
         return Err(format!("{n} is too small: at least {lo} {what}"));
     }

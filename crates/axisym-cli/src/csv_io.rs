@@ -318,10 +318,12 @@ impl<'a> BadCells<'a> {
         }
     }
 
-    /// Checks a row (at `line`) whose parsed cells are `fields`.
+    /// Checks a row (at `line`) whose parsed cells are `fields`: a cell
+    /// that is not a number, or a finite number beyond [`MAX_MAGNITUDE`].
     pub fn check(&mut self, line: u64, record: &ByteRecord, fields: &[Option<f64>; 3]) {
         for ((column, index), value) in self.columns.iter().zip(fields) {
-            if value.is_some() {
+            let too_large = value.is_some_and(|v| v.is_finite() && v.abs() > MAX_MAGNITUDE);
+            if value.is_some() && !too_large {
                 continue;
             }
             self.count += 1;
@@ -329,7 +331,13 @@ impl<'a> BadCells<'a> {
                 continue;
             }
             let cell = record.get(*index).unwrap_or_default();
-            let what = if cell.trim_ascii().is_empty() {
+            let what = if too_large {
+                format!(
+                    "`{}` is out of range (a length or angle of at most {MAX_MAGNITUDE:e} in \
+                     magnitude, m or rad, as the API takes)",
+                    String::from_utf8_lossy(cell).trim()
+                )
+            } else if cell.trim_ascii().is_empty() {
                 "is empty".to_string()
             } else {
                 format!("`{}` is not a number", String::from_utf8_lossy(cell))
@@ -353,6 +361,23 @@ impl<'a> BadCells<'a> {
                 self.count - Self::LIMIT
             );
         }
+    }
+}
+
+/// The largest magnitude of a pose's coordinate (m) or a joint reading
+/// (rad) the solvers are given, as the server's API (`MAX_MAGNITUDE` there):
+/// far beyond any robot, small enough that the angle keeps its meaning
+/// (at 1e308 rad a turn is below the rounding). A larger cell goes out
+/// `invalid`, named on standard error by [`BadCells`].
+pub const MAX_MAGNITUDE: f64 = 1e6;
+
+/// The value a solver gets for a parsed cell: NaN (the row goes out
+/// `invalid`) for a cell that is not a number or beyond [`MAX_MAGNITUDE`].
+#[inline]
+pub fn solver_value(v: Option<f64>) -> f64 {
+    match v {
+        Some(v) if !(v.abs() > MAX_MAGNITUDE) => v,
+        _ => f64::NAN,
     }
 }
 

@@ -76,16 +76,16 @@ enum Command {
         #[arg(short, long, value_name = "R")]
         robot: String,
         /// Cells per side of the grid.
-        #[arg(long, value_name = "N", default_value_t = 200, value_parser = bounds::resolution)]
+        #[arg(long, value_name = "N", default_value_t = 200, value_parser = bounds::resolution, allow_hyphen_values = true)]
         resolution: usize,
         /// Directory for the files (created if needed).
         #[arg(long, value_name = "DIR", default_value = ".")]
         out: PathBuf,
         /// Base column radius (m), overriding the robot file's `[limits]`.
-        #[arg(long, value_name = "M", value_parser = commands::workspace::parse_radius)]
+        #[arg(long, value_name = "M", value_parser = commands::workspace::parse_radius, allow_hyphen_values = true)]
         column_radius: Option<f64>,
         /// Joint cone half-angle (rad), overriding the robot file's `[limits]`.
-        #[arg(long, value_name = "RAD", value_parser = commands::workspace::parse_cone)]
+        #[arg(long, value_name = "RAD", value_parser = commands::workspace::parse_cone, allow_hyphen_values = true)]
         joint_cone: Option<f64>,
     },
     /// A 3D picture of the manipulator at a pose (.svg or .png).
@@ -133,7 +133,12 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "out/verify")]
         out: PathBuf,
         /// Step of the sweep x = 0.5..2.0 m (m).
-        #[arg(long, value_name = "M", default_value_t = 0.001)]
+        #[arg(
+            long,
+            value_name = "M",
+            default_value_t = 0.001,
+            allow_hyphen_values = true
+        )]
         step: f64,
     },
 }

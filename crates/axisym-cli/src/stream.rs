@@ -206,7 +206,7 @@ where
                     }
                     let fields = index.map(|i| record.get(i).and_then(csv_io::parse_number));
                     bad.check(line, &record, &fields);
-                    inputs.push(fields.map(|v| v.unwrap_or(f64::NAN)));
+                    inputs.push(fields.map(csv_io::solver_value));
                     lines.push(line);
                     for &i in &kept {
                         csv_io::push_field(&mut block.extra, record.get(i).unwrap_or_default());
@@ -355,7 +355,7 @@ where
                 }
                 out.set_suffix(&suffix);
             }
-            let values = fields.map(|v| v.unwrap_or(f64::NAN));
+            let values = fields.map(csv_io::solver_value);
             stats.rows += 1;
             if let Err(status) = rows(fields, values, &mut out).map_err(write_error)? {
                 stats.fail(status, line);

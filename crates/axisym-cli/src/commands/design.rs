@@ -39,16 +39,26 @@ pub struct Args {
     #[arg(long, value_name = "NAME", default_value = "yaw-span")]
     objective: String,
     /// Largest condition number allowed at any pose of the region.
-    #[arg(long, value_name = "C", default_value_t = 100.0)]
+    #[arg(
+        long,
+        value_name = "C",
+        default_value_t = 100.0,
+        allow_hyphen_values = true
+    )]
     max_condition: f64,
     /// Base column radius (m) every link must keep clear of (overrides the robot's `[limits]`).
-    #[arg(long, value_name = "M", value_parser = super::workspace::parse_radius)]
+    #[arg(long, value_name = "M", value_parser = super::workspace::parse_radius, allow_hyphen_values = true)]
     column_radius: Option<f64>,
     /// Joint cone half-angle (rad) (overrides the robot's `[limits]`).
-    #[arg(long, value_name = "RAD", value_parser = super::workspace::parse_cone)]
+    #[arg(long, value_name = "RAD", value_parser = super::workspace::parse_cone, allow_hyphen_values = true)]
     joint_cone: Option<f64>,
     /// Margin the limits must hold by (m for the column, rad for the cone).
-    #[arg(long, value_name = "M", default_value_t = 0.0)]
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
     limit_margin: f64,
     /// Free parameters, comma-separated: `NAME` or `NAME=LO:HI` (e.g.
     /// `a32`, `px31=-0.2:0.2`; fields a, theta, h, px, py, pz, l, then arm
@@ -67,19 +77,24 @@ pub struct Args {
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     keep: Vec<String>,
     /// Number of candidate evaluations.
-    #[arg(long, value_name = "N", default_value_t = 2000, value_parser = crate::bounds::evaluations)]
+    #[arg(long, value_name = "N", default_value_t = 2000, value_parser = crate::bounds::evaluations, allow_hyphen_values = true)]
     evaluations: usize,
     /// Seed of the start points.
-    #[arg(long, value_name = "S", default_value_t = 1)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1,
+        allow_hyphen_values = true
+    )]
     seed: u64,
     /// Number of starts (default: one per 200 evaluations, 1 to 8).
-    #[arg(long, value_name = "K", value_parser = crate::bounds::starts)]
+    #[arg(long, value_name = "K", value_parser = crate::bounds::starts, allow_hyphen_values = true)]
     starts: Option<usize>,
     /// Poses along r (the sweep, or each row of a box).
-    #[arg(long, value_name = "N", default_value_t = axisym::design::region::SWEEP_SAMPLES, value_parser = crate::bounds::samples)]
+    #[arg(long, value_name = "N", default_value_t = axisym::design::region::SWEEP_SAMPLES, value_parser = crate::bounds::samples, allow_hyphen_values = true)]
     samples: usize,
     /// Rows of a box region.
-    #[arg(long, value_name = "N", default_value_t = 5, value_parser = crate::bounds::rows)]
+    #[arg(long, value_name = "N", default_value_t = 5, value_parser = crate::bounds::rows, allow_hyphen_values = true)]
     rows: usize,
     /// Folder for the pictures: the yaw before/after, the layouts from above (PNG, SVG).
     #[arg(long, value_name = "DIR")]

@@ -43,8 +43,8 @@ pub struct Args {
     /// azimuth: gravity is along the axis of symmetry).
     #[arg(long = "static")]
     r#static: bool,
-    /// Cells per side of the --static grid.
-    #[arg(long, value_name = "N", default_value_t = 60, requires = "static")]
+    /// Cells per side of the --static grid (2 to 2000, as `workspace`).
+    #[arg(long, value_name = "N", default_value_t = 60, requires = "static", value_parser = crate::bounds::resolution, allow_hyphen_values = true)]
     resolution: usize,
     /// The payload at the TCP (kg), overriding the robot file's.
     #[arg(long, value_name = "KG", allow_hyphen_values = true)]
@@ -347,7 +347,7 @@ fn run_static(m: &Manipulator, d: &Dynamics, args: &Args) -> Result<ExitCode> {
     let w = Workspace::scan(
         m,
         &WorkspaceOptions {
-            resolution: args.resolution.max(2),
+            resolution: args.resolution,
             ..Default::default()
         },
     );

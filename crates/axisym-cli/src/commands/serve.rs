@@ -17,7 +17,12 @@ pub struct Args {
     #[arg(short, long, value_name = "R", default_value = "tau-triangular")]
     robot: String,
     /// The port; 0 lets the system choose a free one (printed).
-    #[arg(long, value_name = "P", default_value_t = 8080)]
+    #[arg(
+        long,
+        value_name = "P",
+        default_value_t = 8080,
+        allow_hyphen_values = true
+    )]
     port: u16,
     /// The address to listen on. The default answers this machine only;
     /// any other (e.g. 0.0.0.0) lets everyone who can reach it read and
