@@ -48,9 +48,16 @@ fn matrix<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>
 /// ``singular_values``), ``sigma``, ``dropped`` and ``skipped`` (rows and
 /// reasons), ``predicted`` (the TCP error to expect on poses not measured:
 /// ``rms``, the median of its distribution, ``range``, its 10 % and 90 %
-/// quantiles, ``mean_square_root``, ``max``, ``max_at``, ``poses``; or
-/// ``None``), ``failed`` and
-/// ``failures`` (why not to trust it, with hints).
+/// quantiles, ``mean_square_root``, ``max``, ``max_at``, ``poses``,
+/// ``near_singular``, ``near_singular_rms``, ``clear_rms``,
+/// ``model_error``; or ``None``), ``covariance`` (``parameters``,
+/// ``matrix``, ``sigma``, ``noise``, ``model_error``: what the report JSON
+/// keeps), ``failed`` and ``failures`` (why not to trust it, with hints).
+/// With ``predict_q`` (joint readings) or ``predict_tcp`` (TCPs), an
+/// (n, 3) array of poses, also ``predictions``: ``sigma`` (the RMS of the
+/// predicted TCP error, m), ``bound90`` (the 90 % quantile of its length)
+/// and ``status`` per pose, as ``axisym calibrate --predict`` writes them
+/// (NaN where the status is not ``ok``).
 ///
 /// Raises ``ValueError`` naming the row for bad input.
 ///
@@ -60,7 +67,7 @@ fn matrix<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>
 /// >>> r["after"]["rms"] < 1e-9
 /// True
 #[pyfunction]
-#[pyo3(signature = (robot, q, tcp, fix = None, outliers = None, skip_bad_rows = false, noise = 50e-6, tolerance = 0.5e-3, tolerance_angle = 0.1))]
+#[pyo3(signature = (robot, q, tcp, fix = None, outliers = None, skip_bad_rows = false, noise = 50e-6, tolerance = 0.5e-3, tolerance_angle = 0.1, predict_q = None, predict_tcp = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn calibrate<'py>(
     py: Python<'py>,
@@ -73,6 +80,8 @@ pub fn calibrate<'py>(
     noise: f64,
     tolerance: f64,
     tolerance_angle: f64,
+    predict_q: Option<Bound<'py, PyAny>>,
+    predict_tcp: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     if !(tolerance >= 0.0 && tolerance.is_finite()) {
         return Err(PyValueError::new_err(format!(
@@ -171,9 +180,71 @@ pub fn calibrate<'py>(
             d.set_item("max", p.max)?;
             d.set_item("max_at", p.max_at.to_vec())?;
             d.set_item("poses", p.poses)?;
+            d.set_item("near_singular", p.near_singular)?;
+            d.set_item("near_singular_rms", p.near_singular_rms)?;
+            d.set_item("clear_rms", p.clear_rms)?;
+            d.set_item("model_error", p.model_error)?;
             out.set_item("predicted", d)?;
         }
         None => out.set_item("predicted", py.None())?,
+    }
+    match &cal.covariance {
+        Some(c) => {
+            let d = PyDict::new(py);
+            let n = c.parameters.len();
+            let rows: Vec<Vec<f64>> = c.matrix.chunks(n.max(1)).map(<[f64]>::to_vec).collect();
+            d.set_item("parameters", c.parameters.clone())?;
+            d.set_item("matrix", rows)?;
+            d.set_item("sigma", c.sigma)?;
+            d.set_item("noise", c.noise)?;
+            d.set_item("model_error", c.model_error)?;
+            out.set_item("covariance", d)?;
+        }
+        None => out.set_item("covariance", py.None())?,
+    }
+    // the predictions at the poses asked for, as `axisym calibrate --predict`
+    let poses = match (predict_q, predict_tcp) {
+        (Some(_), Some(_)) => {
+            return Err(PyValueError::new_err(
+                "give `predict_q` or `predict_tcp`, not both",
+            ))
+        }
+        (Some(v), None) => Some((rows3(py, &v, "predict_q")?, true)),
+        (None, Some(v)) => Some((rows3(py, &v, "predict_tcp")?, false)),
+        (None, None) => None,
+    };
+    if let Some((poses, joints)) = poses {
+        let predictor = cal
+            .covariance
+            .as_ref()
+            .ok_or_else(|| PyValueError::new_err("no prediction without redundant measurements"))?
+            .predictor(&cal.manipulator)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let (mut sigma, mut bound, mut status) = (Vec::new(), Vec::new(), Vec::new());
+        for p in &poses {
+            let r = if joints {
+                predictor.at_q(*p)
+            } else {
+                predictor.at_tcp(*p)
+            };
+            match r {
+                Ok(x) => {
+                    sigma.push(x.sigma);
+                    bound.push(x.bound90);
+                    status.push("ok");
+                }
+                Err(e) => {
+                    sigma.push(f64::NAN);
+                    bound.push(f64::NAN);
+                    status.push(e.status());
+                }
+            }
+        }
+        let d = PyDict::new(py);
+        d.set_item("sigma", sigma)?;
+        d.set_item("bound90", bound)?;
+        d.set_item("status", status)?;
+        out.set_item("predictions", d)?;
     }
     out.set_item("failed", cal.failed())?;
     let failures: Vec<String> = cal.failures.iter().map(|f| f.to_string()).collect();

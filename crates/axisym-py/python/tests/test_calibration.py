@@ -77,3 +77,48 @@ def test_fixed_and_bad_input():
         axisym.calibrate(nominal, q[:, :2], tcp)
     with pytest.raises(ValueError, match="not a parameter"):
         axisym.calibrate(nominal, q, plan["tcp"], fix=["arm7.a"])
+
+
+def test_predictions_and_figures_match_the_command_line(cli, tmp_path):
+    """`predict_tcp` gives per pose what `axisym calibrate --predict` writes,
+    and the dict's `predicted` and `covariance` what its report keeps."""
+    import json
+    import subprocess
+
+    nominal = axisym.Manipulator.preset("tau-quadrilateral")
+    real = _real_robot(nominal)
+    plan = axisym.plan_measurements(nominal, 30, candidates=300)
+    q = plan["q"]
+    rng = np.random.default_rng(5)
+    tcp = real.fk(q).xyz + rng.normal(0.0, 20e-6, size=(30, 3))
+    work = np.array([[1.2, 0.0, 0.0], [1.1, 0.15, 0.05], [9.0, 0.0, 0.0]])
+    result = axisym.calibrate(nominal, q, tcp, noise=20e-6, predict_tcp=work)
+    pred = result["predictions"]
+    assert pred["status"] == ["ok", "ok", "unreachable"]
+    assert np.isnan(pred["sigma"][2]) and np.isnan(pred["bound90"][2])
+
+    meas = tmp_path / "meas.csv"
+    rows = ["q1,q2,q3,x,y,z"] + [",".join(repr(float(v)) for v in (*a, *b)) for a, b in zip(q, tcp)]
+    meas.write_text("\n".join(rows) + "\n")
+    poses = tmp_path / "poses.csv"
+    poses.write_text("x,y,z\n" + "\n".join(",".join(repr(float(v)) for v in p) for p in work) + "\n")
+    out, report = tmp_path / "pred.csv", tmp_path / "report.json"
+    run = subprocess.run(
+        [str(cli), "calibrate", "--robot", "tau-quadrilateral", str(meas), "-o", str(tmp_path / "cal.toml"),
+         "--noise", "20e-6", "--report", str(report), "--predict", str(poses), "--predict-out", str(out)],
+        capture_output=True, text=True,
+    )
+    assert run.returncode == 1, run.stderr  # one pose out of reach
+    lines = out.read_text().splitlines()
+    assert lines[0] == "x,y,z,sigma,bound90,status"
+    for k in range(2):
+        cells = lines[k + 1].split(",")
+        assert float(cells[3]) == pytest.approx(pred["sigma"][k], rel=1e-12)
+        assert float(cells[4]) == pytest.approx(pred["bound90"][k], rel=1e-12)
+    doc = json.loads(report.read_text())
+    for key in ["rms", "clear_rms", "near_singular_rms", "model_error", "near_singular", "poses"]:
+        assert doc["predicted"][key] == pytest.approx(result["predicted"][key], rel=1e-12), key
+    assert doc["covariance"]["parameters"] == result["covariance"]["parameters"]
+    assert np.allclose(doc["covariance"]["matrix"], result["covariance"]["matrix"], rtol=1e-12, atol=0)
+    for key in ["sigma", "noise", "model_error"]:
+        assert doc["covariance"][key] == pytest.approx(result["covariance"][key], rel=1e-12), key
