@@ -407,3 +407,41 @@ async fn a_design_over_the_sweep_lowers_the_yaw_span_and_keeps_the_robot() {
         assert_eq!(status, StatusCode::BAD_REQUEST, "{query}: {text}");
     }
 }
+
+/// `/api/design`'s yaw figures: `yaw_span` in radians (as every angle of
+/// the API), `yaw_span_deg` in degrees (the number `axisym design`
+/// prints), both against the span of the yaw the IK gives along the sweep.
+#[tokio::test]
+async fn design_yaw_span_is_in_radians_and_yaw_span_deg_in_degrees() {
+    let app = router(explorer());
+    let (status, text) = call(
+        &app,
+        "POST",
+        "/api/design?r0=0.9&r1=1.5&z=0&evaluations=20",
+        vec![],
+    )
+    .await;
+    assert_eq!(status, StatusCode::OK, "{text}");
+    let v: Value = serde_json::from_str(&text).expect("JSON");
+    let m = axisym::presets::get("tau-triangular").expect("a preset");
+    let phis: Vec<f64> = (0..=2000)
+        .filter_map(|k| {
+            let r = 0.9 + 0.6 * f64::from(k) / 2000.0;
+            ik::solve(&m, [r, 0.0, 0.0]).ok().map(|s| s.phi)
+        })
+        .collect();
+    assert_eq!(phis.len(), 2001);
+    let span = phis.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - phis.iter().copied().fold(f64::INFINITY, f64::min);
+    let before = &v["before"];
+    let rad = before["yaw_span"].as_f64().expect("yaw_span");
+    let deg = before["yaw_span_deg"].as_f64().expect("yaw_span_deg");
+    assert!(span > 1e-4, "{span}");
+    assert!((rad / span - 1.0).abs() < 0.01, "{rad} against {span} rad");
+    assert!(
+        (deg / span.to_degrees() - 1.0).abs() < 0.01,
+        "{deg} against {} degrees",
+        span.to_degrees()
+    );
+    assert!(before["yaw_rms_deg"].as_f64().is_some(), "{text}");
+}

@@ -15,13 +15,20 @@ pub const MAX_DESIGN_EVALUATIONS: usize = 5000;
 /// Evaluations when not given: a fraction of a second.
 pub const DEFAULT_DESIGN_EVALUATIONS: usize = 400;
 
-/// A layout's figures over the region.
+/// A layout's figures over the region. The yaw figures are given in
+/// radians (`yaw_span`, `yaw_rms`, as the library and the rest of the API
+/// give angles) and in degrees (`yaw_span_deg`, `yaw_rms_deg`: the numbers
+/// `axisym design` prints).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Figures {
     /// Span of `φ_p` (rad).
     pub yaw_span: Option<f64>,
+    /// Span of `φ_p` (degrees), as `axisym design` prints it.
+    pub yaw_span_deg: Option<f64>,
     /// RMS of `φ_p` about its mean (rad).
     pub yaw_rms: Option<f64>,
+    /// RMS of `φ_p` about its mean (degrees), as `axisym design` prints it.
+    pub yaw_rms_deg: Option<f64>,
     /// Worst condition number.
     pub worst_condition: Option<f64>,
     /// Fraction of the poses solved.
@@ -34,7 +41,9 @@ impl Figures {
     fn of(e: &Evaluation) -> Self {
         Figures {
             yaw_span: e.figures.map(|f| f.yaw_span),
+            yaw_span_deg: e.figures.map(|f| f.yaw_span.to_degrees()),
             yaw_rms: e.figures.map(|f| f.yaw_rms),
+            yaw_rms_deg: e.figures.map(|f| f.yaw_rms.to_degrees()),
             worst_condition: e.figures.map(|f| f.worst_condition),
             reachable: e.figures.map(|f| f.reachable),
             violations: e.violations.iter().map(ToString::to_string).collect(),
