@@ -102,7 +102,7 @@ enum Command {
     },
     /// Calibration: identify the geometry and encoder offsets from measured
     /// TCP positions (q1,q2,q3,x,y,z), or plan the poses to measure (--plan N).
-    Calibrate(commands::calibrate::Args),
+    Calibrate(Box<commands::calibrate::Args>),
     /// Times a TCP path under the drives' limits (time-optimal, TOPP-RA;
     /// jerk-limited with --jerk) and writes its samples at the servo period:
     /// t,x,y,z,phi,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3.

@@ -5,7 +5,7 @@
 //! covariance) and `bound90` against sampling; `--predict` alone from the
 //! calibrated file and the report; the model error; bad input (exit 2,
 //! nothing written).
-#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+#![allow(clippy::unwrap_used, clippy::float_cmp)] // a failed unwrap is a failed test; figures written once compare exactly
 
 mod common;
 
