@@ -366,9 +366,13 @@ fn random(k: usize) -> Manipulator {
 #[test]
 fn predicted_accuracy_within_two_of_held_out_error_every_clustering() {
     let mut all = Vec::new();
-    for (k, name) in ["triangular-411-b", "tau-quadrilateral", "symmetric-quadrilateral"]
-        .into_iter()
-        .enumerate()
+    for (k, name) in [
+        "triangular-411-b",
+        "tau-quadrilateral",
+        "symmetric-quadrilateral",
+    ]
+    .into_iter()
+    .enumerate()
     {
         let m = axisym::presets::get(name).unwrap();
         if k > 0 {
