@@ -143,7 +143,7 @@ pub enum ModelError {
         /// The arm (from 1).
         arm: usize,
     },
-    /// An arm's encoder offset is finite but beyond [`MAX_ANGLE`].
+    /// An arm's encoder offset is finite but beyond 1e6 rad (`MAX_ANGLE`).
     #[error("arm {arm}: `offset` = {value:e} rad: out of range (|offset| ≤ {MAX_ANGLE:e} rad, as a joint reading)")]
     OffsetOutOfRange {
         /// The arm (from 1).
