@@ -66,6 +66,11 @@ fn independent_rows_agree_with_the_single_pose_solver() {
     let mut ok = 0;
     for (line, tcp) in lines.zip(&xyz) {
         let f: Vec<&str> = line.split(',').collect();
+        // beyond 1e6 m the command line refuses a coordinate, as the API
+        if tcp.iter().any(|v| v.abs() > 1e6) {
+            assert_eq!(f[7], "invalid", "{line}");
+            continue;
+        }
         let want = semi_numerical::solve(&m, *tcp, YawSeed::Reference);
         match want {
             Ok(s) => {
