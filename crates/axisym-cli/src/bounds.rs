@@ -97,7 +97,9 @@ mod tests {
         assert!(err.contains("at most 2000 cells per side"), "{err}");
         let err = resolution("-1").unwrap_err();
         assert!(err.contains("-1 is negative: must be positive"), "{err}");
-        assert!(resolution("1.5").unwrap_err().contains("not a whole number"));
+        assert!(resolution("1.5")
+            .unwrap_err()
+            .contains("not a whole number"));
         assert!(resolution("99999999999999999999999").is_err());
         assert!(samples("1").is_err());
         assert!(rows("0").is_err());
