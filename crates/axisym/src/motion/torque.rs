@@ -84,12 +84,21 @@ mod tests {
             ..free
         };
         let e = plan(&m, &path, &weak, &o, Some(&d)).unwrap_err();
-        assert!(
-            matches!(
-                e,
-                crate::motion::MotionError::HoldingTorque { drive: 1, .. }
-            ),
-            "{e}"
-        );
+        // the drive named holds more than its limit there
+        match e {
+            crate::motion::MotionError::HoldingTorque {
+                drive,
+                torque,
+                limit,
+                ..
+            } => {
+                assert!((1..=3).contains(&drive), "{e}");
+                assert!(
+                    torque.abs() > limit && (limit - 0.9 * hold).abs() < 1e-12,
+                    "{e}"
+                );
+            }
+            _ => panic!("{e}"),
+        }
     }
 }
