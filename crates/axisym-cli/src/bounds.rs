@@ -23,10 +23,16 @@ pub const MAX_PLAN: usize = 1_000_000;
 pub const MAX_SWEEP_SAMPLES: usize = 1_500_000;
 
 fn count(s: &str, lo: usize, hi: usize, what: &str) -> Result<usize, String> {
-    let n: usize = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}` is not a whole number ({what})"))?;
+    let n: usize = s.trim().parse().map_err(|_| {
+        if s.trim().parse::<f64>().is_ok_and(|v| v < 0.0) {
+            format!(
+                "{} is negative: must be positive, at least {lo} {what}",
+                s.trim()
+            )
+        } else {
+            format!("`{s}` is not a whole number ({what})")
+        }
+    })?;
     if n < lo {
         return Err(format!("{n} is too small: at least {lo} {what}"));
     }
@@ -89,7 +95,11 @@ mod tests {
         assert!(resolution("0").unwrap_err().contains("at least 2"));
         let err = resolution("100000").unwrap_err();
         assert!(err.contains("at most 2000 cells per side"), "{err}");
-        assert!(resolution("-1").unwrap_err().contains("not a whole number"));
+        let err = resolution("-1").unwrap_err();
+        assert!(err.contains("-1 is negative: must be positive"), "{err}");
+        assert!(resolution("1.5")
+            .unwrap_err()
+            .contains("not a whole number"));
         assert!(resolution("99999999999999999999999").is_err());
         assert!(samples("1").is_err());
         assert!(rows("0").is_err());

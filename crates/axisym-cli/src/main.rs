@@ -75,16 +75,16 @@ enum Command {
         #[arg(short, long, value_name = "R")]
         robot: String,
         /// Cells per side of the grid.
-        #[arg(long, value_name = "N", default_value_t = 200, value_parser = bounds::resolution)]
+        #[arg(long, value_name = "N", default_value_t = 200, value_parser = bounds::resolution, allow_hyphen_values = true)]
         resolution: usize,
         /// Directory for the files (created if needed).
         #[arg(long, value_name = "DIR", default_value = ".")]
         out: PathBuf,
         /// Base column radius (m), overriding the robot file's `[limits]`.
-        #[arg(long, value_name = "M", value_parser = commands::workspace::parse_radius)]
+        #[arg(long, value_name = "M", value_parser = commands::workspace::parse_radius, allow_hyphen_values = true)]
         column_radius: Option<f64>,
         /// Joint cone half-angle (rad), overriding the robot file's `[limits]`.
-        #[arg(long, value_name = "RAD", value_parser = commands::workspace::parse_cone)]
+        #[arg(long, value_name = "RAD", value_parser = commands::workspace::parse_cone, allow_hyphen_values = true)]
         joint_cone: Option<f64>,
         /// Also map `stiffness` (k_min, with the robot's [stiffness]) or
         /// `frequency` (f1, with [stiffness] and [mass]); repeatable. The
@@ -106,7 +106,7 @@ enum Command {
     },
     /// Calibration: identify the geometry and encoder offsets from measured
     /// TCP positions (q1,q2,q3,x,y,z), or plan the poses to measure (--plan N).
-    Calibrate(commands::calibrate::Args),
+    Calibrate(Box<commands::calibrate::Args>),
     /// Times a TCP path under the drives' limits (time-optimal, TOPP-RA;
     /// jerk-limited with --jerk) and writes its samples at the servo period:
     /// t,x,y,z,phi,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3.
@@ -150,7 +150,12 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "out/verify")]
         out: PathBuf,
         /// Step of the sweep x = 0.5..2.0 m (m).
-        #[arg(long, value_name = "M", default_value_t = 0.001)]
+        #[arg(
+            long,
+            value_name = "M",
+            default_value_t = 0.001,
+            allow_hyphen_values = true
+        )]
         step: f64,
     },
 }

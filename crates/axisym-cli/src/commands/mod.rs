@@ -11,6 +11,7 @@ pub mod fk_all;
 pub mod ik;
 pub mod ik_all;
 pub mod linuxcnc;
+pub mod predict;
 pub mod presets;
 pub mod rehome;
 pub mod serve;
