@@ -73,14 +73,16 @@ pub enum ControllerError {
         reason: IkError,
     },
     /// A move that leaves the work volume the limits were derived for.
-    #[error("line {line}: the move leaves the work volume at TCP [{:.4}, {:.4}, {:.4}] m (the configuration's axis limits, [{:.4}, {:.4}] × [{:.4}, {:.4}] × [{:.4}, {:.4}] m)", tcp[0], tcp[1], tcp[2], volume.min[0], volume.max[0], volume.min[1], volume.max[1], volume.min[2], volume.max[2])]
+    #[error("line {line}: the move leaves the work volume at TCP [{:.4}, {:.4}, {:.4}] m (the configuration's axis limits, [{:.4}, {:.4}] × [{:.4}, {:.4}] × [{:.4}, {:.4}] m)", tcp[0], tcp[1], tcp[2], min[0], max[0], min[1], max[1], min[2], max[2])]
     OutsideVolume {
         /// The source line.
         line: usize,
         /// Where (m).
         tcp: [f64; 3],
-        /// The volume.
-        volume: super::volume::WorkVolume,
+        /// The volume's lower corner (m).
+        min: [f64; 3],
+        /// The volume's upper corner (m).
+        max: [f64; 3],
     },
     /// A move through a singularity: the joints' rates are unbounded there.
     #[error("line {line}: the move meets a singularity at TCP [{:.4}, {:.4}, {:.4}] m", tcp[0], tcp[1], tcp[2])]

@@ -208,7 +208,12 @@ fn allowed_at(
             max: volume.max.map(|v| v + slack),
         };
         if !grown.contains(tcp) {
-            return Err(ControllerError::OutsideVolume { line, tcp, volume });
+            return Err(ControllerError::OutsideVolume {
+                line,
+                tcp,
+                min: volume.min,
+                max: volume.max,
+            });
         }
     }
     let c = Configuration::new(tcp, sol);
