@@ -523,10 +523,12 @@ mod tests {
 
     #[test]
     fn a_trapezoid_and_a_triangle() {
-        // 1 m at up to 1 m/s, 1 m/s²: 1 s up, 0 s flat... (v² = 2 a l/2 = 1)
+        // 1 m at up to 1 m/s, 1 m/s²: 1 s up (0.5 m), 1 s down, no cruise
         assert!((trapezoid(1.0, 0.0, 0.0, 1.0, 1.0) - 2.0).abs() < 1e-12);
-        // 3 m: 1 s up, 1 s down, 1 m at 1 m/s
-        assert!((trapezoid(3.0, 0.0, 0.0, 1.0, 1.0) - 3.0).abs() < 1e-12);
+        // 3 m: 1 s up, 1 s down (1 m in all), 2 m at 1 m/s
+        assert!((trapezoid(3.0, 0.0, 0.0, 1.0, 1.0) - 4.0).abs() < 1e-12);
+        // 0.25 m, a triangle: up to 0.5 m/s in 0.5 s, down in 0.5 s
+        assert!((trapezoid(0.25, 0.0, 0.0, 1.0, 1.0) - 1.0).abs() < 1e-12);
         // already at speed: 2 m in 2 s
         assert!((trapezoid(2.0, 1.0, 1.0, 1.0, 1.0) - 2.0).abs() < 1e-12);
     }
