@@ -410,10 +410,9 @@ fn negative_number_in_a_flag_says_must_be_positive() {
     }
 }
 
-/// The lead applies the same attribute to `trajectory`'s flags
-/// (commands/trajectory.rs): then this runs.
+/// Negative limits reach the limit checks (the flags take hyphen values)
+/// and are refused by them, exit 2.
 #[test]
-#[ignore = "needs allow_hyphen_values / allow_negative_numbers on trajectory's flags"]
 fn trajectory_negative_jerk_and_period_say_must_be_positive() {
     for extra in [&["--jerk", "-1,600,600"][..], &["--period", "-0.001"][..]] {
         let mut args = vec![

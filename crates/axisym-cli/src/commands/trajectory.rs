@@ -54,16 +54,16 @@ pub struct Args {
     #[arg(long, value_name = "M")]
     pub blend: Option<f64>,
     /// Joint velocity limits v1,v2,v3 (rad/s, or deg/s with --degrees).
-    #[arg(long, value_name = "V1,V2,V3", value_parser = parse_triple, allow_negative_numbers = true)]
+    #[arg(long, value_name = "V1,V2,V3", value_parser = parse_triple, allow_hyphen_values = true)]
     pub velocity: Option<[f64; 3]>,
     /// Joint acceleration limits (rad/s², or deg/s² with --degrees).
-    #[arg(long, value_name = "A1,A2,A3", value_parser = parse_triple, allow_negative_numbers = true)]
+    #[arg(long, value_name = "A1,A2,A3", value_parser = parse_triple, allow_hyphen_values = true)]
     pub acceleration: Option<[f64; 3]>,
     /// Joint jerk limits (rad/s³, or deg/s³ with --degrees).
-    #[arg(long, value_name = "J1,J2,J3", value_parser = parse_triple, allow_negative_numbers = true)]
+    #[arg(long, value_name = "J1,J2,J3", value_parser = parse_triple, allow_hyphen_values = true)]
     pub jerk: Option<[f64; 3]>,
     /// Drive torque limits (N·m; needs the robot file's [mass]).
-    #[arg(long, value_name = "T1,T2,T3", value_parser = parse_triple, allow_negative_numbers = true)]
+    #[arg(long, value_name = "T1,T2,T3", value_parser = parse_triple, allow_hyphen_values = true)]
     pub torque: Option<[f64; 3]>,
     /// TCP speed limit (m/s).
     #[arg(long, value_name = "M/S")]
@@ -76,7 +76,7 @@ pub struct Args {
         long,
         value_name = "S",
         default_value_t = 1e-3,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub period: f64,
     /// Gridpoints of the timing over the whole path (default: chosen from
