@@ -131,7 +131,7 @@ pub(super) struct Stage<'a> {
     pub(super) max_iterations: usize,
     pub(super) scale: f64,
     pub(super) prior: Option<&'a PriorRows<'a>>,
-    /// The expected measurement noise ([`Options::noise`]).
+    /// The expected measurement noise ([`super::identify::Options::noise`]).
     pub(super) noise: f64,
 }
 

@@ -3,7 +3,7 @@
 use crate::model::error::IkError;
 
 /// Why [`super::VolumeBounds::over`], [`super::VolumeBounds::tcp_limits`]
-/// or [`super::post`] refused.
+/// or [`super::post()`] refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ControllerError {

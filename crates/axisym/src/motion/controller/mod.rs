@@ -15,16 +15,16 @@
 //!   reserve) · a_k` everywhere (LinuxCNC limits each axis on its own; the
 //!   reserve is left for the velocity-product term `ṗᵀ H_k ṗ`), and a
 //!   speed, either the largest the joints allow in some direction
-//!   somewhere in the volume (a cap for programs that go through [`post`])
+//!   somewhere in the volume (a cap for programs that go through [`post()`])
 //!   or the one they allow everywhere in every direction (for any program).
-//! * [`post`] lowers each move's feed to what the joints allow along it,
+//! * [`post()`] lowers each move's feed to what the joints allow along it,
 //!   given those limits, splitting a move where the allowed feed changes,
 //!   and refuses a move that leaves a joint's range anywhere along it.
 //!
 //! | file | what |
 //! |---|---|
 //! | `volume` | [`WorkVolume`], [`VolumeBounds`], [`TcpLimits`]: bounds of the IK's first and second derivatives over a box |
-//! | `post` | [`post`]: the feeds the joints allow along each move, the pieces, [`PostPlan`] |
+//! | `post` | [`post()`]: the feeds the joints allow along each move, the pieces, [`PostPlan`] |
 //! | `rewrite` | [`PostPlan::write`]: the program written again with those feeds |
 //! | `error` | [`ControllerError`] |
 

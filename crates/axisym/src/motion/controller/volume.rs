@@ -112,7 +112,7 @@ pub struct TcpLimits {
     pub reserve: f64,
     /// Whether `velocity` keeps the joints within their limits for any
     /// program in the volume (else only for programs through
-    /// [`super::post`]).
+    /// [`super::post()`]).
     pub any_program: bool,
 }
 
@@ -320,7 +320,7 @@ impl VolumeBounds {
     /// max‖H_k‖))` with `any_program`, else the largest over the volume and
     /// over directions `u` (256 on a half sphere) of `min_k v_k / |J_k(p) u|`:
     /// the fastest the joints allow in some direction somewhere, a cap that
-    /// no feed of [`super::post`] exceeds (it lowers each feed to what the
+    /// no feed of [`super::post()`] exceeds (it lowers each feed to what the
     /// joints allow where and in the direction it runs).
     ///
     /// # Errors

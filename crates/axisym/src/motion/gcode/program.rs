@@ -195,7 +195,7 @@ impl Move {
     }
 
     /// The number of chords an arc is cut into for a sagitta of at most
-    /// `tolerance` and at most [`MAX_CHORD_ANGLE`] each; 1 for a line.
+    /// `tolerance` and at most 5° each; 1 for a line.
     pub fn chords(&self, tolerance: f64) -> usize {
         let MoveKind::Arc { center, turns, .. } = self.kind else {
             return 1;
