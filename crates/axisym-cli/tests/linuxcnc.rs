@@ -455,3 +455,36 @@ fn bad_input_is_refused_with_exit_2_and_nothing_written() {
     assert!(!output.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn hardware_writes_a_template_whose_drive_pins_are_placeholders() {
+    let dir = folder("hardware");
+    let ini = config(&dir, &["--volume", VOLUME, "--hardware"]);
+    let hal = std::fs::read_to_string(dir.join("config/tau-triangular.hal")).unwrap();
+    for k in 0..3 {
+        assert!(
+            hal.contains(&format!(
+                "joint.{k}.motor-pos-cmd => DRIVE-{k}-POSITION-COMMAND"
+            )),
+            "{hal}"
+        );
+        assert!(
+            hal.contains(&format!(
+                "DRIVE-{k}-POSITION-FEEDBACK => joint.{k}.motor-pos-fb"
+            )),
+            "{hal}"
+        );
+        // no simulated loop-back
+        assert!(!hal.contains(&format!(
+            "joint.{k}.motor-pos-cmd => joint.{k}.motor-pos-fb"
+        )));
+    }
+    assert!(hal.contains("=> iocontrol.0.emc-enable-in") && hal.contains("DRIVE-ESTOP-OK"));
+    let text = std::fs::read_to_string(&ini).unwrap();
+    assert!(
+        !text.contains("NO_FORCE_HOMING"),
+        "a real machine homes before it runs"
+    );
+    assert!(text.contains("EMCIO = io") && text.contains("[AXISYM]"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
