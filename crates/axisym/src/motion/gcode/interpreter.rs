@@ -421,7 +421,9 @@ impl State {
             }
         };
         if let Some(p) = words.get('P') {
-            if !(p >= 1.0 && p.fract() == 0.0 && p <= MAX_TURNS) {
+            #[allow(clippy::float_cmp)] // a whole number of turns, exactly
+            let whole = p == p.floor();
+            if !(p >= 1.0 && whole && p <= MAX_TURNS) {
                 return Err(refused(
                     line,
                     format!(
