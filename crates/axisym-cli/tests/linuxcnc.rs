@@ -55,6 +55,33 @@ fn config(dir: &Path, extra: &[&str]) -> PathBuf {
     out.join("tau-triangular.ini")
 }
 
+/// `axisym linuxcnc post --config CONFIG INPUT -o OUTPUT EXTRA...`.
+fn post(config: &Path, input: &Path, output: &Path, extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec![
+        "linuxcnc",
+        "post",
+        "--config",
+        config.to_str().unwrap(),
+        input.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    run(&args, "")
+}
+
+/// `text` with the `key = ...` line of `[section]` replaced by `line`, or
+/// removed without one.
+fn with_line(text: &str, section: &str, key: &str, line: Option<&str>) -> String {
+    let at = text.find(&format!("[{section}]")).unwrap();
+    let start = text[at..].find(&format!("\n{key} = ")).unwrap() + at + 1;
+    let end = text[start..].find('\n').unwrap() + start + 1;
+    match line {
+        Some(l) => format!("{}{l}\n{}", &text[..start], &text[end..]),
+        None => format!("{}{}", &text[..start], &text[end..]),
+    }
+}
+
 /// `[section] key` of an INI, as a number.
 fn value(ini: &str, section: &str, key: &str) -> f64 {
     let mut inside = false;
@@ -222,20 +249,8 @@ fn posted_feeds_keep_every_joint_within_its_limits_and_other_words_pass_through(
     std::fs::write(&input, PROGRAM).unwrap();
     let output = dir.join("out.ngc");
     let report = dir.join("report.json");
-    let (code, out, err) = run(
-        &[
-            "linuxcnc",
-            "post",
-            "--config",
-            ini.to_str().unwrap(),
-            input.to_str().unwrap(),
-            "-o",
-            output.to_str().unwrap(),
-            "--report",
-            report.to_str().unwrap(),
-        ],
-        "",
-    );
+    let report_arg = report.to_str().unwrap();
+    let (code, out, err) = post(&ini, &input, &output, &["--report", report_arg]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("| 4 | G1 | 30000.0 |"), "{out}");
     let posted = std::fs::read_to_string(&output).unwrap();
@@ -304,11 +319,12 @@ fn posted_feeds_keep_every_joint_within_its_limits_and_other_words_pass_through(
 fn an_arc_past_a_joints_range_is_refused_naming_its_line_and_nothing_is_written() {
     let dir = folder("range");
     let ini = config(&dir, &["--volume", VOLUME]);
-    let text = std::fs::read_to_string(&ini).unwrap();
-    let joint = text.find("[JOINT_0]").unwrap();
-    let at = text[joint..].find("MAX_LIMIT = ").unwrap() + joint;
-    let end = text[at..].find('\n').unwrap() + at;
-    let text = format!("{}MAX_LIMIT = -61.0{}", &text[..at], &text[end..]);
+    let text = with_line(
+        &std::fs::read_to_string(&ini).unwrap(),
+        "JOINT_0",
+        "MAX_LIMIT",
+        Some("MAX_LIMIT = -61.0"),
+    );
     assert!((value(&text, "JOINT_0", "MAX_LIMIT") + 61.0).abs() < 1e-12);
     std::fs::write(&ini, text).unwrap();
     let input = dir.join("in.ngc");
@@ -318,18 +334,7 @@ fn an_arc_past_a_joints_range_is_refused_naming_its_line_and_nothing_is_written(
     )
     .unwrap();
     let output = dir.join("out.ngc");
-    let (code, _, err) = run(
-        &[
-            "linuxcnc",
-            "post",
-            "--config",
-            ini.to_str().unwrap(),
-            input.to_str().unwrap(),
-            "-o",
-            output.to_str().unwrap(),
-        ],
-        "",
-    );
+    let (code, _, err) = post(&ini, &input, &output, &[]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("line 3") && err.contains("arm 1"), "{err}");
     assert!(!output.exists());
@@ -400,35 +405,18 @@ fn bad_input_is_refused_with_exit_2_and_nothing_written() {
     // an INI without a joint's limit
     let ini = config(&dir, &["--volume", VOLUME]);
     let text = std::fs::read_to_string(&ini).unwrap();
-    let at = text.find("[JOINT_1]").unwrap();
-    let cut = text[at..].find("MAX_VELOCITY").unwrap() + at;
-    let end = text[cut..].find('\n').unwrap() + cut + 1;
     let without = dir.join("without.ini");
-    std::fs::write(&without, format!("{}{}", &text[..cut], &text[end..])).unwrap();
+    std::fs::write(&without, with_line(&text, "JOINT_1", "MAX_VELOCITY", None)).unwrap();
     let input = dir.join("in.ngc");
     std::fs::write(&input, PROGRAM).unwrap();
     let output = dir.join("out.ngc");
-    let post = |config: &Path, input: &Path| {
-        run(
-            &[
-                "linuxcnc",
-                "post",
-                "--config",
-                config.to_str().unwrap(),
-                input.to_str().unwrap(),
-                "-o",
-                output.to_str().unwrap(),
-            ],
-            "",
-        )
-    };
-    let (code, _, err) = post(&without, &input);
+    let (code, _, err) = post(&without, &input, &output, &[]);
     assert_eq!(code, 2);
     assert!(err.contains("[JOINT_1] has no MAX_VELOCITY"), "{err}");
     // an INI that is not axisym's
     let foreign = dir.join("foreign.ini");
     std::fs::write(&foreign, "[EMC]\nVERSION = 1.1\n").unwrap();
-    let (code, _, err) = post(&foreign, &input);
+    let (code, _, err) = post(&foreign, &input, &output, &[]);
     assert_eq!(code, 2);
     assert!(
         err.contains("not a configuration from `axisym linuxcnc config`"),
@@ -440,13 +428,13 @@ fn bad_input_is_refused_with_exit_2_and_nothing_written() {
         ("G21\nG92 X0\nG1 F600 X1300\n", "G92"),
     ] {
         std::fs::write(&input, program).unwrap();
-        let (code, _, err) = post(&ini, &input);
+        let (code, _, err) = post(&ini, &input, &output, &[]);
         assert_eq!(code, 2, "{err}");
         assert!(err.contains("line 2") && err.contains(word), "{err}");
     }
     // a move out of the configuration's work volume (its axis limits)
     std::fs::write(&input, "G21\nG1 F600 X1300\nG1 X1500\n").unwrap();
-    let (code, _, err) = post(&ini, &input);
+    let (code, _, err) = post(&ini, &input, &output, &[]);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("line 3") && err.contains("work volume"),
