@@ -7,6 +7,7 @@
 mod bounds;
 mod commands;
 mod csv_io;
+mod files;
 mod robot;
 mod stream;
 

@@ -372,11 +372,7 @@ fn write_csv(traj: &Trajectory, args: &Args) -> Result<()> {
     let to_out = |v: f64| if args.degrees { v.to_degrees() } else { v };
     let torques = traj.samples.iter().any(|s| s.tau.is_some());
     let target = args.output.as_deref().filter(|p| p.as_os_str() != "-");
-    let temporary = target.map(|p| {
-        let mut name = p.file_name().unwrap_or_default().to_os_string();
-        name.push(".partial");
-        p.with_file_name(name)
-    });
+    let temporary = target.map(crate::files::partial);
     let mut w = csv_io::writer(temporary.as_deref())?;
     let mut header = vec![
         "t", "x", "y", "z", "phi", "q1", "q2", "q3", "qd1", "qd2", "qd3", "qdd1", "qdd2", "qdd3",

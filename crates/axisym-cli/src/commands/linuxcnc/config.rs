@@ -9,7 +9,7 @@
 //! program).
 
 use super::ini::{metres_per, SECTION};
-use super::write_whole;
+use crate::files::write_whole;
 use crate::robot;
 use anyhow::{anyhow, bail, Context, Result};
 use axisym::motion::controller::{TcpLimits, VolumeBounds, WorkVolume, SAMPLING_MARGIN};

@@ -11,8 +11,7 @@ mod config;
 mod ini;
 mod post;
 
-use anyhow::{Context, Result};
-use std::path::Path;
+use anyhow::Result;
 use std::process::ExitCode;
 
 /// The `linuxcnc` subcommands.
@@ -35,15 +34,4 @@ pub fn run(command: &Command) -> Result<ExitCode> {
         Command::Config(args) => config::run(args),
         Command::Post(args) => post::run(args),
     }
-}
-
-/// Writes `text` to `path` through a temporary file renamed into place, so
-/// that no partial file is ever left under its name.
-fn write_whole(path: &Path, text: &str) -> Result<()> {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".partial");
-    let temporary = path.with_file_name(name);
-    std::fs::write(&temporary, text)
-        .with_context(|| format!("cannot write `{}`", path.display()))?;
-    std::fs::rename(&temporary, path).with_context(|| format!("cannot write `{}`", path.display()))
 }

@@ -3,7 +3,7 @@
 //! joint's limits (`axisym::motion::controller::post`).
 
 use super::ini;
-use super::write_whole;
+use crate::files::write_whole;
 use crate::robot;
 use anyhow::{anyhow, bail, Context, Result};
 use axisym::motion::controller::{post, ControllerError, Limiter, PostOptions};
