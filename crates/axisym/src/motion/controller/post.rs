@@ -354,14 +354,16 @@ pub fn post(
         for j in 0..=n {
             let t = j as f64 / n as f64;
             let u = mv.tangent_at(t);
-            let directions = if u.iter().all(|x| *x == 0.0) {
-                Vec::new()
+            // no allocation per sample: the tangent itself, or none
+            let tangent = [u];
+            let directions: &[[f64; 3]] = if u.iter().all(|x| *x == 0.0) {
+                &[]
             } else {
-                alloc::vec![u]
+                &tangent
             };
             row.push((
                 t,
-                allowed_at(m, &mut ik, mv.line, mv.point_at(t), &directions, options)?,
+                allowed_at(m, &mut ik, mv.line, mv.point_at(t), directions, options)?,
             ));
         }
         sampled.push(row);
