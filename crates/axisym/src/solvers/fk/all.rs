@@ -5,7 +5,7 @@
 //! polynomial in the yaw φ (`solvers/fk/elimination.rs`, eq. F1–F7: degree 4,
 //! or degree 2 with two heights per root when all sphere centres are level),
 //! every real root of it is isolated over the whole circle
-//! (`formulas/trig_roots.rs`), the TCP is recovered at each root, polished by
+//! (`formulas/trig_roots/`), the TCP is recovered at each root, polished by
 //! Newton's method on the four length equations, and kept if **all** links
 //! close (the parallelogram partners too) to [`CLOSURE_TOLERANCE`] times
 //! the scale. So an empty set is a proof that no assembly exists (no real
