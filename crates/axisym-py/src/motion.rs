@@ -82,6 +82,7 @@ pub fn trajectory<'py>(
         grid,
         period,
         max_condition,
+        ..PlanOptions::default()
     };
     let path = match blend {
         None => Path::spline(&points),
@@ -223,6 +224,7 @@ pub fn trajectory_gcode<'py>(
         grid,
         period,
         max_condition,
+        ..PlanOptions::default()
     };
     let d = timed(py, robot, &path.path, limits, options)?;
     let velocity = limits

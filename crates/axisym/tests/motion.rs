@@ -387,6 +387,56 @@ fn bad_input_is_named() {
     )
     .unwrap_err();
     assert!(matches!(e, MotionError::GridSize { .. }));
+    for max_samples in [0, axisym::motion::MAX_SAMPLES + 1] {
+        let e = plan(
+            &m,
+            &path,
+            &limits(),
+            &PlanOptions { max_samples, ..o },
+            None,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                MotionError::InvalidOption {
+                    option: "max_samples",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+    // a cap one below the trajectory's periods refuses it, naming both;
+    // the cap at its periods takes it
+    let whole = plan(&m, &path, &limits(), &o, None).unwrap();
+    let cap = (whole.summary.duration / o.period).round() as usize - 1;
+    let e = plan(
+        &m,
+        &path,
+        &limits(),
+        &PlanOptions {
+            max_samples: cap,
+            ..o
+        },
+        None,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, MotionError::TooManySamples { max, samples, .. } if max == cap && samples > cap as f64),
+        "{e}"
+    );
+    assert!(plan(
+        &m,
+        &path,
+        &limits(),
+        &PlanOptions {
+            max_samples: cap + 1,
+            ..o
+        },
+        None
+    )
+    .is_ok());
     assert_eq!(
         Path::spline(&[[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]).unwrap_err(),
         MotionError::DuplicateWaypoint { row: 2 }

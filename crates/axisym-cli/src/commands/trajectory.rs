@@ -280,6 +280,7 @@ pub fn time_and_write(
         grid: args.grid,
         period: args.period,
         max_condition: args.max_condition,
+        ..PlanOptions::default()
     };
     // one bar for each step: the timing along the path, then the samples
     let bar = ProgressBar::new(PROGRESS_STEPS).with_message("timing the path");

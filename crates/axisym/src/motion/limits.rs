@@ -176,6 +176,7 @@ pub const MIN_LIMIT: f64 = 1e-9;
 /// let o = axisym::motion::PlanOptions::default();
 /// assert_eq!(o.period, 1e-3);
 /// assert!(o.grid.is_none());
+/// assert_eq!(o.max_samples, axisym::motion::MAX_SAMPLES);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanOptions {
@@ -188,6 +189,12 @@ pub struct PlanOptions {
     /// `‖J‖_F ‖J⁻¹‖_F`); a path that comes closer to a singularity is
     /// refused.
     pub max_condition: f64,
+    /// Most output samples (the duration over the period), 1 to
+    /// [`MAX_SAMPLES`]: a longer trajectory is refused
+    /// ([`MotionError::TooManySamples`]) before a sample is solved. A
+    /// server answering strangers sets it lower than the default
+    /// [`MAX_SAMPLES`], to bound the memory of one answer.
+    pub max_samples: usize,
 }
 
 impl Default for PlanOptions {
@@ -196,6 +203,7 @@ impl Default for PlanOptions {
             grid: None,
             period: 1e-3,
             max_condition: 1e3,
+            max_samples: MAX_SAMPLES,
         }
     }
 }
@@ -226,6 +234,13 @@ impl PlanOptions {
                 option: "max_condition",
                 value: self.max_condition,
                 rule: "a number ≥ 1",
+            });
+        }
+        if !(1..=MAX_SAMPLES).contains(&self.max_samples) {
+            return Err(MotionError::InvalidOption {
+                option: "max_samples",
+                value: self.max_samples as f64,
+                rule: "a count from 1 to MAX_SAMPLES (10⁷)",
             });
         }
         if let Some(n) = self.grid {

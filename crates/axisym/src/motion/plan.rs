@@ -5,7 +5,7 @@
 use super::binding::Binding;
 use super::error::MotionError;
 use super::joint_path::{grid, point, points4, turns_to, GridPoint};
-use super::limits::{MotionLimits, PlanOptions, MAX_SAMPLES};
+use super::limits::{MotionLimits, PlanOptions};
 use super::path::Path;
 use super::progress::Progress;
 use super::time_law::{PathState, TimeLaw};
@@ -442,11 +442,11 @@ fn sample_and_check(
         // whole periods: stretch every part alike
         let total: f64 = stretches.iter().map(|s| s.law.duration()).sum();
         let count = (total / period * (1.0 - 1e-12)).ceil().max(1.0);
-        if count > MAX_SAMPLES as f64 {
+        if count > options.max_samples as f64 {
             return Err(MotionError::TooManySamples {
                 duration: total,
                 samples: count,
-                max: MAX_SAMPLES,
+                max: options.max_samples,
             });
         }
         let rounding = count * period / total;
