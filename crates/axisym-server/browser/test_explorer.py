@@ -412,6 +412,90 @@ def test_the_map_and_the_plot_render(session):
     assert errors == []
 
 
+# ---------------------------------------------------------------- issue 32
+
+PROGRAM = ROOT / "examples" / "pick-place.ngc"
+PROGRAM_ZERO = "1.2,0,-0.1"
+PROGRAM_LIMITS = ["--velocity", "3,3,3", "--acceleration", "30,30,30"]
+
+
+def test_a_program_is_timed_as_axisym_trajectory_times_it_bit_for_bit(session, tmp_path):
+    """The program view: the README's pick-and-place pasted, timed, its path
+    drawn and its lines listed; the samples equal `axisym trajectory
+    --gcode`'s CSV to the bit."""
+    page, errors = session
+    page.select_option("#preset", ROBOT)
+    page.wait_for_function(
+        f"() => window.explorer.state.info.spec.name === '{ROBOT}' && document.getElementById('status').textContent === 'ok'"
+    )
+    page.fill("#program-text", PROGRAM.read_text())
+    page.fill("#program-origin", PROGRAM_ZERO)
+    page.fill("#program-velocity", "3,3,3")
+    page.fill("#program-acceleration", "30,30,30")
+    page.fill("#program-jerk", "")
+    page.click("#program-run")
+    page.wait_for_function(
+        "() => ['done', 'error'].includes(document.getElementById('program-result').dataset.state)", timeout=60_000
+    )
+    text = page.text_content("#program-result")
+    print(f"\n{text}")
+    assert page.get_attribute("#program-result", "data-state") == "done", text
+    got = page.evaluate(
+        "() => { const p = window.explorer.state.program; return { t: p.t, tcp: p.tcp, phi: p.phi, q: p.q, qd: p.qd, lines: p.lines.length }; }"
+    )
+    out = tmp_path / "timed.csv"
+    cli = subprocess.run(
+        [str(BIN), "trajectory", "--robot", ROBOT, "--gcode", str(PROGRAM), "--origin", PROGRAM_ZERO,
+         *PROGRAM_LIMITS, "-o", str(out)],
+        capture_output=True, text=True, check=False,
+    )
+    assert cli.returncode == 0, cli.stderr
+    rows = [line.split(",") for line in out.read_text().splitlines()]
+    header, rows = rows[0], rows[1:]
+    col = {name: k for k, name in enumerate(header)}
+    assert len(rows) == len(got["t"]) > 1000
+    # bit for bit: == on the floats the CSV and the JSON carry
+    assert [float(r[col["t"]]) for r in rows] == got["t"]
+    assert [[float(r[col[c]]) for c in "xyz"] for r in rows] == got["tcp"]
+    assert [float(r[col["phi"]]) for r in rows] == got["phi"]
+    assert [[float(r[col[c]]) for c in ("q1", "q2", "q3")] for r in rows] == got["q"]
+    assert [[float(r[col[c]]) for c in ("qd1", "qd2", "qd3")] for r in rows] == got["qd"]
+    # a row per moving line, the path drawn, the speed plotted
+    # (pick-place.ngc: 14 lines that move)
+    assert page.locator("#program-lines tr[data-index]").count() == got["lines"] == 14
+    page.wait_for_timeout(300)
+    page.locator("#program").screenshot(path=str(OUT / "program.png"))
+    drawn, colours = non_blank(OUT / "program.png")
+    assert drawn > 0.05 and colours > 5
+    page.evaluate("() => { window.explorer.state.dirty = true; }")
+    page.wait_for_timeout(300)
+    page.locator("#view").screenshot(path=str(OUT / "program-path.png"))
+    orange = sum(1 for r, g, b in rgb(Image.open(OUT / "program-path.png").convert("RGB"))
+                 if r > 200 and 80 < g < 160 and b < 60)
+    print(f"the path in 3D: {orange} orange pixels")
+    assert orange > 100
+    # a line clicked puts the TCP at its start; play moves it along
+    page.locator("#program-lines tr[data-index]").nth(2).click()
+    page.wait_for_function("() => !window.explorer.state.inflight && document.getElementById('status').textContent === 'ok'")
+    page.click("#program-play")
+    page.wait_for_timeout(800)
+    moved = page.evaluate("() => window.explorer.state.tcp")
+    page.click("#program-play")
+    assert moved in got["tcp"][1:], moved
+    assert errors == []
+
+
+def test_a_program_the_robot_cannot_run_says_which_line(session):
+    page, errors = session
+    page.fill("#program-text", "G21 G90\nG1 X10 F600\nG18\n")
+    page.click("#program-run")
+    page.wait_for_function("() => document.getElementById('program-result').dataset.state === 'error'")
+    text = page.text_content("#program-result")
+    assert "line 3" in text and "G18" in text, text
+    assert [e for e in errors if "422" not in e] == []
+    errors.clear()
+
+
 # ---------------------------------------------------------------- issue 29
 
 class ForeignSite:

@@ -1,6 +1,6 @@
 //! The page: its HTML, scripts (`explorer.js`, the controls, importing
-//! `state.js`, `api.js`, `view.js` the 3D view and `plots.js` the map and
-//! the sweep) and style, and three.js (vendored, MIT, with its licence), all
+//! `state.js`, `api.js`, `view.js` the 3D view, `plots.js` the map and
+//! the sweep, `program.js` the G-code program) and style, and three.js (vendored, MIT, with its licence), all
 //! inside the binary.
 
 use axum::http::header;
@@ -13,7 +13,7 @@ struct Asset {
     body: &'static str,
 }
 
-const ASSETS: [Asset; 9] = [
+const ASSETS: [Asset; 10] = [
     Asset {
         path: "/",
         content_type: "text/html; charset=utf-8",
@@ -43,6 +43,11 @@ const ASSETS: [Asset; 9] = [
         path: "/plots.js",
         content_type: "text/javascript; charset=utf-8",
         body: include_str!("../static/plots.js"),
+    },
+    Asset {
+        path: "/program.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_str!("../static/program.js"),
     },
     Asset {
         path: "/explorer.css",

@@ -31,6 +31,10 @@ pub enum ApiError {
     /// The robot file (or an edit of it) was rejected; the robot is kept.
     #[error("{0}")]
     RobotFile(String),
+    /// A G-code program the reader refuses (naming its line), or that the
+    /// robot cannot run (saying where), or too long an answer.
+    #[error("{0}")]
+    Program(String),
     /// No such preset.
     #[error("unknown preset `{name}`; the presets are: {presets}")]
     UnknownPreset {
@@ -84,7 +88,7 @@ impl ApiError {
             ApiError::Missing { .. } | ApiError::BadParameter { .. } | ApiError::BadRequest(_) => {
                 StatusCode::BAD_REQUEST
             }
-            ApiError::RobotFile(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            ApiError::RobotFile(_) | ApiError::Program(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::UnknownPreset { .. } | ApiError::NotFound(_) => StatusCode::NOT_FOUND,
             ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
             ApiError::TooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,

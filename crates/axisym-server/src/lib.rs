@@ -70,7 +70,7 @@ pub const HEAVY_TIMEOUT: Duration = Duration::from_secs(20);
 /// How many new robots (a file, an edit, a preset) are built at once, on
 /// a gate of their own; more wait as heavy requests do.
 pub const CHANGES_AT_ONCE: usize = 2;
-/// The largest request body (bytes): a robot file or an edit.
+/// The largest request body (bytes): a robot file, an edit or a program.
 pub const MAX_BODY: usize = robot::MAX_ROBOT_FILE;
 
 /// The server's state: the current robot (replaced whole; a request works
@@ -206,6 +206,7 @@ pub fn router(explorer: Arc<Explorer>) -> Router {
         .route("/api/map", get(api::map))
         .route("/api/sweep", get(api::sweep))
         .route("/api/design", post(api::design))
+        .route("/api/program", post(api::program))
         .route("/api/robot", get(api::robot_file).post(api::robot_replace))
         .route("/api/robot/spec", get(api::robot_spec))
         .route("/api/robot/edit", post(api::robot_edit))

@@ -1,5 +1,6 @@
 // The axisym explorer's page: its controls. The robot in 3D is view.js's,
-// the map and the sweep plots.js's, the requests api.js's; everything is
+// the map and the sweep plots.js's, the G-code program program.js's, the
+// requests api.js's; everything is
 // computed by the server's JSON API (/api/...); the page only asks and draws.
 import * as THREE from './vendor/three.module.min.js';
 import { $, state, stats } from './state.js';
@@ -9,6 +10,7 @@ import {
   RobotView, live, ghost, others, handle, dragPlane, raycaster,
 } from './view.js';
 import { mapCanvas, mapFrame, drawMap, loadMap, drawSweep } from './plots.js';
+import { initProgram, programDefaults } from './program.js';
 
 // ------------------------------------------------------------ the mouse
 let gesture = null;
@@ -344,6 +346,7 @@ async function useRobot(info, toHome) {
   $('robot-name').textContent = `${info.spec.name} (${info.clustering}, IK: ${info.method})`;
   buildEditor(info);
   designDefaults(info);
+  programDefaults(info);
   ghost.update(info.home_scene, info.scale);
   handle.scale.setScalar(0.03 * info.scale);
   const text = await fetch('/api/robot').then((r) => r.text());
@@ -415,6 +418,8 @@ window.explorer = {
   handleOnScreen,
   state,
 };
+
+initProgram(setTcp);
 
 async function start() {
   const presets = await api('/api/presets');

@@ -26,5 +26,7 @@ export const state = {
   textAt: 0,
   textPending: null,
   tcpInputsPending: false,
+  program: null,         // /api/program's last answer (the samples and the lines)
+  programEdited: false,  // the program's text is the user's, not the default
 };
 

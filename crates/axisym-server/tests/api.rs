@@ -445,3 +445,178 @@ async fn design_yaw_span_is_in_radians_and_yaw_span_deg_in_degrees() {
     );
     assert!(before["yaw_rms_deg"].as_f64().is_some(), "{text}");
 }
+
+async fn post_json(app: &Router, uri: &str, body: Value) -> (StatusCode, Value) {
+    let (status, text) = call(app, "POST", uri, body.to_string().into_bytes()).await;
+    (status, serde_json::from_str(&text).expect("JSON"))
+}
+
+fn triples(v: &Value) -> Vec<[f64; 3]> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| {
+            let n = numbers(x);
+            [n[0], n[1], n[2]]
+        })
+        .collect()
+}
+
+const PICK_PLACE: &str = include_str!("../../../examples/pick-place.ngc");
+const PICK_PLACE_ORIGIN: [f64; 3] = [1.2, 0.0, -0.1];
+const VELOCITY: [f64; 3] = [3.0; 3];
+const ACCELERATION: [f64; 3] = [30.0; 3];
+
+#[tokio::test]
+async fn a_program_is_timed_as_the_library_times_it_bit_for_bit() {
+    let app = router(explorer());
+    let (status, v) = post_json(
+        &app,
+        "/api/program",
+        serde_json::json!({ "program": PICK_PLACE, "origin": PICK_PLACE_ORIGIN,
+                            "start": PICK_PLACE_ORIGIN, "velocity": VELOCITY,
+                            "acceleration": ACCELERATION }),
+    )
+    .await;
+    assert_eq!(status, StatusCode::OK, "{v}");
+    // the library, as `axisym trajectory --gcode` calls it
+    use axisym::motion::gcode::{self, GcodePath};
+    use axisym::motion::{plan, MotionLimits, PlanOptions};
+    let m = axisym::presets::get("tau-triangular").expect("a preset");
+    let program = gcode::read(PICK_PLACE, PICK_PLACE_ORIGIN, PICK_PLACE_ORIGIN).expect("read");
+    let path = GcodePath::new(&program, gcode::DEFAULT_BLEND).expect("a path");
+    let limits = MotionLimits {
+        velocity: Some(VELOCITY),
+        acceleration: Some(ACCELERATION),
+        ..MotionLimits::default()
+    };
+    let traj = plan(&m, &path.path, &limits, &PlanOptions::default(), None).expect("timed");
+    let s = &traj.samples;
+    assert!(s.len() > 1000);
+    assert_eq!(numbers(&v["t"]), s.iter().map(|x| x.t).collect::<Vec<_>>());
+    assert_eq!(numbers(&v["s"]), s.iter().map(|x| x.s).collect::<Vec<_>>());
+    assert_eq!(
+        numbers(&v["phi"]),
+        s.iter().map(|x| x.phi).collect::<Vec<_>>()
+    );
+    assert_eq!(
+        triples(&v["tcp"]),
+        s.iter().map(|x| x.tcp).collect::<Vec<_>>()
+    );
+    assert_eq!(triples(&v["q"]), s.iter().map(|x| x.q).collect::<Vec<_>>());
+    assert_eq!(
+        triples(&v["qd"]),
+        s.iter().map(|x| x.qd).collect::<Vec<_>>()
+    );
+    assert_eq!(v["duration"].as_f64(), Some(traj.summary.duration));
+    assert_eq!(v["moves"].as_u64(), Some(program.moves.len() as u64));
+    // a line per move, with what the joints allow on it
+    let feeds = path.line_feeds(&m, &program, limits.velocity);
+    let lines = v["lines"].as_array().expect("lines");
+    assert_eq!(lines.len(), feeds.len());
+    for (line, f) in lines.iter().zip(&feeds) {
+        assert_eq!(line["line"].as_u64(), Some(f.line as u64));
+        assert_eq!(line["code"].as_str(), Some(f.code));
+        assert_eq!(line["allowed_feed"].as_f64(), f.allowed);
+        assert_eq!(
+            line["limited_by_arm"].as_u64(),
+            f.limiting_arm.map(|a| a as u64)
+        );
+        assert_eq!(line["from"].as_f64(), Some(f.from));
+    }
+    assert_eq!(lines[1]["line"].as_u64(), Some(9), "N30 is on line 9");
+    assert_eq!(
+        lines[1]["programmed_feed"].as_f64(),
+        Some(0.2),
+        "F12000 mm/min"
+    );
+}
+
+#[tokio::test]
+async fn a_program_that_cannot_be_timed_is_refused_naming_why() {
+    let app = router(explorer());
+    let refused = |mut body: Value| {
+        let app = app.clone();
+        if body.get("velocity").is_none() && body.get("program").is_some() {
+            body["velocity"] = serde_json::json!(VELOCITY);
+            body["acceleration"] = serde_json::json!(ACCELERATION);
+        }
+        async move { post_json(&app, "/api/program", body).await }
+    };
+    // the reader's error names the line
+    let (status, v) =
+        refused(serde_json::json!({ "program": "G21 G90\nG1 X10 F600\nG18\n" })).await;
+    assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY, "{v}");
+    let e = v["error"].as_str().expect("an error");
+    assert!(e.contains("line 3") && e.contains("G18"), "{e}");
+    // a motion with no feed ever given, as LinuxCNC refuses it
+    let (status, v) = refused(serde_json::json!({ "program": "G21 G90\nG1 X10\n" })).await;
+    assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY, "{v}");
+    assert!(
+        v["error"].as_str().expect("an error").contains("line 2"),
+        "{v}"
+    );
+    // a path out of reach says where
+    let (status, v) = refused(serde_json::json!({ "program": "G21 G90\nG1 X9000 F6000\n" })).await;
+    assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY, "{v}");
+    assert!(
+        v["error"].as_str().expect("an error").contains("s ="),
+        "{v}"
+    );
+    // too many samples: refused naming the cap, before any is solved
+    let (status, v) = refused(serde_json::json!({
+        "program": "G21 G91\nG1 X200 F60\n", "period": 1e-4 }))
+    .await;
+    assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY, "{v}");
+    let e = v["error"].as_str().expect("an error");
+    assert!(e.contains("100000") && e.contains("longer period"), "{e}");
+    // options out of range, and fields it does not know
+    for (body, name) in [
+        (
+            serde_json::json!({ "program": "G1 X1 F1", "period": 0.0 }),
+            "period",
+        ),
+        (
+            serde_json::json!({ "program": "G1 X1 F1", "blend": -1.0 }),
+            "blend",
+        ),
+        (
+            serde_json::json!({ "program": "G1 X1 F1", "origin": [0.0, 0.0, 1e9] }),
+            "origin",
+        ),
+        (
+            serde_json::json!({ "program": "G1 X1 F1", "speed": 2 }),
+            "speed",
+        ),
+        (
+            serde_json::json!({ "program": "G1 X1 F1", "velocity": [1.0, -1.0, 1.0] }),
+            "velocity",
+        ),
+        (serde_json::json!({ "text": "G1 X1 F1" }), "program"),
+    ] {
+        let (status, v) = refused(body).await;
+        assert_eq!(status, StatusCode::BAD_REQUEST, "{name}: {v}");
+        assert!(
+            v["error"].as_str().expect("an error").contains(name),
+            "{name}: {v}"
+        );
+    }
+    // no limits given, none in the robot file: said what to give
+    let (status, v) = post_json(
+        &app,
+        "/api/program",
+        serde_json::json!({ "program": "G21 G91\nG1 X10 F600\n" }),
+    )
+    .await;
+    assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY, "{v}");
+    assert!(
+        v["error"]
+            .as_str()
+            .expect("an error")
+            .contains("velocity and acceleration"),
+        "{v}"
+    );
+    // the server still answers
+    let (status, _) = get_json(&app, "/api/robot/spec").await;
+    assert_eq!(status, StatusCode::OK);
+}

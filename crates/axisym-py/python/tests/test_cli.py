@@ -1,12 +1,13 @@
 """Round trip against the command line: the same poses through `axisym ik` /
-`axisym fk` (CSV) and through the Python API give the same numbers bit for
-bit. The command line solves a file as one path, so the Python side uses
+`axisym fk` (CSV), and a G-code program through `axisym trajectory
+--gcode`, and through the Python API give the same numbers bit for bit. The command line solves a file as one path, so the Python side uses
 ``path=True``; the chunked default equals it on the first 1024 rows."""
 
 from __future__ import annotations
 
 import csv
 import io
+import json
 import subprocess
 
 import numpy as np
@@ -97,3 +98,36 @@ def test_robot_file_from_the_command_line(cli, tmp_path):
         f.write_text(text)
         mine = axisym.Manipulator.from_toml(str(f))
         assert mine.to_toml() == axisym.Manipulator.preset(name).to_toml()
+
+
+@pytest.mark.parametrize("name", ["tau-triangular", "tau-quadrilateral"])
+def test_trajectory_gcode_equals_the_command_line_bit_for_bit(cli, name, tmp_path):
+    """The README's pick-and-place program timed by `axisym trajectory
+    --gcode` and by `axisym.trajectory_gcode`: one reader (the library's
+    motion::gcode), the same samples to the bit, the same per-line report."""
+    program = REPO / "examples" / "pick-place.ngc"
+    origin = (1.2, 0.0, -0.1)
+    out, report = tmp_path / "timed.csv", tmp_path / "report.json"
+    run = subprocess.run(
+        [str(cli), "trajectory", "--robot", name, "--gcode", str(program), "--origin", "1.2,0,-0.1",
+         "--velocity", "3,3,3", "--acceleration", "30,30,30", "--jerk", "600,600,600",
+         "-o", str(out), "--report", str(report)],
+        capture_output=True, text=True,
+    )
+    assert run.returncode == 0, run.stderr
+    rows = list(csv.DictReader(io.StringIO(out.read_text())))
+    m = axisym.Manipulator.preset(name)
+    r = axisym.trajectory_gcode(m, program.read_text(), origin=origin, velocity=(3.0, 3.0, 3.0),
+                                acceleration=(30.0, 30.0, 30.0), jerk=(600.0, 600.0, 600.0))
+    assert len(rows) == len(r["t"]) > 1000
+    column = lambda k: np.array([float(row[k]) for row in rows])  # noqa: E731
+    assert np.array_equal(column("t"), r["t"])
+    for k, c in enumerate("xyz"):
+        assert np.array_equal(column(c), r["tcp"][:, k])
+    assert np.array_equal(column("phi"), r["phi"])
+    for k in range(3):
+        assert np.array_equal(column(f"q{k + 1}"), r["q"][:, k])
+        assert np.array_equal(column(f"qd{k + 1}"), r["qd"][:, k])
+        assert np.array_equal(column(f"qdd{k + 1}"), r["qdd"][:, k])
+    lines = json.loads(report.read_text())["gcode"]
+    assert lines == r["gcode"]

@@ -10,6 +10,7 @@
 //! | `GET /api/map?n=` | [`map::Map`] |
 //! | `GET /api/sweep?z=&azimuth=&n=&r0=&r1=` | [`sweep::Sweep`] |
 //! | `POST /api/design?r0=&r1=&z=&evaluations=` | [`design::Design`]: least yaw span over a radial sweep |
+//! | `POST /api/program` ([`program::ProgramRequest`] as JSON) | [`program::ProgramTiming`]: a G-code program timed, its samples and lines |
 //! | `GET /api/robot` | the robot file (TOML) |
 //! | `GET /api/robot/spec` | [`RobotInfo`] |
 //! | `POST /api/robot` (a robot file) | [`RobotInfo`], or 422 with the file's error |
@@ -20,6 +21,7 @@
 pub mod design;
 pub mod map;
 pub mod pose;
+pub mod program;
 pub mod solutions;
 pub mod sweep;
 
@@ -114,6 +116,14 @@ pub async fn design(State(ex): Shared, RawQuery(q): RawQuery) -> Result<Response
     on_blocking_pool(&ex, q, design::design).await
 }
 
+/// `POST /api/program`: a G-code program timed on the blocking pool.
+pub async fn program(State(ex): Shared, body: Body) -> Result<Response, ApiError> {
+    let request = program::request(&body_text(body).await?)?;
+    let robot = ex.robot();
+    let answer = ex.heavy(move || program::time(&robot, &request)).await??;
+    Ok(Json(answer).into_response())
+}
+
 /// What the page needs of the robot: its description (the file's values),
 /// home solved, the structure, the box of its workspace.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -182,7 +192,8 @@ pub async fn robot_spec(State(ex): Shared) -> Json<RobotInfo> {
     Json(RobotInfo::of(&ex.robot()))
 }
 
-/// Reads a body of at most [`MAX_ROBOT_FILE`] bytes as UTF-8, within
+/// Reads a body (a robot file, an edit, a program) of at most
+/// [`MAX_ROBOT_FILE`] bytes as UTF-8, within
 /// [`BODY_TIMEOUT`]; a larger `Content-Length` is refused before a byte is
 /// read.
 async fn body_text(body: Body) -> Result<String, ApiError> {
