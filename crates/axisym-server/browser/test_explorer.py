@@ -559,6 +559,8 @@ def test_another_local_origin_cannot_change_the_robot(session, server):
         ("/api/robot/edit", edit),
         ("/api/robot/preset?name=tau-parallel", ""),
         ("/api/design?evaluations=5", ""),
+        ("/api/program", json.dumps({"program": "G21 G91\nG1 X1 F600\n", "velocity": [3, 3, 3],
+                                     "acceleration": [30, 30, 30]})),
     ]
     # simple requests (no preflight: the three are of this kind),
     # a request that needs a preflight, and forms

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use tower::ServiceExt;
 
 /// Every route of the API: (method, path with a valid query, body, content type).
-const API: [(&str, &str, &str, &str); 13] = [
+const API: [(&str, &str, &str, &str); 14] = [
     ("GET", "/api/ik?x=1.2&y=0.1&z=0", "", ""),
     ("GET", "/api/fk?q1=0.1&q2=0.2&q3=0.3", "", ""),
     ("GET", "/api/ik/all?x=1.2&y=0.1&z=0", "", ""),
@@ -21,6 +21,12 @@ const API: [(&str, &str, &str, &str); 13] = [
     ("GET", "/api/map?n=4", "", ""),
     ("GET", "/api/sweep?z=0&azimuth=0&n=5", "", ""),
     ("POST", "/api/design?evaluations=5", "", ""),
+    (
+        "POST",
+        "/api/program",
+        r#"{"program":"G21 G91\nG1 X1 F600\n","velocity":[3,3,3],"acceleration":[30,30,30]}"#,
+        "application/json",
+    ),
     ("GET", "/api/robot", "", ""),
     ("GET", "/api/robot/spec", "", ""),
     (
@@ -181,6 +187,7 @@ async fn cross_site_requests_are_refused_and_the_robot_is_kept() {
         "/api/robot/edit",
         "/api/robot/preset?name=tau-parallel",
         "/api/design?evaluations=5",
+        "/api/program",
     ];
     for path in posts {
         let body = if path == "/api/robot" {
