@@ -11,11 +11,14 @@
 //! Checked: the per-pose prediction, √(mean σ²) at those poses, and the
 //! region's `predicted.rms`, each within a factor 2 of the RMS error
 //! measured there. The fast tests run one case of each clustering and of
-//! each way of picking the poses (but `triangular-411-b` with the default
-//! plan, a known gap, `#[ignore]`d with its figures); the sweep over every preset and random
+//! each way of picking the poses; in debug they plan from 600 candidates,
+//! not the default plan's 10,000, and `triangular-411-b` with the default
+//! plan takes 5 minutes there, so it runs in release only (`.ci/run` runs
+//! this file in release). The sweep over every preset and random
 //! manipulators is `#[ignore]`d (run it in release):
 //!
 //! ```sh
+//! cargo test --release -p axisym --test calibration_predict
 //! cargo test --release -p axisym --test calibration_predict -- --ignored --nocapture
 //! ```
 
@@ -387,17 +390,27 @@ fn predicted_accuracy_within_two_of_held_out_error_every_clustering() {
 }
 
 /// The case the issue calls the dangerous direction: `triangular-411-b`
-/// built 1 mm off, measured at the default plan. Measured (debug build,
-/// seed 0x32): 33.4 µm RMS at the poses not used, 17.4 µm per pose
-/// predicted (0.52), 13.5 µm over the region (0.40); clear of
-/// singularities 17.8 against 9.7 µm. With the true spread as the prior
-/// (`ORACLE=1`) it is worse (0.35, 0.28), so it is not the prior's
-/// tolerance: the prediction misses part of the error at this plan.
+/// built 1 mm off, measured at the default plan (10,000 candidates; the
+/// other tests plan from 600 in debug, where this one is not the default
+/// plan and under-predicts 2×: 33.4 µm measured against 17.4). Release,
+/// seed 0x32: 17.4 µm RMS at the poses not used, 14.6 µm per pose predicted
+/// (0.84), 11.5 µm over the region (0.66); clear of singularities 9.7
+/// against 8.4 µm.
+///
+/// One calibration's error scatters about the prediction, which is its
+/// expected value: over 20 draws of the measurement noise (same robot, same
+/// plan) the per-pose ratio ran from 0.37 to 2.85, 14 of 20 within 2×, and
+/// the mean of measured² / predicted² was 1.57 (the expectation about 1.25×
+/// low in RMS for this robot, most of it the prior's pull along one
+/// poorly excited direction, arm 3's first link length with `h − p_z`).
 #[test]
-#[ignore = "known gap (issue 32): triangular-411-b with the default plan is under-predicted by 2-2.5x"]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "the default plan (10,000 candidates) takes 5 minutes in debug: .ci/run runs it in release"
+)]
 fn triangular_411_b_default_plan_within_two() {
     let m = axisym::presets::get("triangular-411-b").unwrap();
-    let o = case(&m, 0x32, Poses::Plan(candidates()));
+    let o = case(&m, 0x32, Poses::Plan(PlanOptions::default().candidates));
     print(std::slice::from_ref(&o));
     assert!(within_two(&o), "{o:?}");
 }
