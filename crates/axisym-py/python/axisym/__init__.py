@@ -28,6 +28,7 @@ from ._axisym import (
     inverse_dynamics,
     plan_measurements,
     trajectory,
+    trajectory_gcode,
 )
 from ._types import (
     STATUS,
@@ -71,6 +72,7 @@ __all__ = [
     "RobotFileError",
     "calibrate",
     "trajectory",
+    "trajectory_gcode",
     "export_mjcf",
     "inverse_dynamics",
     "plan_measurements",

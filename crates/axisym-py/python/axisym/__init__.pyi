@@ -8,6 +8,8 @@ from ._axisym import plan_measurements as plan_measurements
 from ._axisym import design as design
 from ._axisym import export_mjcf as export_mjcf
 from ._axisym import inverse_dynamics as inverse_dynamics
+from ._axisym import trajectory as trajectory
+from ._axisym import trajectory_gcode as trajectory_gcode
 from ._types import STATUS as STATUS
 from ._types import STATUS_CODES as STATUS_CODES
 from ._types import Arm as Arm

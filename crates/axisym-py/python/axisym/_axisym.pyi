@@ -135,6 +135,29 @@ def trajectory(
     a mass model) and summary (duration, optimal_duration, peaks, binding, ...). ValueError for
     bad input and for a path the robot cannot follow."""
 
+def trajectory_gcode(
+    robot: Manipulator,
+    program: str,
+    *,
+    start: Optional[Sequence[float]] = None,
+    origin: Optional[Sequence[float]] = None,
+    velocity: Optional[Sequence[float]] = None,
+    acceleration: Optional[Sequence[float]] = None,
+    jerk: Optional[Sequence[float]] = None,
+    torque: Optional[Sequence[float]] = None,
+    feed: Optional[float] = None,
+    tcp_acceleration: Optional[float] = None,
+    period: float = 1e-3,
+    blend: Optional[float] = None,
+    grid: Optional[int] = None,
+    max_condition: float = 1e3,
+) -> Dict[str, Any]:
+    """Times a G-code program (LinuxCNC's dialect, the library's motion::gcode reader, as
+    `axisym trajectory --gcode`; start and origin in m, default home and the robot's origin)
+    under the limits of trajectory(). Returns trajectory()'s dict (the command line's samples
+    bit for bit) with gcode: per line a dict line, code, programmed_feed, allowed_feed (m/s),
+    limited_by_arm, from, to. ValueError naming the line for a program it cannot read or time."""
+
 def design(
     robot: Manipulator,
     region: Union[Sequence[float], npt.ArrayLike],
