@@ -10,7 +10,7 @@
 
 use axisym::ik::lanes::Backend;
 use axisym::ik::Method;
-use axisym_gate::{Fk, Identify, Ik, Inverse, Lanes, Map, Motion, Request};
+use axisym_gate::{Fk, Floor, Identify, Ik, Inverse, Lanes, Map, Motion, Request};
 use gungraun::{library_benchmark, library_benchmark_group, main};
 use std::hint::black_box;
 
@@ -27,6 +27,12 @@ use std::hint::black_box;
 #[bench::numerical_tau_triangular(args = (Method::Numerical, "tau-triangular"), setup = Ik::cold)]
 #[bench::auto_symmetric_quadrilateral(args = (Method::Auto, "symmetric-quadrilateral"), setup = Ik::cold)]
 fn ik_cold(w: Ik) -> f64 {
+    black_box(w.run())
+}
+
+#[library_benchmark]
+#[bench::tau_triangular(setup = Floor::new)]
+fn ik_floor(w: Floor) -> f64 {
     black_box(w.run())
 }
 
@@ -94,7 +100,7 @@ fn explorer_request(w: Request) -> f64 {
 
 library_benchmark_group!(
     name = kinematics;
-    benchmarks = ik_cold, ik_warm, fk_cold, fk_warm, lanes
+    benchmarks = ik_floor, ik_cold, ik_warm, fk_cold, fk_warm, lanes
 );
 
 library_benchmark_group!(

@@ -90,6 +90,41 @@ fn path(m: &Manipulator, n: usize) -> (Vec<[f64; 3]>, Vec<IkSolution>) {
     (tcp, sol)
 }
 
+#[path = "../../axisym/benches/common/floor.rs"]
+mod floor;
+
+/// The floor of single-pose IK (`crates/axisym/benches/common/floor.rs`:
+/// a `sin_cos`, a `sqrt`, three `atan2`, chained pose to pose) over the
+/// [`POSES`] poses of [`Ik::cold`] on tau-triangular: each IK workload's
+/// count is read as a multiple of it (BENCHMARKS.md).
+pub struct Floor {
+    tcp: Vec<[f64; 3]>,
+}
+
+impl Floor {
+    /// The poses.
+    pub fn new() -> Self {
+        Floor {
+            tcp: poses(&preset("tau-triangular"), Method::SemiNumerical, POSES),
+        }
+    }
+
+    /// Every pose's floor, each from the last one's output.
+    pub fn run(&self) -> f64 {
+        let mut carry = 0.0;
+        for &tcp in &self.tcp {
+            carry = floor::floor_pose(black_box(tcp), carry);
+        }
+        carry
+    }
+}
+
+impl Default for Floor {
+    fn default() -> Self {
+        Floor::new()
+    }
+}
+
 /// Single-pose IK of one method on one preset.
 pub struct Ik {
     m: Manipulator,

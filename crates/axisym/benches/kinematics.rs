@@ -16,6 +16,9 @@ use std::hint::black_box;
 mod tilted;
 use tilted::tilted;
 
+#[path = "common/floor.rs"]
+mod floor;
+
 /// A fixed pseudo-random set of reachable poses of a preset, with their
 /// solutions.
 struct Poses {
@@ -317,6 +320,25 @@ fn ik_methods(c: &mut Criterion) {
     g.finish();
 }
 
+/// The floor every single-pose IK pays (`common/floor.rs`), chained pose to
+/// pose over the poses of `ik/method`: the methods' medians are read as
+/// multiples of it (BENCHMARKS.md).
+fn ik_floor(c: &mut Criterion) {
+    let m = presets::get("tau-triangular").unwrap();
+    let p = poses(&m, N);
+    let mut g = c.benchmark_group("ik/floor");
+    g.throughput(Throughput::Elements(1));
+    let (mut i, mut carry) = (0, 0.0);
+    g.bench_function("sin_cos-sqrt-3atan2", |b| {
+        b.iter(|| {
+            i += 1;
+            carry = floor::floor_pose(black_box(p.tcp[i % N]), carry);
+            carry
+        })
+    });
+    g.finish();
+}
+
 /// Batch throughput over 100 000 poses, 1 and 2 threads.
 fn batch(c: &mut Criterion) {
     let m = presets::get("tau-triangular").unwrap();
@@ -360,6 +382,7 @@ fn batch(c: &mut Criterion) {
 
 criterion_group!(
     benches,
+    ik_floor,
     ik_methods,
     batch,
     arm_subproblem,
