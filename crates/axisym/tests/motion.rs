@@ -534,3 +534,168 @@ proptest! {
         }
     }
 }
+
+/// The samples at rest at `s` (its TCP fixed): the first and last time.
+fn rest_span(traj: &Trajectory, s: f64) -> (f64, f64) {
+    let resting: Vec<_> = traj
+        .samples
+        .iter()
+        .filter(|x| (x.s - s).abs() < 1e-12 && x.qd == [0.0; 3] && x.sd == 0.0)
+        .collect();
+    assert!(!resting.is_empty(), "no sample at rest at s = {s}");
+    for x in &resting {
+        assert_eq!(x.tcp, resting[0].tcp, "the TCP moves during the rest");
+    }
+    (resting[0].t, resting[resting.len() - 1].t)
+}
+
+#[test]
+fn a_dwell_rests_at_its_point_for_its_seconds() {
+    let m = axisym::presets::get("tau-quadrilateral").unwrap();
+    // a dwell midway along a straight line (no corner there), and rests
+    // before the start and after the end
+    let w = [
+        [1.0, -0.3, 0.0],
+        [1.2, -0.3, 0.0],
+        [1.4, -0.3, 0.0],
+        [1.4, 0.0, 0.0],
+    ];
+    let bare = Path::blended(&w, 5e-3).unwrap();
+    let stopping = bare.clone().with_dwells(&[(1, 0.0)]).unwrap();
+    let path = bare
+        .clone()
+        .with_dwells(&[(0, 0.2), (1, 0.5), (3, 0.3)])
+        .unwrap();
+    assert!(bare.stops().is_empty());
+    assert_eq!(path.stops(), [path.waypoint_s()[1]]);
+    for limits in [
+        limits(),
+        MotionLimits {
+            jerk: Some([600.0; 3]),
+            ..limits()
+        },
+    ] {
+        let o = PlanOptions::default();
+        let stop = plan(&m, &stopping, &limits, &o, None).unwrap();
+        let traj = plan(&m, &path, &limits, &o, None).unwrap();
+        check(&m, &path, &traj, &limits, o.period);
+        let p = o.period;
+        let within = |span: (f64, f64), from: f64, seconds: f64| {
+            let long = span.1 - span.0;
+            assert!(
+                (long - seconds).abs() <= p + 1e-9 && (span.0 - from).abs() <= p + 1e-9,
+                "rest {span:?}, {seconds} s from {from} s wanted"
+            );
+        };
+        within(rest_span(&traj, 0.0), 0.0, 0.2);
+        let middle = rest_span(&traj, path.waypoint_s()[1]);
+        within(middle, middle.0, 0.5);
+        let end = traj.summary.duration;
+        within(rest_span(&traj, path.length()), end - 0.3, 0.3);
+        // the dwells add their time, and only that: the motion is the
+        // same as with a bare stop there
+        let grown = traj.summary.duration - stop.summary.duration;
+        assert!((grown - 1.0).abs() <= 2.0 * p + 1e-9, "{grown}");
+        assert_eq!(traj.summary.dwell_time, 1.0);
+        let optimum = traj.summary.second_order_optimum - stop.summary.second_order_optimum;
+        assert!((optimum - 1.0).abs() < 1e-9, "{optimum}");
+    }
+    // a dwell inside a corner blend is refused
+    let corner = [[1.0, -0.3, 0.0], [1.4, -0.3, 0.0], [1.4, 0.3, 0.0]];
+    let e = Path::blended(&corner, 5e-3)
+        .unwrap()
+        .with_dwells(&[(1, 0.5)])
+        .unwrap_err();
+    assert!(matches!(e, MotionError::InvalidOption { .. }), "{e}");
+    assert!(Path::blended(&corner, 0.0)
+        .unwrap()
+        .with_dwells(&[(1, 0.5)])
+        .is_ok());
+}
+
+#[test]
+fn the_jerk_cost_is_measured_against_the_given_limits() {
+    let m = axisym::presets::get("tau-quadrilateral").unwrap();
+    let path = Path::blended(&[[1.0, -0.3, 0.0], [1.4, -0.3, 0.0], [1.4, 0.3, 0.0]], 5e-3).unwrap();
+    let o = PlanOptions::default();
+    let second = plan(&m, &path, &limits(), &o, None).unwrap().summary;
+    assert_eq!(
+        (second.jerk_cost, second.third_order_lower_bound),
+        (None, None)
+    );
+    assert!((second.second_order_optimum - second.optimal_duration).abs() < 1e-12);
+    for jerk in [2000.0, 300.0, 50.0] {
+        let limits = MotionLimits {
+            jerk: Some([jerk; 3]),
+            ..limits()
+        };
+        let s = plan(&m, &path, &limits, &o, None).unwrap().summary;
+        // the optimum of the limits as given, not as the jerk pass left them
+        assert!((s.second_order_optimum - second.second_order_optimum).abs() < 1e-12);
+        assert!(s.optimal_duration >= s.second_order_optimum - 1e-12);
+        let cost = s.jerk_cost.unwrap();
+        assert!((cost - (s.duration / s.second_order_optimum - 1.0)).abs() < 1e-12);
+        let bound = s.third_order_lower_bound.unwrap();
+        assert!(
+            bound >= s.second_order_optimum && bound <= s.duration,
+            "{bound} within [{}, {}]",
+            s.second_order_optimum,
+            s.duration
+        );
+        println!(
+            "jerk {jerk}: {:.4} s, {:+.1} % of {:.4} s, third-order optimum ≥ {bound:.4} s",
+            s.duration,
+            100.0 * cost,
+            s.second_order_optimum
+        );
+    }
+}
+
+#[test]
+fn any_limits_are_timed_or_refused_in_bounded_work() {
+    let m = axisym::presets::get("tau-quadrilateral").unwrap();
+    let path = Path::blended(
+        &[[1.0, -0.3, 0.0], [1.1, -0.3, 0.0], [1.1, -0.2, 0.0]],
+        5e-3,
+    )
+    .unwrap();
+    // a small cap: every trajectory accepted is short, in a debug build too
+    let o = PlanOptions {
+        max_samples: 5000,
+        ..PlanOptions::default()
+    };
+    let values = [1e-9, 1e-3, 1.0, 1e4, 1e9];
+    let (mut timed, mut refused) = (0, 0);
+    for v in values {
+        for a in values {
+            for j in values {
+                let limits = MotionLimits {
+                    velocity: Some([v; 3]),
+                    acceleration: Some([a; 3]),
+                    jerk: Some([j; 3]),
+                    ..Default::default()
+                };
+                let started = std::time::Instant::now();
+                match plan(&m, &path, &limits, &o, None) {
+                    Ok(t) => {
+                        let s = &t.summary;
+                        assert!(s.duration.is_finite() && t.samples.len() <= o.max_samples + 1);
+                        assert!(t.samples.iter().all(|x| x.q.iter().all(|q| q.is_finite())));
+                        assert!(s.jerk_cost.is_some_and(f64::is_finite));
+                        timed += 1;
+                    }
+                    Err(MotionError::TooManySamples { max, samples, .. }) => {
+                        assert!(max == o.max_samples && samples > max as f64);
+                        refused += 1;
+                    }
+                    Err(e) => panic!("v {v:e}, a {a:e}, j {j:e}: {e}"),
+                }
+                println!(
+                    "benchmark: v {v:e}, a {a:e}, j {j:e}: {:.1} ms",
+                    started.elapsed().as_secs_f64() * 1e3
+                );
+            }
+        }
+    }
+    assert!(timed > 0 && refused > 0, "{timed} timed, {refused} refused");
+}

@@ -147,15 +147,22 @@ pub enum MotionError {
         /// The largest joint jump beyond the prediction (rad).
         jump: f64,
     },
-    /// The trajectory would have more samples than allowed.
-    #[error("the trajectory would take {duration:.3} s, {samples} samples at the period: more than {max}")]
+    /// The trajectory would have more samples than allowed
+    /// ([`super::PlanOptions::max_samples`]): refused before they are
+    /// solved, and with jerk limits as soon as a lower bound of the
+    /// duration is known, before the jerk passes.
+    #[error("the trajectory would take {at_least}{duration:.3} s, {samples} samples at the period: more than {max}{cause}", at_least = if limit.is_some() { "at least " } else { "" }, cause = match limit { Some((l, a)) => alloc::format!(" (the {l} limit of arm {a} makes it so)"), None => alloc::string::String::new() })]
     TooManySamples {
-        /// Its duration (s).
+        /// Its duration (s), or a lower bound of it.
         duration: f64,
-        /// The samples it would have.
+        /// The samples it would have (at least).
         samples: f64,
         /// The most allowed.
         max: usize,
+        /// The limit that makes it so long, when one does: `("jerk", 2)`
+        /// for the jerk limit of arm 2 (`velocity`, `acceleration` or
+        /// `jerk`, and the arm from 1).
+        limit: Option<(&'static str, usize)>,
     },
     /// The path takes an arm beyond its range of travel
     /// ([`super::MotionLimits::position`]).

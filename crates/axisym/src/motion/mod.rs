@@ -10,6 +10,10 @@
 //! | `lp` | the 2-variable LPs, by Fourier–Motzkin elimination |
 //! | `topp` | TOPP-RA: controllable sets backward, greedy forward |
 //! | `time_law` | `s(t)`: piecewise quadratic, smoothed, stretched |
+//! | `jerk_pass` | the jerk pass: the smoothed law sampled, the limits tightened where it exceeds one |
+//! | `jerk_bound` | the 7-segment rest-to-rest minimum time of one joint: the third-order optimum's lower bound, and the duration bounded before the jerk passes |
+//! | `dwell` | the rests of the path's dwells between the stretches |
+//! | `check` | the samples against every limit: the peaks, and the stretch they need |
 //! | [`plan()`] (`plan`) | the whole: timing, jerk passes, sampling, checks; [`plan_with_progress()`] reports [`Progress`] (`progress`) |
 //! | [`MotionLimits`], [`PlanOptions`] (`limits`) | what must hold, and how |
 //! | [`Trajectory`] (`trajectory`) | the samples and the summary |
@@ -38,9 +42,13 @@
 #![allow(clippy::needless_range_loop)]
 
 mod binding;
+mod check;
 pub mod controller;
+mod dwell;
 mod error;
 pub mod gcode;
+mod jerk_bound;
+mod jerk_pass;
 mod joint_path;
 mod limits;
 mod lp;

@@ -96,6 +96,8 @@ pub struct Path {
     waypoint_s: Vec<f64>,
     /// A TCP speed limit for each segment between waypoints (m/s), if any.
     feeds: Option<Vec<f64>>,
+    /// Where the robot rests, and how long: `(s, seconds)`, in order of `s`.
+    dwells: Vec<(f64, f64)>,
 }
 
 /// Shortest segment between waypoints, relative to the path's extent: a
@@ -214,6 +216,7 @@ impl Path {
             length: start,
             waypoint_s,
             feeds: None,
+            dwells: Vec::new(),
         })
     }
 
@@ -339,6 +342,7 @@ impl Path {
             length: s,
             waypoint_s,
             feeds: None,
+            dwells: Vec::new(),
         })
     }
 
@@ -377,6 +381,73 @@ impl Path {
         }
         self.feeds = Some(feeds);
         Ok(self)
+    }
+
+    /// The same path with the robot at rest at some waypoints: `(i,
+    /// seconds)` stops at waypoint `i` (from 0) and holds the pose there
+    /// for `seconds` (0: an exact stop, at rest for an instant). At the
+    /// first or the last waypoint it is a rest before the motion starts or
+    /// after it ends; two at one waypoint add up. The corner must be sharp
+    /// there (no blend: [`Path::blended_each`] tolerance 0, or any
+    /// [`Path::spline`] waypoint): a G-code program's G4 dwells and G61
+    /// exact stops, for example.
+    ///
+    /// ```
+    /// use axisym::motion::Path;
+    /// let w = [[1.0, 0.0, 0.0], [1.2, 0.0, 0.0], [1.4, 0.0, 0.0]];
+    /// let path = Path::blended(&w, 0.0)?.with_dwells(&[(1, 0.5)])?;
+    /// let s = path.waypoint_s()[1];
+    /// assert_eq!(path.stops(), [s]); // no corner, but a stop
+    /// assert_eq!(path.dwells(), [(s, 0.5)]);
+    /// # Ok::<(), axisym::motion::MotionError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`MotionError::InvalidOption`] for a waypoint that does not exist,
+    /// a time that is not finite and ≥ 0, or a waypoint inside a blend.
+    pub fn with_dwells(mut self, dwells: &[(usize, f64)]) -> Result<Path, MotionError> {
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for &(i, seconds) in dwells {
+            let Some(&s) = self.waypoint_s.get(i) else {
+                return Err(MotionError::InvalidOption {
+                    option: "dwell waypoint",
+                    value: i as f64,
+                    rule: "a waypoint of the path (from 0)",
+                });
+            };
+            if !(seconds.is_finite() && seconds >= 0.0) {
+                return Err(MotionError::InvalidOption {
+                    option: "dwell",
+                    value: seconds,
+                    rule: "a finite time ≥ 0 s",
+                });
+            }
+            // a sharp corner: the waypoint is where two pieces meet (the
+            // same sum of lengths, to the bit), or an end
+            let same = |a: f64| a.to_bits() == s.to_bits();
+            let sharp = s <= 0.0 || same(self.length) || self.pieces.iter().any(|p| same(p.start));
+            if !sharp {
+                return Err(MotionError::InvalidOption {
+                    option: "dwell waypoint",
+                    value: i as f64,
+                    rule: "a waypoint the path reaches (not inside a corner blend)",
+                });
+            }
+            match out.iter_mut().find(|d| d.0.to_bits() == s.to_bits()) {
+                Some(d) => d.1 += seconds,
+                None => out.push((s, seconds)),
+            }
+        }
+        out.sort_by(|a, b| a.0.total_cmp(&b.0));
+        self.dwells = out;
+        Ok(self)
+    }
+
+    /// Where the robot rests and how long ([`Path::with_dwells`]): `(s,
+    /// seconds)` in order of `s`.
+    pub fn dwells(&self) -> &[(f64, f64)] {
+        &self.dwells
     }
 
     /// The segment (between waypoints `i` and `i + 1`, from 0) that `s` is on.
@@ -429,9 +500,11 @@ impl Path {
     }
 
     /// The interior points where the tangent jumps (sharp corners, of a
-    /// [`Path::blended`] with tolerance 0): the robot must stop there.
+    /// [`Path::blended`] with tolerance 0), and those of the interior
+    /// [`Path::dwells`]: the robot must stop there. In order of `s`.
     pub fn stops(&self) -> Vec<f64> {
-        self.pieces
+        let mut stops: Vec<f64> = self
+            .pieces
             .windows(2)
             .filter_map(|pair| {
                 let b = pair[1].start;
@@ -439,7 +512,16 @@ impl Path {
                 let right = pair[1].eval(b).1;
                 (norm(sub(left, right)) > 1e-9).then_some(b)
             })
-            .collect()
+            .chain(
+                self.dwells
+                    .iter()
+                    .map(|d| d.0)
+                    .filter(|s| *s > 0.0 && *s < self.length),
+            )
+            .collect();
+        stops.sort_by(f64::total_cmp);
+        stops.dedup();
+        stops
     }
 
     fn piece(&self, s: f64) -> &Piece {

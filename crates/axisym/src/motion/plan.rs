@@ -41,11 +41,6 @@ const AUTO_SPACING: f64 = 5e-3;
 /// One more gridpoint per this much turning of the TCP path (rad).
 const TURN_PER_POINT: f64 = 1.0_f64.to_radians();
 
-/// How far above a limit a sample may be before the trajectory is stretched
-/// (relative): rounding only.
-const HOLD: f64 = 1e-6;
-/// The same for values from finite differences of the samples.
-const HOLD_DIFFERENCES: f64 = 2e-4;
 /// Samples a chunk of the (parallel) sampling.
 const SAMPLE_CHUNK: usize = 64;
 /// Samples below which they are solved on the calling thread: handing
@@ -63,6 +58,10 @@ struct Stretch {
     law: TimeLaw,
     binding: Vec<Binding>,
     jerk_passes: usize,
+    /// The second-order optimum of the given limits (the first timing).
+    optimum: f64,
+    /// The lower bound of its third-order optimum.
+    third_order: f64,
 }
 
 fn torque_rows(
@@ -151,99 +150,6 @@ fn turning(path: &Path, from: f64, to: f64) -> f64 {
             (p.ddp[0] * p.ddp[0] + p.ddp[1] * p.ddp[1] + p.ddp[2] * p.ddp[2]).sqrt() * h
         })
         .sum()
-}
-
-/// Interpolates `q'`, `q''` of the grid linearly at `s` (for the jerk
-/// pass's fast estimate; the output uses exact values).
-fn grid_derivatives(points: &[GridPoint], s: f64) -> ([f64; 3], [f64; 3]) {
-    let i = points
-        .partition_point(|p| p.s <= s)
-        .clamp(1, points.len() - 1);
-    let (a, b) = (&points[i - 1], &points[i]);
-    let f = ((s - a.s) / (b.s - a.s)).clamp(0.0, 1.0);
-    let mut dq = [0.0; 3];
-    let mut ddq = [0.0; 3];
-    for k in 0..3 {
-        dq[k] = a.dq[k] + f * (b.dq[k] - a.dq[k]);
-        ddq[k] = a.ddq[k] + f * (b.ddq[k] - a.ddq[k]);
-    }
-    (dq, ddq)
-}
-
-/// One jerk pass over a stretch: samples the smoothed law at the period
-/// with the grid's derivatives, and tightens the limits around every
-/// sample where the velocity, acceleration or jerk exceeds its limit.
-/// Returns the largest excess ratio found.
-fn tighten(
-    stretch: &Stretch,
-    limits: &MotionLimits,
-    jerk: [f64; 3],
-    period: f64,
-    scales: &mut [Scale],
-) -> f64 {
-    let law = &stretch.law;
-    let n = (law.duration() / period).ceil() as usize;
-    let mut worst = 1.0_f64;
-    let mut previous: Option<[f64; 3]> = None;
-    let grid_s = law.s_grid();
-    // this pass's factors, applied at its end (each gridpoint once)
-    let mut factors = alloc::vec![Scale::default(); scales.len()];
-    for k in 0..=n {
-        let t = k as f64 * period;
-        let st = law.at(t);
-        let (dq, ddq) = grid_derivatives(&stretch.points, st.s);
-        let mut qdd = [0.0; 3];
-        let mut ratio_v = 1.0_f64;
-        let mut ratio_a = 1.0_f64;
-        let mut ratio_j = 1.0_f64;
-        // whether the jerk comes from the path's shape at speed (q'' ṡ s̈,
-        // q''' ṡ³: slow down) rather than from the timing's s⃛ (accelerate
-        // more gently)
-        let mut from_speed = false;
-        for i in 0..3 {
-            qdd[i] = dq[i] * st.sdd + ddq[i] * st.sd * st.sd;
-            if let Some(v) = limits.velocity {
-                ratio_v = ratio_v.max((dq[i] * st.sd).abs() / v[i]);
-            }
-            if let Some(a) = limits.acceleration {
-                ratio_a = ratio_a.max(qdd[i].abs() / a[i]);
-            }
-            if let Some(prev) = previous {
-                let total = (qdd[i] - prev[i]) / period;
-                let r = total.abs() / jerk[i];
-                if r > ratio_j {
-                    ratio_j = r;
-                    from_speed = (total - dq[i] * st.sddd).abs() > 0.5 * total.abs();
-                }
-            }
-        }
-        previous = Some(qdd);
-        let ratio = ratio_v.max(ratio_a).max(ratio_j);
-        if ratio > 1.0 + 1e-4 {
-            worst = worst.max(ratio);
-            // the window's reach in s, and a little beyond
-            let lo = law.raw_s(t - law.window() * law.stretch() - 2.0 * period);
-            let hi = law.raw_s(t + period);
-            let first = grid_s.partition_point(|s| *s < lo).saturating_sub(1);
-            let last = grid_s.partition_point(|s| *s <= hi).min(grid_s.len());
-            for factor in &mut factors[first..last] {
-                if ratio_v > 1.0 + 1e-4 {
-                    factor.speed = factor.speed.min(1.0 / ratio_v / 1.01);
-                }
-                if ratio_j > 1.0 + 1e-4 && from_speed {
-                    factor.speed = factor.speed.min(1.0 / ratio_j.cbrt() / 1.01);
-                } else if ratio_a.max(ratio_j) > 1.0 + 1e-4 {
-                    let accel = ratio_a.max(ratio_j);
-                    factor.acceleration = factor.acceleration.min(1.0 / accel / 1.01);
-                }
-            }
-        }
-    }
-    for (scale, factor) in scales.iter_mut().zip(&factors) {
-        scale.speed *= factor.speed;
-        scale.acceleration *= factor.acceleration;
-    }
-    worst
 }
 
 /// Times a path under the limits and samples it at the period.
@@ -352,6 +258,9 @@ pub fn plan_with_progress(
         from = stop;
     }
     bounds.push((from, length));
+    let rests = super::dwell::rests(path, &bounds);
+    // what the whole lasts at least, stretch by stretch as they are timed
+    let mut floor: f64 = rests.iter().sum();
     let max_points = super::limits::GRID_RANGE.1;
     let mut stretches = Vec::with_capacity(bounds.len());
     for &(a, b) in &bounds {
@@ -395,18 +304,41 @@ pub fn plan_with_progress(
             .zip(&profile.x)
             .map(|((s, x_max), x)| [*s, x_max.sqrt(), x.max(0.0).sqrt()])
             .collect();
+        let law = TimeLaw::new(&profile)?;
+        let optimum = law.optimal_duration();
+        let least = super::jerk_bound::floor(&points, optimum, limits);
+        floor += least.planned;
+        // refused before the jerk passes, whose work grows with the duration
+        let count = floor / options.period * (1.0 - 1e-12);
+        if count > options.max_samples as f64 {
+            return Err(MotionError::TooManySamples {
+                duration: floor,
+                samples: count.ceil(),
+                max: options.max_samples,
+                limit: least.cause,
+            });
+        }
         let mut stretch = Stretch {
             speed_curve,
-            law: TimeLaw::new(&profile)?,
+            law,
             binding: profile.binding,
             points,
             jerk_passes: 0,
+            optimum,
+            third_order: least.third_order,
         };
         if let (Some(jerk), Some(accel)) = (limits.jerk, limits.acceleration) {
             let window = (0..3).map(|k| accel[k] / jerk[k]).fold(0.0_f64, f64::max);
             stretch.law = stretch.law.smoothed(window);
             for _ in 0..JERK_PASSES {
-                let worst = tighten(&stretch, limits, jerk, options.period, &mut scales);
+                let worst = super::jerk_pass::tighten(
+                    &stretch.law,
+                    &stretch.points,
+                    limits,
+                    jerk,
+                    options.period,
+                    &mut scales,
+                );
                 if worst <= 1.0 + 1e-4 {
                     break;
                 }
@@ -419,7 +351,14 @@ pub fn plan_with_progress(
         stretches.push(stretch);
         progress(Progress::Timing { s: b, length });
     }
-    sample_and_check(m, path, limits, options, dynamics, stretches, progress)
+    let timed = Timed { stretches, rests };
+    sample_and_check(m, path, limits, options, dynamics, timed, progress)
+}
+
+/// The timed stretches and the rests between them ([`super::dwell`]).
+struct Timed {
+    stretches: Vec<Stretch>,
+    rests: Vec<f64>,
 }
 
 fn sample_and_check(
@@ -428,9 +367,14 @@ fn sample_and_check(
     limits: &MotionLimits,
     options: &PlanOptions,
     dynamics: Option<&dyn InverseDynamics>,
-    mut stretches: Vec<Stretch>,
+    timed: Timed,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Trajectory, MotionError> {
+    let Timed {
+        mut stretches,
+        rests,
+    } = timed;
+    let rest: f64 = rests.iter().sum();
     let period = options.period;
     let optimal: f64 = stretches.iter().map(|s| s.law.optimal_duration()).sum();
     let jerk_window = stretches.first().map_or(0.0, |s| s.law.window());
@@ -439,17 +383,17 @@ fn sample_and_check(
     let mut statics = Vec::new();
     let mut peaks = Peaks::default();
     for attempt in 0..6 {
-        // whole periods: stretch every part alike
-        let total: f64 = stretches.iter().map(|s| s.law.duration()).sum();
-        let count = (total / period * (1.0 - 1e-12)).ceil().max(1.0);
+        // whole periods: stretch every moving part alike, not the rests
+        let moving: f64 = stretches.iter().map(|s| s.law.duration()).sum();
+        let (count, rounding) = super::dwell::whole_periods(moving, rest, period);
         if count > options.max_samples as f64 {
             return Err(MotionError::TooManySamples {
-                duration: total,
+                duration: moving + rest,
                 samples: count,
                 max: options.max_samples,
+                limit: None,
             });
         }
-        let rounding = count * period / total;
         lambda *= rounding;
         stretches = stretches
             .into_iter()
@@ -462,6 +406,7 @@ fn sample_and_check(
             m,
             path,
             &stretches,
+            &rests,
             count as usize,
             period,
             dynamics,
@@ -476,7 +421,7 @@ fn sample_and_check(
             },
         )?;
         super::position::check(limits.position, samples.iter().map(|x| (x.s, x.tcp, x.q)))?;
-        let (p, need) = check(&samples, &statics, limits, path, period);
+        let (p, need) = super::check::check(&samples, &statics, limits, path, period);
         peaks = p;
         if need <= 1.0 || attempt == 5 {
             break;
@@ -506,10 +451,17 @@ fn sample_and_check(
         }
     }
     let duration = samples.last().map_or(0.0, |s| s.t);
+    let second_order: f64 = stretches.iter().map(|s| s.optimum).sum::<f64>() + rest;
+    let jerk = limits.jerk.is_some();
     Ok(Trajectory {
         summary: Summary {
             duration,
             optimal_duration: optimal,
+            second_order_optimum: second_order,
+            jerk_cost: (jerk && second_order > 0.0).then(|| duration / second_order - 1.0),
+            third_order_lower_bound: jerk
+                .then(|| stretches.iter().map(|s| s.third_order).sum::<f64>() + rest),
+            dwell_time: rest,
             length: path.length(),
             grid_points: stretches.iter().map(|s| s.points.len()).sum(),
             jerk_window,
@@ -533,6 +485,7 @@ fn sample(
     m: &Manipulator,
     path: &Path,
     stretches: &[Stretch],
+    rests: &[f64],
     count: usize,
     period: f64,
     dynamics: Option<&dyn InverseDynamics>,
@@ -541,12 +494,8 @@ fn sample(
     solved: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Sample>, MotionError> {
     let done = AtomicUsize::new(0);
-    let mut starts = Vec::with_capacity(stretches.len());
-    let mut t0 = 0.0;
-    for s in stretches {
-        starts.push(t0);
-        t0 += s.law.duration();
-    }
+    // between the stretches, at rest where the one before ends
+    let starts = super::dwell::starts(stretches.iter().map(|s| s.law.duration()), rests);
     let last_s = path.length();
     let state_at = |k: usize| {
         let t = k as f64 * period;
@@ -706,90 +655,4 @@ fn sample(
         }
     }
     Ok(out)
-}
-
-/// The peaks of every limit on the samples, and the uniform stretch `λ ≥ 1`
-/// that brings them all within their limits (1 when they already are).
-fn check(
-    samples: &[Sample],
-    statics: &[[f64; 3]],
-    limits: &MotionLimits,
-    path: &Path,
-    period: f64,
-) -> (Peaks, f64) {
-    let mut peaks = Peaks::default();
-    let n = samples.len();
-    let mut need = 1.0_f64;
-    let mut fold = |value: f64, hold: f64, power: f64| {
-        if value > 1.0 + hold {
-            need = need.max(value.powf(1.0 / power) * (1.0 + 1e-5));
-        }
-    };
-    for (idx, s) in samples.iter().enumerate() {
-        for k in 0..3 {
-            if let Some(v) = limits.velocity {
-                let r = s.qd[k].abs() / v[k];
-                peaks.velocity[k] = peaks.velocity[k].max(r);
-                fold(r, HOLD, 1.0);
-                if idx > 0 && idx + 1 < n {
-                    let fd = (samples[idx + 1].q[k] - samples[idx - 1].q[k]) / (2.0 * period);
-                    let r = fd.abs() / v[k];
-                    peaks.velocity[k] = peaks.velocity[k].max(r);
-                    fold(r, HOLD_DIFFERENCES, 1.0);
-                }
-            }
-            if let Some(a) = limits.acceleration {
-                let r = s.qdd[k].abs() / a[k];
-                peaks.acceleration[k] = peaks.acceleration[k].max(r);
-                fold(r, HOLD, 2.0);
-                if idx > 0 && idx + 1 < n {
-                    let fd = (samples[idx + 1].q[k] - 2.0 * s.q[k] + samples[idx - 1].q[k])
-                        / (period * period);
-                    let r = fd.abs() / a[k];
-                    peaks.acceleration[k] = peaks.acceleration[k].max(r);
-                    fold(r, HOLD_DIFFERENCES, 2.0);
-                }
-            }
-            if let Some(j) = limits.jerk {
-                if idx + 1 < n {
-                    let fd = (samples[idx + 1].qdd[k] - s.qdd[k]) / period;
-                    let r = fd.abs() / j[k];
-                    peaks.jerk[k] = peaks.jerk[k].max(r);
-                    fold(r, HOLD_DIFFERENCES, 3.0);
-                }
-            }
-            if let (Some(limit), Some(tau)) = (limits.torque, s.tau) {
-                let r = tau[k].abs() / limit[k];
-                peaks.torque[k] = peaks.torque[k].max(r);
-                // a stretch by λ leaves the torque at rest g and divides the
-                // rest δ = τ − g by λ²: |g + δ/λ²| ≤ T needs
-                // 1/λ² ≤ (T − g)/δ for δ > 0, (T + g)/(−δ) for δ < 0
-                if r > 1.0 + HOLD {
-                    let g = statics.get(idx).map_or(0.0, |g| g[k]);
-                    let delta = tau[k] - g;
-                    let room = if delta > 0.0 {
-                        limit[k] - g
-                    } else {
-                        limit[k] + g
-                    };
-                    if room > 0.0 && delta != 0.0 {
-                        let mu = room / delta.abs();
-                        fold(1.0 / mu, 0.0, 2.0);
-                    }
-                }
-            }
-        }
-        let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        if let Some(feed) = limits.feed_with(path.feed_at(s.s)) {
-            let r = norm(s.tcp_velocity) / feed;
-            peaks.feed = peaks.feed.max(r);
-            fold(r, HOLD, 1.0);
-        }
-        if let Some(limit) = limits.tcp_acceleration {
-            let r = norm(s.tcp_acceleration) / limit;
-            peaks.tcp_acceleration = peaks.tcp_acceleration.max(r);
-            fold(r, HOLD, 2.0);
-        }
-    }
-    (peaks, need)
 }

@@ -83,10 +83,31 @@ pub struct BindingRun {
 pub struct Summary {
     /// The trajectory's duration (s): a whole number of periods.
     pub duration: f64,
-    /// The time-optimal duration under the velocity, acceleration (and
-    /// torque) limits on the grid, before jerk smoothing and rounding to the
-    /// period (s).
+    /// The time-optimal (second-order) duration of the motion under the
+    /// limits as the timing ended up using them: with jerk limits, after
+    /// the jerk passes tightened them locally (so not the cost of the jerk
+    /// limit; see [`Summary::second_order_optimum`]); before the jerk
+    /// smoothing's window, the rounding to the period, and the dwells (s).
     pub optimal_duration: f64,
+    /// The second-order time-optimal duration under the limits as given
+    /// (velocity, acceleration, TCP, torque; the first TOPP-RA timing of
+    /// each stretch, before any jerk smoothing or tightening), plus the
+    /// dwells (s): what the trajectory would last without a jerk limit,
+    /// before the rounding to the period.
+    pub second_order_optimum: f64,
+    /// With jerk limits, what they cost: `duration / second_order_optimum
+    /// − 1` (0.59 for +59 %); `None` without.
+    pub jerk_cost: Option<f64>,
+    /// With jerk limits, a lower bound of the third-order (jerk-limited)
+    /// time-optimal duration (s): per stretch between stops, the larger of
+    /// its second-order optimum and the time each joint needs to move its
+    /// net displacement from rest to rest under its own velocity,
+    /// acceleration and jerk limits (the 7-segment profile), summed, plus
+    /// the dwells. `None` without jerk limits.
+    pub third_order_lower_bound: Option<f64>,
+    /// The time at rest at the path's dwells ([`super::Path::dwells`]),
+    /// within [`Summary::duration`] (s).
+    pub dwell_time: f64,
     /// The path's length (m of s).
     pub length: f64,
     /// Gridpoints of the timing.

@@ -1,10 +1,10 @@
 //! A program as the path that [`crate::motion::plan()`] times: its polyline
 //! (arcs as chords within a tenth of the blend), each corner blended by the
 //! G64 tolerance in force there (or the default), each segment's feed its
-//! line's F (rapids: the joints alone); and per line the feed the joints'
-//! velocity limits allow.
+//! line's F (rapids: the joints alone), a stop at the end of each move in
+//! G61 (exact stop) and a rest of P seconds at each G4 dwell; and per line
+//! the feed the joints' velocity limits allow.
 
-use super::error::GcodeError;
 use super::program::{MoveKind, PathMode, Program};
 use crate::analysis::path_derivatives::path_derivatives;
 use crate::analysis::Configuration;
@@ -12,7 +12,6 @@ use crate::manipulator::Manipulator;
 use crate::motion::error::MotionError;
 use crate::motion::path::Path;
 use crate::solvers::ik::PathIk;
-use alloc::string::String;
 use alloc::vec::Vec;
 
 #[cfg(not(feature = "std"))]
@@ -67,20 +66,28 @@ pub struct LineFeed {
 
 impl GcodePath {
     /// The path of `program`, each corner blended within `blend` metres, or
-    /// within the G64 P tolerance in force at it.
+    /// within the G64 P tolerance in force at it; the corner at the end of
+    /// a move programmed in G61/G61.1 sharp, the robot at rest there (the
+    /// chord corners within an arc keep their blend); the robot at rest for
+    /// P seconds at each G4 dwell ([`Path::dwells`]), the corner there
+    /// sharp too (a dwell before the first move or after the last is a rest
+    /// at the start or the end).
+    ///
+    /// ```
+    /// use axisym::motion::gcode::{read, GcodePath, DEFAULT_BLEND};
+    /// let text = "G1 X1300 F600\nG4 P0.5\nG61 G1 Y100\nG64 G1 X1200\nG1 Y0\n";
+    /// let program = read(text, [1.2, 0.0, 0.0], [0.0; 3])?;
+    /// let path = GcodePath::new(&program, DEFAULT_BLEND)?;
+    /// let s = path.path.waypoint_s();
+    /// assert_eq!(path.path.dwells(), [(s[1], 0.5), (s[2], 0.0)]);
+    /// assert_eq!(path.path.stops(), [s[1], s[2]]); // the corner after G64 is blended
+    /// # Ok::<(), axisym::motion::MotionError>(())
+    /// ```
     ///
     /// # Errors
     ///
-    /// [`MotionError::Gcode`] for a dwell (G4) or exact stop (G61), which
-    /// the timing does not honour yet (refused with their line rather than
-    /// dropped); as [`Path::blended_each`] otherwise.
+    /// As [`Path::blended_each`] and [`Path::with_dwells`].
     pub fn new(program: &Program, blend: f64) -> Result<GcodePath, MotionError> {
-        if let Some(d) = program.dwells.first() {
-            return Err(not_timed(d.line, "G4", "(dwell) is not honoured by the timing yet: time the program without it (axisym linuxcnc post passes it through to LinuxCNC)"));
-        }
-        if let Some(m) = program.moves.iter().find(|m| m.mode == PathMode::ExactStop) {
-            return Err(not_timed(m.line, "G61", "(exact stop) is not honoured by the timing yet: time the program under G64 (axisym linuxcnc post passes it through to LinuxCNC)"));
-        }
         let tolerance_of = |index: usize| match program.moves.get(index).map(|m| m.mode) {
             Some(PathMode::Blend { tolerance: Some(p) }) if p > 0.0 => p,
             _ => blend,
@@ -89,17 +96,37 @@ impl GcodePath {
         let (points, segments) = program.polyline(chord);
         // corner i joins segment i - 1 and segment i: the tolerance of the
         // move that ends there (within an arc, the arc's own)
-        let tolerances: Vec<f64> = (0..points.len())
+        let mut tolerances: Vec<f64> = (0..points.len())
             .map(|i| match i.checked_sub(1).and_then(|k| segments.get(k)) {
                 Some(&index) => tolerance_of(index),
                 None => blend,
             })
             .collect();
+        // the waypoint where the first `moves` moves end (zero-length
+        // moves have no segment)
+        let after = |moves: usize| segments.partition_point(|&i| i < moves);
+        let mut dwells: Vec<(usize, f64)> = program
+            .dwells
+            .iter()
+            .map(|d| (after(d.after), d.seconds))
+            .collect();
+        for (index, mv) in program.moves.iter().enumerate() {
+            if mv.mode == PathMode::ExactStop {
+                dwells.push((after(index + 1), 0.0));
+            }
+        }
+        for &(i, _) in &dwells {
+            if let Some(t) = tolerances.get_mut(i) {
+                *t = 0.0;
+            }
+        }
         let feeds = segments
             .iter()
             .map(|&i| program.moves[i].feed.unwrap_or(f64::INFINITY))
             .collect();
-        let path = Path::blended_each(&points, &tolerances)?.with_feeds(feeds)?;
+        let path = Path::blended_each(&points, &tolerances)?
+            .with_feeds(feeds)?
+            .with_dwells(&dwells)?;
         Ok(GcodePath { path, segments })
     }
 
@@ -161,13 +188,4 @@ impl GcodePath {
         }
         out
     }
-}
-
-/// A word the timing reads but does not honour yet: refused with its line.
-fn not_timed(line: usize, code: &str, reason: &'static str) -> MotionError {
-    MotionError::Gcode(GcodeError::Unsupported {
-        line,
-        code: String::from(code),
-        reason,
-    })
 }
