@@ -397,17 +397,138 @@ fn jerk_limits_hold_on_the_written_samples_and_their_cost_is_reported() {
     assert!(from_q <= 1.02, "jerk from the q columns: {from_q}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    let (duration, optimal) = (
+    let (duration, optimal, tightened) = (
         json["duration"].as_f64().unwrap(),
+        json["second_order_optimum"].as_f64().unwrap(),
         json["optimal_duration"].as_f64().unwrap(),
     );
-    assert!(duration > optimal, "{duration} {optimal}");
+    assert!(
+        duration > tightened && tightened >= optimal,
+        "{duration} {tightened} {optimal}"
+    );
+    // the cost against the optimum of the limits as given, not as the jerk
+    // pass tightened them
+    let cost = json["jerk_cost"].as_f64().unwrap();
+    approx::assert_relative_eq!(cost, duration / optimal - 1.0, epsilon = 1e-12);
+    let bound = json["third_order_lower_bound"].as_f64().unwrap();
+    assert!(bound >= optimal && bound <= duration, "{bound}");
     assert!(
         err.contains(&format!(
             "jerk-limited: {duration:.4} s, {:+.1} %",
             100.0 * (duration / optimal - 1.0)
         )),
         "{err}"
+    );
+    assert!(
+        err.contains(&format!(
+            "time-optimal under velocity/acceleration: {optimal:.4} s"
+        )),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!(
+            "the jerk-limited optimum takes at least {bound:.4} s"
+        )),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_jerk_limit_too_small_for_the_samples_is_refused_at_once_naming_it() {
+    // a = 30, j = 1e-6: a smoothing window of 3e7 s, far beyond 10⁷ samples
+    let (code, _, err) = trajectory(
+        "tau-quadrilateral",
+        &[
+            "--acceleration",
+            "30,30,30",
+            "--jerk",
+            "1,1e-6,1",
+            "-o",
+            "-",
+        ],
+        &waypoint_csv(&waypoints()),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("more than 10000000") && err.contains("the jerk limit of arm 2 makes it so"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_feed_move_without_f_exits_2_naming_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let program = dir.path().join("p.ngc");
+    std::fs::write(&program, "G21 G90\nG0 X1300\nG1 Y100\n").unwrap();
+    let out = dir.path().join("timed.csv");
+    let (code, _, err) = trajectory(
+        "tau-quadrilateral",
+        &[
+            "--gcode",
+            program.to_str().unwrap(),
+            "--start",
+            "1.2,0,0",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("line 3: G1 with no feed rate"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn gcode_dwells_and_exact_stops_are_timed_and_reported_per_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let program = dir.path().join("p.ngc");
+    std::fs::write(
+        &program,
+        "G21 G90\nG1 X1300 F60000\nG4 P0.25\nG61 G1 Y100\nG64 G1 X1200\nG1 Y0\nM2\n",
+    )
+    .unwrap();
+    let out = dir.path().join("timed.csv");
+    let report = dir.path().join("report.json");
+    let (code, _, err) = trajectory(
+        "tau-quadrilateral",
+        &[
+            "--gcode",
+            program.to_str().unwrap(),
+            "--start",
+            "1.2,0,0",
+            "-o",
+            out.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let lines = json["gcode"].as_array().unwrap();
+    let field = |i: usize, key: &str| lines[i][key].clone();
+    assert_eq!(lines.len(), 4, "{json}");
+    assert_eq!(field(0, "dwell").as_f64(), Some(0.25));
+    assert!(field(1, "dwell").is_null() && field(3, "dwell").is_null());
+    let exact: Vec<bool> = (0..4)
+        .map(|i| field(i, "exact_stop").as_bool().unwrap())
+        .collect();
+    assert_eq!(exact, [false, true, false, false]);
+    assert_eq!(json["dwell_time"].as_f64(), Some(0.25));
+    // at rest after line 2 for the dwell: consecutive equal rows of q
+    let (_, rows) = read_csv(&out);
+    let corner = [1.3, 0.0, 0.0];
+    let resting = rows
+        .iter()
+        .filter(|r| {
+            let tcp = Row(r).tcp();
+            (0..3).all(|k| (tcp[k] - corner[k]).abs() < 1e-9) && Row(r).qd() == [0.0; 3]
+        })
+        .count();
+    assert!(
+        (resting as f64 * PERIOD - 0.25).abs() <= 2.0 * PERIOD,
+        "{resting} samples at rest"
     );
 }
 

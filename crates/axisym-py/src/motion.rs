@@ -38,8 +38,13 @@ fn rows<'py>(py: Python<'py>, v: Vec<[f64; 3]>) -> PyResult<Bound<'py, PyArray2<
 /// Returns a dict of NumPy arrays, one row a sample: ``t`` (n,), ``s`` (n,),
 /// ``tcp`` (n, 3), ``phi`` (n,), ``q``, ``qd``, ``qdd`` (n, 3), ``tau``
 /// (n, 3, only with a mass model), and ``summary`` (a dict: ``duration``,
-/// ``optimal_duration``, ``grid_points``, ``jerk_window``, ``time_stretch``,
-/// ``peaks`` with the largest fraction of each limit, ``binding``).
+/// ``optimal_duration`` (the second-order optimum after the jerk pass
+/// tightened the limits), ``second_order_optimum`` (of the limits as
+/// given, plus any dwells), ``jerk_cost`` (``duration /
+/// second_order_optimum - 1``, ``None`` without a jerk limit),
+/// ``third_order_lower_bound`` (``None`` without), ``dwell_time``,
+/// ``grid_points``, ``jerk_window``, ``time_stretch``, ``peaks`` with the
+/// largest fraction of each limit, ``binding``).
 /// Raises ``ValueError`` for bad input (naming the waypoint or the limit)
 /// and for a path the robot cannot follow (saying where along it).
 #[pyfunction]
@@ -146,6 +151,10 @@ fn timed<'py>(
     let sm = &traj.summary;
     summary.set_item("duration", sm.duration)?;
     summary.set_item("optimal_duration", sm.optimal_duration)?;
+    summary.set_item("second_order_optimum", sm.second_order_optimum)?;
+    summary.set_item("jerk_cost", sm.jerk_cost)?;
+    summary.set_item("third_order_lower_bound", sm.third_order_lower_bound)?;
+    summary.set_item("dwell_time", sm.dwell_time)?;
     summary.set_item("length", sm.length)?;
     summary.set_item("grid_points", sm.grid_points)?;
     summary.set_item("jerk_window", sm.jerk_window)?;
@@ -181,7 +190,10 @@ fn timed<'py>(
 /// as the command line writes), with ``gcode``: a list, per line, of dicts
 /// ``line``, ``code``, ``programmed_feed``, ``allowed_feed`` (m/s, the
 /// largest TCP speed the joints' velocity limits allow all along the line),
-/// ``limited_by_arm``, ``from`` and ``to`` (m of ``s``). Raises
+/// ``limited_by_arm``, ``from`` and ``to`` (m of ``s``), ``dwell`` (the G4
+/// seconds at rest after the line, or ``None``) and ``exact_stop`` (the
+/// line in G61: at rest at its end). G4 dwells rest for their seconds and
+/// G61 stops at the end of each move until G64. Raises
 /// ``ValueError`` naming the line for a program it cannot read or time.
 #[pyfunction]
 #[pyo3(signature = (robot, program, *, start = None, origin = None, velocity = None, acceleration = None, jerk = None, torque = None, feed = None, tcp_acceleration = None, period = 1e-3, blend = None, grid = None, max_condition = 1e3))]
@@ -240,6 +252,8 @@ pub fn trajectory_gcode<'py>(
         line.set_item("limited_by_arm", f.limiting_arm)?;
         line.set_item("from", f.from)?;
         line.set_item("to", f.to)?;
+        line.set_item("dwell", f.dwell)?;
+        line.set_item("exact_stop", f.exact_stop)?;
         lines.append(line)?;
     }
     d.set_item("gcode", lines)?;

@@ -260,6 +260,8 @@ fn feed_report(
                 "limited_by_arm": f.limiting_arm,
                 "from": f.from,
                 "to": f.to,
+                "dwell": f.dwell,
+                "exact_stop": f.exact_stop,
             })
         })
         .collect()
@@ -433,23 +435,29 @@ fn print_summary(traj: &Trajectory, limits: &MotionLimits, elapsed: Duration, _d
     );
     let _ = writeln!(
         out,
-        "  time-optimal under velocity/acceleration{}: {:.4} s on {} gridpoints",
+        "  time-optimal under velocity/acceleration{}: {:.4} s on {} gridpoints{}",
         if limits.torque.is_some() {
             "/torque"
         } else {
             ""
         },
-        s.optimal_duration,
-        s.grid_points
+        s.second_order_optimum,
+        s.grid_points,
+        if s.dwell_time > 0.0 {
+            format!(" (with {:.4} s of dwells)", s.dwell_time)
+        } else {
+            String::new()
+        }
     );
-    if limits.jerk.is_some() {
+    if let (Some(cost), Some(bound)) = (s.jerk_cost, s.third_order_lower_bound) {
         let _ = writeln!(
             out,
-            "  jerk-limited: {:.4} s, {:+.1} % (window {:.4} s, {} passes)",
+            "  jerk-limited: {:.4} s, {:+.1} % (window {:.4} s, {} passes); the jerk-limited optimum takes at least {:.4} s",
             s.duration,
-            100.0 * (s.duration / s.optimal_duration - 1.0),
+            100.0 * cost,
             s.jerk_window,
-            s.jerk_passes
+            s.jerk_passes,
+            bound
         );
     }
     let p = &s.peaks;
@@ -507,6 +515,10 @@ fn report_json(traj: &Trajectory, limits: &MotionLimits, args: &Args) -> serde_j
     serde_json::json!({
         "duration": s.duration,
         "optimal_duration": s.optimal_duration,
+        "second_order_optimum": s.second_order_optimum,
+        "jerk_cost": s.jerk_cost,
+        "third_order_lower_bound": s.third_order_lower_bound,
+        "dwell_time": s.dwell_time,
         "length": s.length,
         "samples": traj.samples.len(),
         "period": args.period,

@@ -132,7 +132,8 @@ def trajectory(
     """Times a TCP path (waypoints (n, 3), m) under the drives' limits (rad/s, rad/s², rad/s³,
     N·m per arm; feed m/s, tcp_acceleration m/s²; missing ones from the robot file's [drives])
     and samples it at the period. Returns a dict of arrays: t, s, tcp, phi, q, qd, qdd (tau with
-    a mass model) and summary (duration, optimal_duration, peaks, binding, ...). ValueError for
+    a mass model) and summary (duration, optimal_duration, second_order_optimum, jerk_cost,
+    third_order_lower_bound, dwell_time, peaks, binding, ...). ValueError for
     bad input and for a path the robot cannot follow."""
 
 def design(

@@ -44,7 +44,8 @@ pub struct GcodePath {
 }
 
 /// Per G-code line: the programmed feed and the largest TCP speed the
-/// joints' velocity limits allow all along it.
+/// joints' velocity limits allow all along it, and whether the robot stops
+/// at its end (a dwell after it, exact stop).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LineFeed {
     /// The source line.
@@ -62,6 +63,12 @@ pub struct LineFeed {
     pub from: f64,
     /// Where the line ends on the path.
     pub to: f64,
+    /// The dwell (G4 P…, s) right after the line, the robot at rest at its
+    /// end; `None` for none (two dwells in a row add up).
+    pub dwell: Option<f64>,
+    /// Whether the line was programmed in exact stop (G61/G61.1): the
+    /// robot at rest at its end.
+    pub exact_stop: bool,
 }
 
 impl GcodePath {
@@ -184,6 +191,13 @@ impl GcodePath {
                 limiting_arm: arm,
                 from,
                 to,
+                dwell: program
+                    .dwells
+                    .iter()
+                    .filter(|d| d.after == index + 1)
+                    .map(|d| d.seconds)
+                    .reduce(|a, b| a + b),
+                exact_stop: mv.mode == PathMode::ExactStop,
             });
         }
         out
