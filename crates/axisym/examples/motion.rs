@@ -70,6 +70,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "    peaks (jerk-limited): v {:.4?} a {:.4?} j {:.4?}; window {:.4} s, {} passes, stretch {:.5}",
                 p.velocity, p.acceleration, p.jerk, third.summary.jerk_window, third.summary.jerk_passes, third.summary.time_stretch
             );
+            println!(
+                "    jerk cost {:+.1} % over the second-order optimum {:.4} s; the jerk-limited optimum ≥ {:.4} s",
+                100.0 * third.summary.jerk_cost.unwrap_or(0.0),
+                third.summary.second_order_optimum,
+                third.summary.third_order_lower_bound.unwrap_or(0.0)
+            );
         }
     }
     Ok(())
