@@ -55,6 +55,27 @@ def test_jerk_limits_hold_on_the_samples() -> None:
     jerk = np.diff(r["qdd"], axis=0) / 1e-3
     assert (np.abs(jerk) / j).max() <= 1.02
     assert r["summary"]["duration"] > r["summary"]["optimal_duration"]
+    # the cost against the optimum of the limits as given
+    s = r["summary"]
+    second = axisym.trajectory(m, waypoints(), velocity=VELOCITY, acceleration=ACCELERATION)
+    assert s["second_order_optimum"] == pytest.approx(second["summary"]["second_order_optimum"])
+    assert s["jerk_cost"] == pytest.approx(s["duration"] / s["second_order_optimum"] - 1.0)
+    assert s["second_order_optimum"] <= s["third_order_lower_bound"] <= s["duration"]
+    assert second["summary"]["jerk_cost"] is None
+
+
+def test_gcode_dwells_and_exact_stops_are_honoured_and_reported() -> None:
+    m = axisym.Manipulator.preset("tau-quadrilateral")
+    text = "G21 G90\nG1 X1300 F60000\nG4 P0.25\nG61 G1 Y100\nG64 G1 X1200\nM2\n"
+    r = axisym.trajectory_gcode(m, text, start=(1.2, 0.0, 0.0), velocity=(3, 3, 3),
+                                acceleration=(30, 30, 30))
+    lines = r["gcode"]
+    assert [line["dwell"] for line in lines] == [0.25, None, None]
+    assert [line["exact_stop"] for line in lines] == [False, True, False]
+    assert r["summary"]["dwell_time"] == 0.25
+    # at rest at the dwell's point for its seconds, within a period
+    at = np.all(np.abs(r["tcp"] - [1.3, 0.0, 0.0]) < 1e-9, axis=1) & np.all(r["qd"] == 0, axis=1)
+    assert abs(at.sum() * 1e-3 - 0.25) <= 2e-3
 
 
 @pytest.mark.parametrize(

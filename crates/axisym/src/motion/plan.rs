@@ -155,15 +155,18 @@ fn turning(path: &Path, from: f64, to: f64) -> f64 {
 /// Times a path under the limits and samples it at the period.
 ///
 /// The steps, each documented in its module: the path is split at its
-/// stops (sharp corners); on each stretch the IK runs on a grid of `s`
+/// stops (sharp corners, and its dwells, [`Path::with_dwells`], the robot
+/// at rest between the stretches for their seconds); on each stretch the IK runs on a grid of `s`
 /// (chosen from the path's and the joint path's curvature, or
 /// `options.grid` points over the whole path) with the exact `q'`, `q''`
 /// ([`crate::analysis::path_derivatives()`]); TOPP-RA gives the time-optimal
 /// `ṡ(s)` under the velocity, acceleration, TCP and torque limits; with
 /// jerk limits, a moving average of width `max_k a_k/j_k` makes `s̈`
 /// continuous and jerk passes tighten the limits locally wherever a sample
-/// exceeds one, re-running the timing; the whole is stretched uniformly so
-/// that it lasts a whole number of periods; then every sample is solved by
+/// exceeds one, re-running the timing (with the duration bounded first:
+/// a trajectory that would exceed `options.max_samples` is refused before
+/// any jerk pass); the moving parts are stretched uniformly so that the
+/// whole lasts a whole number of periods; then every sample is solved by
 /// the IK and checked, and if any limit is exceeded on the samples the
 /// trajectory is stretched uniformly by exactly what it needs (velocity
 /// scales as `1/λ`, acceleration `1/λ²`, jerk `1/λ³`) and sampled again.

@@ -116,8 +116,9 @@ pub struct Summary {
     pub jerk_window: f64,
     /// Jerk passes run (0 without jerk limits).
     pub jerk_passes: usize,
-    /// The uniform time stretch applied last (≥ 1: rounding to the period,
-    /// and whatever the checks on the samples asked for).
+    /// The uniform time stretch of the motion applied last (≥ 1: rounding
+    /// to the period, and whatever the checks on the samples asked for;
+    /// the dwells are not stretched).
     pub time_stretch: f64,
     /// The limit that binds, stretch by stretch along the path.
     pub binding: Vec<BindingRun>,
