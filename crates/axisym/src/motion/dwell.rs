@@ -8,6 +8,8 @@
 //! rounding to whole periods and the uniform stretch `λ` apply to the
 //! moving parts only: a rest lasts what it was asked to.
 
+#[cfg(not(feature = "std"))]
+use crate::math::Float as _;
 use crate::motion::path::Path;
 use alloc::vec::Vec;
 
