@@ -104,18 +104,23 @@ function showProgram(p) {
   const n = p.t.length;
   const slowed = p.lines.filter((l) => l.programmed_feed !== null && l.allowed_feed !== null
     && l.allowed_feed < l.programmed_feed);
+  const cost = p.jerk_cost === null ? '' : `, jerk-limited ${p.jerk_cost >= 0 ? '+' : ''}${(100 * p.jerk_cost).toFixed(1)} %`
+    + ` (the third-order optimum ≥ ${p.third_order_lower_bound.toFixed(4)} s)`;
+  const dwells = p.dwell_time > 0 ? `, ${p.dwell_time.toFixed(3)} s dwelling` : '';
   $('program-result').textContent = `${p.moves} moves, ${p.length.toFixed(4)} m, ${p.duration.toFixed(4)} s `
-    + `(time-optimal ${p.optimal_duration.toFixed(4)} s), ${n} samples at ${(p.period * 1000).toPrecision(3)} ms; `
+    + `(time-optimal without jerk ${p.second_order_optimum.toFixed(4)} s${cost}${dwells}), `
+    + `${n} samples at ${(p.period * 1000).toPrecision(3)} ms; `
     + (slowed.length === 0 ? 'the joints allow every programmed feed'
       : `${slowed.length} line(s) where the joints allow less than programmed`);
   $('program-result').dataset.state = 'done';
   // the lines: programmed and allowed feeds, the arm that sets it
-  const rows = ['<tr><th>line</th><th>code</th><th>programmed</th><th>allowed</th><th>arm</th></tr>'];
+  const rows = ['<tr><th>line</th><th>code</th><th>programmed</th><th>allowed</th><th>arm</th><th>stop</th></tr>'];
   p.lines.forEach((l, i) => {
     const limited = slowed.includes(l);
     rows.push(`<tr data-index="${i}" class="${limited ? 'limited' : ''}" title="put the TCP at the line's start">`
       + `<td>${l.line}</td><td>${l.code}</td><td>${mmPerMin(l.programmed_feed)}</td>`
-      + `<td>${mmPerMin(l.allowed_feed)}</td><td>${l.limited_by_arm ?? '—'}</td></tr>`);
+      + `<td>${mmPerMin(l.allowed_feed)}</td><td>${l.limited_by_arm ?? '—'}</td>`
+      + `<td>${l.dwell !== null ? `G4 ${l.dwell} s` : l.exact_stop ? 'G61' : ''}</td></tr>`);
   });
   $('program-lines').innerHTML = `<caption>feeds in mm/min; red: the joints slow the line down</caption>${rows.join('')}`;
   $('program-lines').querySelectorAll('tr[data-index]').forEach((tr) => tr.addEventListener('click', () => {

@@ -524,6 +524,20 @@ async fn a_program_is_timed_as_the_library_times_it_bit_for_bit() {
         );
         assert_eq!(line["from"].as_f64(), Some(f.from));
     }
+    for (line, f) in lines.iter().zip(&feeds) {
+        assert_eq!(line["dwell"].as_f64(), f.dwell);
+        assert_eq!(line["exact_stop"].as_bool(), Some(f.exact_stop));
+    }
+    assert_eq!(v["dwell_time"].as_f64(), Some(traj.summary.dwell_time));
+    assert!(
+        traj.summary.dwell_time > 0.0,
+        "pick-place.ngc dwells at the pick"
+    );
+    assert_eq!(
+        v["second_order_optimum"].as_f64(),
+        Some(traj.summary.second_order_optimum)
+    );
+    assert!(v["jerk_cost"].is_null(), "no jerk limit given");
     assert_eq!(lines[1]["line"].as_u64(), Some(9), "N30 is on line 9");
     assert_eq!(
         lines[1]["programmed_feed"].as_f64(),

@@ -80,6 +80,11 @@ pub struct ProgramLine {
     pub from: f64,
     /// … and ends.
     pub to: f64,
+    /// The dwell (G4 P…, s) right after the line, at rest at its end.
+    pub dwell: Option<f64>,
+    /// Whether the line was programmed in exact stop (G61): at rest at its
+    /// end.
+    pub exact_stop: bool,
 }
 
 /// A program timed: the samples (one entry per sample in each array) and
@@ -92,8 +97,18 @@ pub struct ProgramTiming {
     pub length: f64,
     /// The trajectory's duration (s).
     pub duration: f64,
-    /// The time-optimal duration under the velocity and acceleration limits
-    /// alone (s), as `axisym trajectory` prints it.
+    /// The second-order time-optimal duration of the limits as given (no
+    /// jerk limit), with the dwells (s).
+    pub second_order_optimum: f64,
+    /// With jerk limits, what they cost: `duration / second_order_optimum
+    /// − 1`.
+    pub jerk_cost: Option<f64>,
+    /// With jerk limits, a lower bound on the third-order optimum (s).
+    pub third_order_lower_bound: Option<f64>,
+    /// The time at rest at the program's dwells (s).
+    pub dwell_time: f64,
+    /// The second-order optimum after the jerk passes tightened the limits
+    /// (s), the library's `Summary::optimal_duration`.
     pub optimal_duration: f64,
     /// The period of the samples (s).
     pub period: f64,
@@ -218,6 +233,8 @@ pub fn time(robot: &Robot, request: &ProgramRequest) -> Result<ProgramTiming, Ap
             limited_by_arm: f.limiting_arm,
             from: f.from,
             to: f.to,
+            dwell: f.dwell,
+            exact_stop: f.exact_stop,
         })
         .collect();
     let samples = &traj.samples;
@@ -225,6 +242,10 @@ pub fn time(robot: &Robot, request: &ProgramRequest) -> Result<ProgramTiming, Ap
         moves: program.moves.len(),
         length: program.length(),
         duration: traj.summary.duration,
+        second_order_optimum: traj.summary.second_order_optimum,
+        jerk_cost: traj.summary.jerk_cost,
+        third_order_lower_bound: traj.summary.third_order_lower_bound,
+        dwell_time: traj.summary.dwell_time,
         optimal_duration: traj.summary.optimal_duration,
         period: options.period,
         velocity_limit: limits.velocity,
