@@ -58,6 +58,20 @@ impl Piece {
         }
         (p, d1, d2)
     }
+
+    /// `P''(u)/len²` at `s`: [`Piece::eval`]'s third part, by the same
+    /// operations (so the same bits), without the other two.
+    fn second(&self, s: f64) -> [f64; 3] {
+        let u = ((s - self.start) / self.len).clamp(0.0, 1.0);
+        let c = &self.coefficients;
+        core::array::from_fn(|k| {
+            let mut v2 = 20.0 * c[5][k];
+            for n in (2..5).rev() {
+                v2 = v2 * u + (n * (n - 1)) as f64 * c[n][k];
+            }
+            v2 / (self.len * self.len)
+        })
+    }
 }
 
 /// A point of a [`Path`]: position and its derivatives in `s`.
@@ -443,8 +457,36 @@ impl Path {
     }
 
     fn piece(&self, s: f64) -> &Piece {
+        &self.pieces[self.piece_index(s)]
+    }
+
+    /// How much the path turns over `[from, to]`: `∫ |p''| ds` by the
+    /// midpoint rule on `n` intervals. The same sum as `n` calls of
+    /// [`Path::at`] (bit for bit), at a fraction of their cost: the pieces
+    /// found by walking along them rather than by a search each, and only
+    /// `p''` evaluated.
+    pub(crate) fn turning(&self, from: f64, to: f64, n: usize) -> f64 {
+        let h = (to - from) / n as f64;
+        let mut i = 0;
+        let mut sum = 0.0;
+        for j in 0..n {
+            let s = (from + (j as f64 + 0.5) * h).clamp(0.0, self.length);
+            if j == 0 {
+                i = self.piece_index(s);
+            }
+            // the piece `piece_index(s)` finds, for s not decreasing
+            while i + 1 < self.pieces.len() && self.pieces[i + 1].start <= s {
+                i += 1;
+            }
+            let d = self.pieces[i].second(s);
+            sum += (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() * h;
+        }
+        sum
+    }
+
+    fn piece_index(&self, s: f64) -> usize {
         let i = self.pieces.partition_point(|p| p.start <= s);
-        &self.pieces[i.saturating_sub(1).min(self.pieces.len() - 1)]
+        i.saturating_sub(1).min(self.pieces.len() - 1)
     }
 
     /// The position and its derivatives at `s` (clamped to the path).

@@ -143,14 +143,7 @@ fn grid_s(path: &Path, (a, b): (f64, f64), length: f64, count: Option<usize>) ->
 
 /// How much the TCP path turns over `[from, to]` (∫ |p''| ds, sampled).
 fn turning(path: &Path, from: f64, to: f64) -> f64 {
-    let n = 64;
-    let h = (to - from) / n as f64;
-    (0..n)
-        .map(|j| {
-            let p = path.at(from + (j as f64 + 0.5) * h);
-            (p.ddp[0] * p.ddp[0] + p.ddp[1] * p.ddp[1] + p.ddp[2] * p.ddp[2]).sqrt() * h
-        })
-        .sum()
+    path.turning(from, to, 64)
 }
 
 /// Interpolates `q'`, `q''` of the grid linearly at `s` (for the jerk
