@@ -283,8 +283,10 @@ fn continue_from(
 /// Gridpoints below which the continuation runs on the calling thread:
 /// handing pieces to the thread pool costs a wake-up of its threads (tens
 /// of microseconds, and on a busy or virtual machine far more, and unevenly)
-/// that a short path does not win back. About 1.5 ms of work on one core.
-const PARALLEL_GRID: usize = 1200;
+/// and a cold start and a re-solved join for each piece, which a short path
+/// does not win back. About 1.5 ms of work on one core (a gridpoint's IK,
+/// derivatives and bound in SIMD lanes: about 2,600 instructions, 0.35 µs).
+const PARALLEL_GRID: usize = 4096;
 
 /// The continuation along `s_values`: on the calling thread for fewer than
 /// [`PARALLEL_GRID`] points, else in parallel pieces

@@ -51,8 +51,10 @@ const SAMPLE_CHUNK: usize = 64;
 /// Samples below which they are solved on the calling thread: handing
 /// chunks to the thread pool costs a wake-up of its threads (tens of
 /// microseconds, far more and unevenly on a busy or virtual machine) that
-/// a short trajectory does not win back. About 1.5 ms of work on one core.
-const PARALLEL_SAMPLES: usize = 2048;
+/// a short trajectory does not win back. About 1.5 ms of work on one core
+/// (a sample's IK in SIMD lanes, derivatives and checks: about 2,900
+/// instructions, 0.35 µs).
+const PARALLEL_SAMPLES: usize = 4096;
 /// Jerk passes at most before the uniform stretch takes what is left.
 const JERK_PASSES: usize = 12;
 
