@@ -4,7 +4,8 @@
 //! `[N] [GRID] [PERIOD] [sweep|pick|FILE.csv] [PRESET]` (`pick`: the
 //! pick-and-place spline of the Python benchmark; a CSV file: its rows
 //! `x,y,z` as the waypoints, such as the benchmark's long tasks written by
-//! `bench_motion.py --dump DIR`; the preset tau-triangular unless named).
+//! `bench_motion.py --dump DIR`; `gate`, `gate-jerk`: the instruction-count
+//! gate's motion fixtures; the preset tau-triangular unless named).
 
 use axisym::motion::{plan, MotionLimits, Path, PlanOptions};
 
@@ -47,10 +48,24 @@ fn main() {
             })
             .collect()
     };
-    let path = Path::spline(&waypoints).expect("path");
+    // `gate`, `gate-jerk`: the instruction-count gate's motion fixture
+    // (crates/axisym-gate), blended corners, with or without jerk limits
+    let gate = task.starts_with("gate");
+    let path = if gate {
+        let w = [
+            [1.0, -0.4, -0.2],
+            [1.0, -0.4, -0.05],
+            [1.4, 0.5, -0.05],
+            [1.4, 0.5, -0.2],
+        ];
+        Path::blended(&w, 0.02).expect("path")
+    } else {
+        Path::spline(&waypoints).expect("path")
+    };
     let limits = MotionLimits {
         velocity: Some([2.5, 3.0, 3.5]),
         acceleration: Some([25.0, 30.0, 35.0]),
+        jerk: (task == "gate-jerk").then_some([600.0; 3]),
         ..Default::default()
     };
     let grid: Option<usize> = std::env::args().nth(2).and_then(|a| a.parse().ok());
