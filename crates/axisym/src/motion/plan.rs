@@ -46,8 +46,10 @@ const SAMPLE_CHUNK: usize = 64;
 /// Samples below which they are solved on the calling thread: handing
 /// chunks to the thread pool costs a wake-up of its threads (tens of
 /// microseconds, far more and unevenly on a busy or virtual machine) that
-/// a short trajectory does not win back. About 1.5 ms of work on one core.
-const PARALLEL_SAMPLES: usize = 2048;
+/// a short trajectory does not win back. About 1.5 ms of work on one core
+/// (a sample's IK in SIMD lanes, derivatives and checks: about 2,900
+/// instructions, 0.35 µs).
+const PARALLEL_SAMPLES: usize = 4096;
 /// Jerk passes at most before the uniform stretch takes what is left.
 const JERK_PASSES: usize = 12;
 
@@ -142,14 +144,7 @@ fn grid_s(path: &Path, (a, b): (f64, f64), length: f64, count: Option<usize>) ->
 
 /// How much the TCP path turns over `[from, to]` (∫ |p''| ds, sampled).
 fn turning(path: &Path, from: f64, to: f64) -> f64 {
-    let n = 64;
-    let h = (to - from) / n as f64;
-    (0..n)
-        .map(|j| {
-            let p = path.at(from + (j as f64 + 0.5) * h);
-            (p.ddp[0] * p.ddp[0] + p.ddp[1] * p.ddp[1] + p.ddp[2] * p.ddp[2]).sqrt() * h
-        })
-        .sum()
+    path.turning(from, to, 64)
 }
 
 /// Times a path under the limits and samples it at the period.
