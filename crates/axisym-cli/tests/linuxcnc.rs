@@ -476,3 +476,28 @@ fn hardware_writes_a_template_whose_drive_pins_are_placeholders() {
     assert!(text.contains("EMCIO = io") && text.contains("[AXISYM]"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_posted_program_to_a_pipe_is_written_in_place_not_replaced() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = folder("post-fifo");
+    let ini = config(&dir, &["--volume", VOLUME]);
+    let input = dir.join("in.ngc");
+    std::fs::write(&input, PROGRAM).unwrap();
+    let fifo = dir.join("out.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let (code, _, err) = post(&ini, &input, &fifo, &[]);
+    assert_eq!(code, 0, "{err}");
+    let posted = reader.join().unwrap();
+    assert!(posted.contains("S1000 M3"), "{posted}");
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+}

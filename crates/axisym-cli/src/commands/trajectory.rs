@@ -375,8 +375,13 @@ fn write_csv(traj: &Trajectory, args: &Args) -> Result<()> {
     let to_out = |v: f64| if args.degrees { v.to_degrees() } else { v };
     let torques = traj.samples.iter().any(|s| s.tau.is_some());
     let target = args.output.as_deref().filter(|p| p.as_os_str() != "-");
+    // a device such as /dev/null is written in place, not renamed over
+    let (target, direct) = match target {
+        Some(p) if crate::files::is_stream(p) => (None, Some(p)),
+        t => (t, None),
+    };
     let temporary = target.map(crate::files::partial);
-    let mut w = csv_io::writer(temporary.as_deref())?;
+    let mut w = csv_io::writer(temporary.as_deref().or(direct))?;
     let mut header = vec![
         "t", "x", "y", "z", "phi", "q1", "q2", "q3", "qd1", "qd2", "qd3", "qdd1", "qdd2", "qdd3",
     ];
