@@ -435,14 +435,18 @@ fn jerk_limits_hold_on_the_written_samples_and_their_cost_is_reported() {
 
 #[test]
 fn a_jerk_limit_too_small_for_the_samples_is_refused_at_once_naming_it() {
-    // a = 30, j = 1e-6: a smoothing window of 3e7 s, far beyond 10⁷ samples
+    // j = 1e-9 on arm 2: its own rest-to-rest move takes ~3,300 s, beyond
+    // 10⁷ samples at a 0.1 ms period (a jerk-limited timing no longer costs
+    // a/j, so the joints' own bound is what refuses it)
     let (code, _, err) = trajectory(
         "tau-quadrilateral",
         &[
             "--acceleration",
             "30,30,30",
             "--jerk",
-            "1,1e-6,1",
+            "1,1e-9,1",
+            "--period",
+            "0.0001",
             "-o",
             "-",
         ],
@@ -695,4 +699,40 @@ fn a_path_the_robot_cannot_follow_exits_1_and_writes_nothing() {
     assert!(err.contains("nothing written"), "{err}");
     assert!(!out.exists());
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+/// `-o` naming a device or a pipe (`/dev/null`, `/dev/stdout`, a FIFO) is
+/// written in place: the whole-file write through a temporary renamed into
+/// place would replace it with a regular file (for `/dev/null`, breaking
+/// every program on the machine that reads or writes it).
+#[test]
+fn an_output_that_is_a_pipe_is_written_in_place_not_replaced() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("samples.fifo");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let (code, _, err) = trajectory(
+        "tau-quadrilateral",
+        &["-o", fifo.to_str().unwrap()],
+        &waypoint_csv(&waypoints()),
+    );
+    assert_eq!(code, 0, "{err}");
+    let text = reader.join().unwrap();
+    assert!(
+        text.starts_with("t,x,y,z,phi,q1"),
+        "{}",
+        &text[..text.len().min(80)]
+    );
+    assert!(text.lines().count() > 100);
+    let kind = std::fs::metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "the FIFO was replaced: {kind:?}");
+    assert!(!dir.path().join("samples.fifo.partial").exists());
 }

@@ -27,6 +27,8 @@ pub(crate) trait Float: Sized {
     fn hypot(self, other: Self) -> Self;
     fn powi(self, n: i32) -> Self;
     fn powf(self, n: Self) -> Self;
+    fn ln(self) -> Self;
+    fn exp(self) -> Self;
     fn floor(self) -> Self;
     fn ceil(self) -> Self;
     fn round(self) -> Self;
@@ -92,6 +94,14 @@ impl Float for f64 {
     #[inline]
     fn floor(self) -> f64 {
         libm::floor(self)
+    }
+    #[inline]
+    fn ln(self) -> f64 {
+        libm::log(self)
+    }
+    #[inline]
+    fn exp(self) -> f64 {
+        libm::exp(self)
     }
     #[inline]
     fn ceil(self) -> f64 {

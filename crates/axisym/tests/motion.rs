@@ -198,6 +198,45 @@ fn jerk_limits_hold_on_the_samples_and_cost_time() {
 }
 
 #[test]
+fn a_low_jerk_limit_costs_what_the_move_needs() {
+    // a 0.1 m line at 20 rad/s²: the smoothing window a/j would be 20 s at
+    // j = 1, against a move whose jerk-limited optimum takes ~1.5 s (the
+    // slowest joint's own rest-to-rest time, which bounds it from below)
+    let path = Path::blended(&[[1.2, 0.0, 0.0], [1.3, 0.0, 0.0]], 0.0).unwrap();
+    for name in ["tau-quadrilateral", "tau-triangular", "symmetric-parallel"] {
+        let m = axisym::presets::get(name).unwrap();
+        for j in [1.0, 10.0, 50.0] {
+            let limits = MotionLimits {
+                velocity: Some([2.0; 3]),
+                acceleration: Some([20.0; 3]),
+                jerk: Some([j; 3]),
+                ..Default::default()
+            };
+            let traj = plan(&m, &path, &limits, &PlanOptions::default(), None).unwrap();
+            let worst = check(&m, &path, &traj, &limits, 1e-3);
+            assert!(
+                worst[0] <= 1.001 && worst[1] <= 1.001 && worst[2] <= 1.02,
+                "{name}, j {j}: {worst:?}"
+            );
+            let s = &traj.summary;
+            let bound = s.third_order_lower_bound.unwrap();
+            assert!(
+                s.duration <= 1.05 * bound,
+                "{name}, j {j}: {} s against at least {bound} s",
+                s.duration
+            );
+            println!(
+                "{name}, j {j}: {:.4} s, {:.4}× the bound {bound:.4} s (window {:.4} s, a/j {:.4} s)",
+                s.duration,
+                s.duration / bound,
+                s.jerk_window,
+                20.0 / j
+            );
+        }
+    }
+}
+
+#[test]
 fn tcp_limits_and_feeds_hold() {
     let m = axisym::presets::get("symmetric-parallel").unwrap();
     let waypoints = [[1.0, 0.0, 0.0], [1.3, 0.2, 0.05], [1.6, 0.0, 0.0]];

@@ -160,3 +160,34 @@ def test_torque_limits_hold_and_match_toppra() -> None:
     theirs = instance.compute_trajectory().duration
     assert ours["summary"]["duration"] <= 1.005 * theirs, (ours["summary"]["duration"], theirs)
     assert ours["summary"]["duration"] >= 0.99 * theirs
+
+
+@pytest.mark.parametrize("jerk", [1.0, 10.0, 50.0, 1000.0])
+@pytest.mark.parametrize("name", ["tau-quadrilateral", "tau-triangular", "symmetric-parallel"])
+def test_a_low_jerk_limit_costs_what_the_move_needs_against_ruckig(name: str, jerk: float) -> None:
+    """A short line from rest to rest: no path-following timing is shorter
+    than the slowest joint's own jerk-limited rest-to-rest move, which
+    Ruckig computes exactly. The jerk-limited timing stays within 5 % of
+    that bound (the smoothing window is scaled to the move, not to a/j),
+    and the limits hold on the samples."""
+    import ruckig  # the reference (installed by .ci/python)
+    m = axisym.Manipulator.preset(name)
+    line = np.array([[1.2, 0.0, 0.0], [1.3, 0.0, 0.0]])
+    v, a, j = 2.0, 20.0, jerk
+    r = axisym.trajectory(m, line, velocity=(v,) * 3, acceleration=(a,) * 3, jerk=(j,) * 3)
+    q = r["q"]
+    bound = 0.0
+    for k in range(3):
+        inp = ruckig.InputParameter(1)
+        inp.current_position = [float(q[0, k])]
+        inp.target_position = [float(q[-1, k])]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [a], [j]
+        out = ruckig.Trajectory(1)
+        assert ruckig.Ruckig(1).calculate(inp, out) == ruckig.Result.Working
+        bound = max(bound, out.duration)
+    s = r["summary"]
+    assert s["third_order_lower_bound"] == pytest.approx(bound, rel=1e-6)
+    assert s["duration"] <= 1.05 * bound, (s["duration"], bound)
+    period = 1e-3
+    assert (np.abs(r["qd"]) / v).max() <= 1.001 and (np.abs(r["qdd"]) / a).max() <= 1.001
+    assert (np.abs(np.diff(r["qdd"], axis=0) / period) / j).max() <= 1.02

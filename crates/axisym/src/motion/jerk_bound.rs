@@ -19,9 +19,9 @@ pub(crate) struct Floor {
     /// second-order optimum and [`stretch_bound`] (the optimum itself
     /// without jerk limits).
     pub third_order: f64,
-    /// What the planner's jerk-limited law lasts at least: also its
-    /// smoothing window longer than the optimum (the tightening only
-    /// lengthens it).
+    /// What the planner's jerk-limited law lasts at least: the timing it
+    /// starts from with its smoothing window (the tightening only
+    /// lengthens it), and the joints' rest-to-rest bound.
     pub planned: f64,
     /// The limit (and arm, from 1) that makes `planned` longer than the
     /// second-order optimum, if one does.
@@ -29,9 +29,15 @@ pub(crate) struct Floor {
 }
 
 /// The [`Floor`] of a stretch over `points` whose second-order optimum is
-/// `optimum` (s), with the smoothing window `max_k a_k/j_k` of the jerk
-/// pass.
-pub(crate) fn floor(points: &[GridPoint], optimum: f64, limits: &MotionLimits) -> Floor {
+/// `optimum` (s), and whose jerk-limited timing starts from `smoothed`
+/// (s): the second-order optimum of its accelerations
+/// ([`super::jerk_scale`]) and the smoothing window of the jerk pass.
+pub(crate) fn floor(
+    points: &[GridPoint],
+    optimum: f64,
+    smoothed: f64,
+    limits: &MotionLimits,
+) -> Floor {
     let (Some(jerk), Some(accel)) = (limits.jerk, limits.acceleration) else {
         return Floor {
             third_order: optimum,
@@ -39,14 +45,14 @@ pub(crate) fn floor(points: &[GridPoint], optimum: f64, limits: &MotionLimits) -
             cause: None,
         };
     };
-    let (window, window_arm) = (0..3)
+    // the arm whose a/j sets the smoothing window
+    let (_, window_arm) = (0..3)
         .map(|k| (accel[k] / jerk[k], k + 1))
         .fold((0.0, 1), |best, c| if c.0 > best.0 { c } else { best });
     let (bound, arm, limit) = stretch_bound(points, limits.velocity, accel, jerk);
-    let smoothed = optimum + window;
     let cause = if bound >= smoothed && bound > optimum {
         Some((limit, arm))
-    } else if window > optimum {
+    } else if smoothed > 2.0 * optimum {
         Some(("jerk", window_arm))
     } else {
         None

@@ -11,6 +11,7 @@
 //! | `topp` | TOPP-RA: controllable sets backward, greedy forward |
 //! | `time_law` | `s(t)`: piecewise quadratic, smoothed, stretched |
 //! | `jerk_pass` | the jerk pass: the smoothed law sampled, the limits tightened where it exceeds one |
+//! | `jerk_scale` | the accelerations the jerk-limited timing starts from: scaled down where the smoothing window, not the path, would cost the time |
 //! | `jerk_bound` | the 7-segment rest-to-rest minimum time of one joint: the third-order optimum's lower bound, and the duration bounded before the jerk passes |
 //! | `dwell` | the rests of the path's dwells between the stretches |
 //! | `check` | the samples against every limit: the peaks, and the stretch they need |
@@ -49,6 +50,7 @@ mod error;
 pub mod gcode;
 mod jerk_bound;
 mod jerk_pass;
+mod jerk_scale;
 mod joint_path;
 mod limits;
 mod lp;
