@@ -547,7 +547,9 @@ proptest! {
     fn random_manipulators_paths_and_limits(
         seed in any::<u64>(), c in clustering(),
         offsets in prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), 3),
-        v in 1.0f64..5.0, a in 5.0f64..60.0, jerk in prop::option::of(200.0f64..2000.0),
+        v in 1.0f64..5.0, a in 5.0f64..60.0,
+        // high jerk limits (the given accelerations) and low ones (scaled to the move)
+        jerk in prop::option::of(prop_oneof![200.0f64..2000.0, 0.5f64..50.0]),
     ) {
         let Some(g) = random_manipulator(seed, c, 1.0) else { return Ok(()) };
         let m = &g.manipulator;
