@@ -12,6 +12,7 @@
 //! | `time_law` | `s(t)`: piecewise quadratic, smoothed, stretched |
 //! | `jerk_pass` | the jerk pass: the smoothed law sampled, the limits tightened where it exceeds one |
 //! | `jerk_scale` | the accelerations the jerk-limited timing starts from: scaled down where the smoothing window, not the path, would cost the time |
+//! | `jerk_timing` | one stretch's jerk-limited timing: smoothed, then the jerk passes (widening the window first for the spanning candidate) |
 //! | `jerk_bound` | the 7-segment rest-to-rest minimum time of one joint: the third-order optimum's lower bound, and the duration bounded before the jerk passes |
 //! | `dwell` | the rests of the path's dwells between the stretches |
 //! | `check` | the samples against every limit: the peaks, and the stretch they need |
@@ -51,6 +52,7 @@ pub mod gcode;
 mod jerk_bound;
 mod jerk_pass;
 mod jerk_scale;
+mod jerk_timing;
 mod joint_path;
 mod limits;
 mod lp;

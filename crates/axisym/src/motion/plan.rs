@@ -50,10 +50,6 @@ const SAMPLE_CHUNK: usize = 64;
 /// (a sample's IK in SIMD lanes, derivatives and checks: about 2,900
 /// instructions, 0.35 µs).
 const PARALLEL_SAMPLES: usize = 4096;
-/// Jerk passes at most before the uniform stretch takes what is left.
-const JERK_PASSES: usize = 12;
-/// The passes that widen the spanning window before any tightening.
-const WIDENING_PASSES: usize = 4;
 
 struct Stretch {
     points: Vec<GridPoint>,
@@ -326,7 +322,7 @@ pub fn plan_with_progress(
             let law = TimeLaw::new(&profile)?;
             Ok::<_, MotionError>((law.optimal_duration(), (law, profile.binding)))
         };
-        let accelerating = accelerating_time(&profile);
+        let accelerating = super::jerk_timing::accelerating_time(&profile);
         let start = super::jerk_scale::choose(
             optimum,
             accelerating,
@@ -371,7 +367,7 @@ pub fn plan_with_progress(
             cause: least.cause,
         };
         if let Some(jerk) = limits.jerk.filter(|_| window > 0.0) {
-            let timing = JerkTiming {
+            let timing = super::jerk_timing::JerkTiming {
                 points: &stretch.points,
                 limits,
                 torque: torque.as_deref(),
@@ -393,110 +389,6 @@ pub fn plan_with_progress(
     }
     let timed = Timed { stretches, rests };
     sample_and_check(m, path, limits, options, dynamics, timed, progress)
-}
-
-/// The time (s) the second-order `profile` spends bound by the joints' or
-/// the TCP's accelerations, or braking ahead: the part of it that the
-/// accelerations' scale lengthens ([`super::jerk_scale`]).
-fn accelerating_time(profile: &super::topp::Profile) -> f64 {
-    let mut t = 0.0;
-    for i in 0..profile.binding.len() {
-        let accelerating = matches!(
-            profile.binding[i],
-            Binding::Acceleration(_) | Binding::TcpAcceleration | Binding::Braking
-        );
-        let speed = profile.x[i].max(0.0).sqrt() + profile.x[i + 1].max(0.0).sqrt();
-        if accelerating && speed > 0.0 {
-            t += 2.0 * (profile.s[i + 1] - profile.s[i]) / speed;
-        }
-    }
-    t
-}
-
-/// The jerk-limited timing of one stretch: the law smoothed, then the
-/// jerk passes ([`super::jerk_pass`]).
-struct JerkTiming<'a> {
-    points: &'a [GridPoint],
-    limits: &'a MotionLimits,
-    torque: Option<&'a [TorqueRows]>,
-    jerk: [f64; 3],
-    period: f64,
-}
-
-impl JerkTiming<'_> {
-    /// The step at which a pass samples `law`: the period, or a 200th of
-    /// the smoothing window where that is longer. The smoothed law's
-    /// jerk changes over a window, so a slow law (a low jerk limit, hours
-    /// of samples) is judged from a few thousand samples a pass; what the
-    /// coarser step misses, the samples' own check at the period takes by
-    /// the uniform stretch.
-    fn step(&self, law: &TimeLaw) -> f64 {
-        self.period.max(law.window() / 200.0)
-    }
-
-    /// From the second-order `law` (and its `binding`) of the
-    /// accelerations scaled by `alpha`, smoothed by `window`: the
-    /// jerk-limited law, its binding and the passes it took. With `widen`,
-    /// the first passes widen the window by the excess instead of
-    /// tightening the limits locally: the spanning window of
-    /// [`super::jerk_scale::spanning`] keeps its shape that way, where a
-    /// local tightening would break the alignment of its steps.
-    fn run(
-        &self,
-        alpha: f64,
-        window: f64,
-        law: TimeLaw,
-        binding: Vec<Binding>,
-        widen: bool,
-    ) -> Result<(TimeLaw, Vec<Binding>, usize), MotionError> {
-        let uniform = alloc::vec![
-            Scale {
-                speed: 1.0,
-                acceleration: alpha,
-            };
-            self.points.len()
-        ];
-        let mut scales = uniform.clone();
-        let (mut law, mut binding) = (law.smoothed(window), binding);
-        let mut passes = 0;
-        if widen {
-            for _ in 0..WIDENING_PASSES {
-                let worst = super::jerk_pass::tighten(
-                    &law,
-                    self.points,
-                    self.limits,
-                    self.jerk,
-                    self.step(&law),
-                    &mut scales,
-                );
-                scales.clone_from(&uniform);
-                if worst <= 1.0 + 1e-4 {
-                    return Ok((law, binding, passes));
-                }
-                passes += 1;
-                let w = law.window() * worst * 1.001;
-                law = law.smoothed(w);
-            }
-        }
-        for _ in 0..JERK_PASSES {
-            let worst = super::jerk_pass::tighten(
-                &law,
-                self.points,
-                self.limits,
-                self.jerk,
-                self.step(&law),
-                &mut scales,
-            );
-            if worst <= 1.0 + 1e-4 {
-                break;
-            }
-            passes += 1;
-            let profile = time_optimal(self.points, self.limits, self.torque, &scales)?;
-            law = TimeLaw::new(&profile)?.smoothed(window);
-            binding = profile.binding;
-        }
-        Ok((law, binding, passes))
-    }
 }
 
 /// The timed stretches and the rests between them ([`super::dwell`]).
