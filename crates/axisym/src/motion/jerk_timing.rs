@@ -17,6 +17,18 @@ const JERK_PASSES: usize = 12;
 /// The passes that widen the spanning window before any tightening.
 const WIDENING_PASSES: usize = 4;
 
+/// The limits' scales of `n` gridpoints with every acceleration scaled by
+/// `alpha` ([`super::jerk_scale`]) and the speeds as given.
+pub(crate) fn scaled(n: usize, alpha: f64) -> Vec<Scale> {
+    alloc::vec![
+        Scale {
+            speed: 1.0,
+            acceleration: alpha,
+        };
+        n
+    ]
+}
+
 /// The time (s) the second-order `profile` spends bound by the joints' or
 /// the TCP's accelerations, or braking ahead: the part of it that the
 /// accelerations' scale lengthens ([`super::jerk_scale`]).
@@ -57,6 +69,19 @@ impl JerkTiming<'_> {
         self.period.max(law.window() / 200.0)
     }
 
+    /// One jerk pass over `law` at [`Self::step`]: the largest excess
+    /// ratio, with `scales` tightened where it exceeds a limit.
+    fn worst(&self, law: &TimeLaw, scales: &mut [Scale]) -> f64 {
+        super::jerk_pass::tighten(
+            law,
+            self.points,
+            self.limits,
+            self.jerk,
+            self.step(law),
+            scales,
+        )
+    }
+
     /// From the second-order `law` (and its `binding`) of the
     /// accelerations scaled by `alpha`, smoothed by `window`: the
     /// jerk-limited law, its binding and the passes it took. With `widen`,
@@ -72,26 +97,13 @@ impl JerkTiming<'_> {
         binding: Vec<Binding>,
         widen: bool,
     ) -> Result<(TimeLaw, Vec<Binding>, usize), MotionError> {
-        let uniform = alloc::vec![
-            Scale {
-                speed: 1.0,
-                acceleration: alpha,
-            };
-            self.points.len()
-        ];
+        let uniform = scaled(self.points.len(), alpha);
         let mut scales = uniform.clone();
         let (mut law, mut binding) = (law.smoothed(window), binding);
         let mut passes = 0;
         if widen {
             for _ in 0..WIDENING_PASSES {
-                let worst = super::jerk_pass::tighten(
-                    &law,
-                    self.points,
-                    self.limits,
-                    self.jerk,
-                    self.step(&law),
-                    &mut scales,
-                );
+                let worst = self.worst(&law, &mut scales);
                 scales.clone_from(&uniform);
                 if worst <= 1.0 + 1e-4 {
                     return Ok((law, binding, passes));
@@ -104,14 +116,7 @@ impl JerkTiming<'_> {
         // the window as the widening left it
         let window = law.window();
         for _ in 0..JERK_PASSES {
-            let worst = super::jerk_pass::tighten(
-                &law,
-                self.points,
-                self.limits,
-                self.jerk,
-                self.step(&law),
-                &mut scales,
-            );
+            let worst = self.worst(&law, &mut scales);
             if worst <= 1.0 + 1e-4 {
                 break;
             }

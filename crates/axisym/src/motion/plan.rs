@@ -311,13 +311,7 @@ pub fn plan_with_progress(
             _ => 0.0,
         };
         let second_order = |alpha: f64| {
-            let scaled = alloc::vec![
-                Scale {
-                    speed: 1.0,
-                    acceleration: alpha,
-                };
-                points.len()
-            ];
+            let scaled = super::jerk_timing::scaled(points.len(), alpha);
             let profile = time_optimal(&points, limits, torque.as_deref(), &scaled)?;
             let law = TimeLaw::new(&profile)?;
             Ok::<_, MotionError>((law.optimal_duration(), (law, profile.binding)))
